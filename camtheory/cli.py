@@ -2,22 +2,23 @@
 
 ::
 
-    camtheory grade SUBMISSION.ipynb ... --report grades.json [--csv grades.csv] [--timeout S] [--jobs N]
-    camtheory check NOTEBOOK.ipynb
-    camtheory exercises build | check
+    camtheory grade SUBMISSION.ipynb|FOLDER ... --report grades.json [--csv grades.csv] [--gradebook book.csv]
+                    [--feedback DIR] [--roster roster.csv] [--pattern '{student}/{exercise}.ipynb']
+                    [--exercise NAME] [--task NAME ...] [--resume] [--jobs N] [--course DIR]
+    camtheory check [NOTEBOOK.ipynb]
+    camtheory exercises build | check | release DIR
 
-``grade`` writes the report whole or not at all and exits 0 once every
+``grade`` writes each report whole or not at all and exits 0 once every
 submission has its row (students' failures are in the report, not in the
-exit status). ``check`` prints readable feedback and exits 0 only at full
-marks. ``exercises check`` exits 1 when a committed student notebook
-differs from its instructor source.
+exit status). ``check`` prints readable feedback and exits 0 only when
+everything passes. ``exercises check`` exits 1 when a committed student
+notebook differs from its instructor source. Nothing heavy is imported
+before a command runs, so ``camtheory --help`` answers at once.
 """
 
 import argparse
 import sys
 from pathlib import Path
-
-from camtheory.grading.grader import DEFAULT_TIMEOUT, DEFAULT_TOTAL_TIMEOUT
 
 
 def _positive_float(text):
@@ -45,80 +46,83 @@ def _parser():
     sub = parser.add_subparsers(dest="command", required=True)
 
     def common(p):
-        p.add_argument("--timeout", type=_positive_float, default=DEFAULT_TIMEOUT,
-                       help=f"seconds each task and each top-level cell may run (default {DEFAULT_TIMEOUT:g})")
-        p.add_argument("--total-timeout", type=_positive_float, default=DEFAULT_TOTAL_TIMEOUT,
-                       help=f"wall-clock seconds for one submission (default {DEFAULT_TOTAL_TIMEOUT:g})")
-        p.add_argument("--tests", type=Path, default=None,
-                       help="directory of the hidden tests (default: tests/grading of this checkout)")
-        p.add_argument("--exercise", default=None,
-                       help="grade against this exercise instead of the one named in each notebook")
-        p.add_argument("--seed", type=int, default=None, help="seed of the random cases (default: random)")
+        p.add_argument("--course", type=Path, default=None,
+                       help="course folder holding course.toml (default: found from the working directory)")
+        p.add_argument("--timeout", type=_positive_float, default=None,
+                       help="seconds each task and each top-level cell may run (default: the course's, 10)")
 
-    g = sub.add_parser("grade", help="grade submissions and write a report")
-    g.add_argument("submissions", nargs="+", type=Path, help="submitted .ipynb files")
+    g = sub.add_parser("grade", help="grade submissions and write the reports")
+    g.add_argument("submissions", nargs="+", type=Path, help="submitted .ipynb files, or folders of them")
     g.add_argument("--report", type=Path, required=True, help="JSON report to write")
-    g.add_argument("--csv", type=Path, default=None, help="also write a CSV report")
+    g.add_argument("--csv", type=Path, default=None, help="also write a CSV, one line per submission")
+    g.add_argument("--gradebook", type=Path, default=None,
+                   help="also write a gradebook CSV for an LMS: one row per student, one column per assignment")
+    g.add_argument("--feedback", type=Path, default=None,
+                   help="folder for one feedback file per submission (Markdown and HTML)")
+    g.add_argument("--roster", type=Path, default=None, help="roster CSV (columns student, id, name)")
+    g.add_argument("--pattern", default=None,
+                   help="how submissions are named, e.g. '{student}/{exercise}.ipynb' (default: the course's)")
+    g.add_argument("--exercise", default=None, help="grade every submission as this exercise")
+    g.add_argument("--task", action="append", default=None, metavar="NAME",
+                   help="grade only this task (repeatable); the other tasks of an existing report are kept")
+    g.add_argument("--resume", action="store_true",
+                   help="keep the rows of an existing or interrupted report for unchanged submissions")
     g.add_argument("--jobs", type=_positive_int, default=1, help="submissions graded in parallel (default 1)")
+    g.add_argument("--total-timeout", type=_positive_float, default=180.0,
+                   help="wall-clock seconds for one submission (default 180)")
+    g.add_argument("--tests", type=Path, default=None, help="hidden tests to use instead of the course's")
+    g.add_argument("--seed", type=int, default=None, help="seed of the random cases (default: the course's)")
     g.add_argument("--quiet", action="store_true", help="do not print one line per submission")
     common(g)
 
-    c = sub.add_parser("check", help="grade one notebook and print feedback for its author")
+    c = sub.add_parser("check", help="check one notebook and print feedback for its author")
     c.add_argument("notebook", type=Path)
     common(c)
 
-    e = sub.add_parser("exercises", help="build the student notebooks from the instructor sources")
-    e.add_argument("action", choices=["build", "check"])
-    e.add_argument("--dir", type=Path, default=None, help="exercises folder (default: ./exercises)")
+    e = sub.add_parser("exercises", help="build, check or release the student notebooks")
+    e.add_argument("action", choices=["build", "check", "release"])
+    e.add_argument("target", nargs="?", type=Path, default=None, help="release: the folder to write")
+    e.add_argument("--course", type=Path, default=None, help="course folder (default: found from here)")
     return parser
 
 
-def _grader(args):
-    from camtheory.grading.grader import Grader
-
-    return Grader(args.tests, timeout=args.timeout, total_timeout=args.total_timeout, seed=args.seed)
-
-
 def _cmd_grade(args):
-    from camtheory.grading.report import write_csv, write_json
+    from camtheory.grading.run import GradeRun
 
-    for target in [args.report] + ([args.csv] if args.csv else []):
-        parent = target.parent if str(target.parent) else Path(".")
-        if not parent.is_dir():
-            print(f"camtheory grade: the report directory {parent} does not exist", file=sys.stderr)
-            return 2
-    grader = _grader(args)
-    rows = grader.grade_many(args.submissions, jobs=args.jobs, exercise=args.exercise)
-    write_json(args.report, rows, grader)
-    if args.csv:
-        write_csv(args.csv, rows)
-    if not args.quiet:
-        for row in rows:
-            status = f"{row['score']}/{row['max_score']}" if row["status"] == "graded" else "ERROR"
-            print(f"{status:>8}  {row['submission']}  {row['reason'][:100]}")
-    graded = sum(1 for r in rows if r["status"] == "graded")
-    print(f"graded {graded} of {len(rows)} submission(s); report written to {args.report}")
-    return 0
+    return GradeRun(args).run()
 
 
 def _cmd_check(args):
-    from camtheory.grading.report import format_row
+    from camtheory.grading import check
+    from camtheory.grading.feedback import text
 
-    row = _grader(args).grade(args.notebook, exercise=args.exercise)
-    print(format_row(row))
+    row = check(args.notebook, course=args.course, timeout=args.timeout).row
+    print(text(row))
     return 0 if row["status"] == "graded" and row["score"] == row["max_score"] else 1
 
 
 def _cmd_exercises(args):
     from camtheory.grading import exercises
+    from camtheory.grading.course import Course
 
+    course = Course.find(args.course)
+    if args.action == "release":
+        from camtheory.grading.release import release
+
+        if args.target is None:
+            print("camtheory exercises release: name the folder to write, e.g. `release student-release`",
+                  file=sys.stderr)
+            return 2
+        written = release(course, args.target)
+        print(f"wrote {len(written)} files of the student release to {args.target}")
+        return 0
     if args.action == "build":
-        written = exercises.build(args.dir)
+        written = exercises.build(course.exercises_dir, course.book_url)
         for path in written:
             print(f"wrote {path}")
         print(f"{len(written)} notebook(s) updated")
         return 0
-    stale = exercises.stale(args.dir)
+    stale = exercises.stale(course.exercises_dir, course.book_url)
     for path in stale:
         print(f"out of date: {path} (run `camtheory exercises build`)")
     return 1 if stale else 0
@@ -134,7 +138,9 @@ def main(argv=None):
             return _cmd_check(args)
         return _cmd_exercises(args)
     except ValueError as exc:
-        print(f"camtheory {args.command}: {exc}", file=sys.stderr)
+        from camtheory.grading.sanitize import clean_text
+
+        print(f"camtheory {args.command}: {clean_text(exc)}", file=sys.stderr)
         return 2
 
 

@@ -1,49 +1,84 @@
 """The exercise grader.
 
-Each exercise notebook (``exercises/<name>.ipynb``) is graded against hidden
-tests (``tests/grading/tasks_<name>.py``) that compare the student's
-functions with the ``camtheory`` reference on random inputs and edge cases.
-Every submission runs in its own sandboxed process; the grading process
-decides pass or fail. See :mod:`camtheory.grading.runner` for the sandbox
-and :mod:`camtheory.grading.spec` for how hidden tests are written.
+A course (:mod:`camtheory.grading.course`, a folder with a ``course.toml``)
+holds the exercise notebooks and their hidden tests
+(``tests/grading/tasks_<exercise>.py``), which compare the student's
+functions with the ``camtheory`` reference, check group by check group, on
+random inputs drawn from the course seed and on fixed edge cases. Every
+submission runs in its own sandboxed process; the grading process decides
+pass or fail.
+
+The stages of a submission's trip, one module each: :mod:`~camtheory.grading.intake`
+(regular files only, read by a bounded child), :mod:`~camtheory.grading.runner`
+and :mod:`~camtheory.grading._child` (the sandbox), :mod:`~camtheory.grading.verify`
+(judging), :mod:`~camtheory.grading.diagnose` (simplest failing case,
+misconceptions), :mod:`~camtheory.grading.feedback` and
+:mod:`~camtheory.grading.report` (what students and instructors read).
 
 Typical use::
 
-    from camtheory.grading import Grader, write_json
-    grader = Grader(timeout=10)
-    rows = grader.grade_many(["alice.ipynb", "bob.ipynb"], jobs=2)
-    write_json("grades.json", rows, grader)
+    from camtheory.grading import Grader
+    grader = Grader()                      # the course of the working directory
+    rows = grader.grade_many(["alice_ch6.ipynb", "bob_ch6.ipynb"], jobs=2)
 
-or, from a student's notebook, ``check("ch6_rotations.ipynb")``.
+or, in a student's notebook, ``check()``.
 """
 
-from camtheory.grading.grader import DEFAULT_TIMEOUT, DEFAULT_TOTAL_TIMEOUT, Grader
-from camtheory.grading.report import format_row, write_csv, write_json
+from pathlib import Path
 
-__all__ = ["Grader", "check", "format_row", "write_csv", "write_json", "DEFAULT_TIMEOUT", "DEFAULT_TOTAL_TIMEOUT"]
+__all__ = ["Course", "Grader", "check"]
 
 
-def check(notebook, *, timeout=DEFAULT_TIMEOUT, hidden_dir=None, details=True):
-    """Grade one saved notebook and print readable feedback, task by task.
+def __getattr__(name):
+    # Loaded on first use, so that `import camtheory.grading` (and the CLI's --help) stays light.
+    if name == "Grader":
+        from camtheory.grading.grader import Grader
+
+        return Grader
+    if name == "Course":
+        from camtheory.grading.course import Course
+
+        return Course
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def check(notebook=None, *, course=None, timeout=None):
+    """Check the notebook this is called from (or `notebook`) and return its feedback.
+
+    In Jupyter the feedback shows as a table per task; elsewhere it prints as
+    text. Save the notebook first: the saved file is checked, run from top to
+    bottom in a fresh sandboxed process. In the instructor's course the hidden
+    checks run; in a student release, the public checks of the examples.
 
     Parameters
     ----------
-    notebook : str or Path
-        The ``.ipynb`` file. Save the notebook first: the saved file is graded.
-    timeout : float
+    notebook : str or Path, optional
+        The ``.ipynb`` file; by default the notebook this code runs in, whatever its name.
+    course : str or Path, optional
+        The course folder (default: found from the notebook's folder upwards).
+    timeout : float, optional
         Seconds each task may run.
-    hidden_dir : str or Path, optional
-        Directory of the hidden tests (default: this checkout's ``tests/grading``).
-    details : bool
-        Print what was called, what was expected and what came back for
-        every task that does not pass.
 
     Returns
     -------
-    dict
-        The submission's row of the report (score, max_score, tasks, ...).
+    camtheory.grading.feedback.Feedback
+        Displays itself; ``.row`` is the report row (score, max_score, tasks, ...).
     """
-    grader = Grader(hidden_dir, timeout=timeout)
-    row = grader.grade(notebook)
-    print(format_row(row, details=details))
-    return row
+    from camtheory.grading.course import Course
+    from camtheory.grading.feedback import Feedback
+    from camtheory.grading.grader import Grader
+    from camtheory.grading.locate import current_notebook
+    from camtheory.grading.public import check_public
+
+    if notebook is None:
+        path, _ = current_notebook()
+    else:
+        path = Path(notebook)
+        if not path.is_file():
+            raise ValueError(f"notebook must be a saved .ipynb file, got {notebook!r} (no such file)")
+    crs = Course.find(course, start=path.resolve().parent)
+    if crs.has_hidden_tests:
+        row = Grader(crs, timeout=timeout).grade(path, trust_metadata=True)
+    else:
+        row = check_public(crs, path, timeout)
+    return Feedback(row)

@@ -1,28 +1,34 @@
 """The grading child: runs one submission's code under limits and answers calls.
 
 This file is the whole program of the child process. The parent passes its
-text with ``python -I -S -c`` (so the child needs no path into the
+text with ``python -s -S -B -c`` (so the child needs no path into the
 repository), a JSON configuration as ``sys.argv[1]`` and the request (the
 notebook's code cells and the inputs of every task) on stdin. The child
 
-1. imports numpy, then locks itself down: resource limits, no capabilities,
-   and where the kernel allows it a Landlock file-system sandbox (read-only
-   Python installation, read-write working folder, nothing else; no TCP, no
-   signals to processes outside the sandbox) and a seccomp filter (no fork,
-   exec or sockets);
-2. executes the code cells one by one, recording each cell's error and going
-   on with the next one, as "Run all" in Jupyter would with errors allowed;
+1. gives itself a private, size-limited working folder (a tmpfs in a mount
+   namespace of its own: the disk quota of the submission), imports numpy,
+   then locks itself down: resource limits, no capabilities, a Landlock
+   file-system sandbox (read-only access to the standard library and to the
+   packages the exercise grants, read-write access to the working folder,
+   nothing else: no other package, no repository, no hidden tests; no TCP, no
+   signals or ptrace outside the sandbox) and a seccomp filter (no fork, exec,
+   sockets, mounts or reads of other processes' memory);
+2. seeds ``random`` and ``numpy.random`` so that the same notebook behaves
+   the same in every run, then executes the code cells one by one, recording
+   each cell's error and going on, as "Run all" in Jupyter would;
 3. calls each task's function on the inputs it was sent and writes the
    outputs back, one JSON line per event, on the result pipe.
 
-It never sees the expected answers: the parent compares. So nothing the
-submission does here (monkeypatching numpy, forging events, exiting) can
-turn a wrong answer into a pass.
+It never sees the expected answers, and it decides nothing: the parent
+decodes every output as data (a sympy answer travels as ``srepr`` text that
+the parent parses without evaluating), compares and scores. So nothing the
+submission does here (monkeypatching numpy or this program, forging events,
+exiting) can turn a wrong answer into a pass.
 
 The module is also imported by the parent for :func:`encode` and
 :func:`decode`, the wire format shared by both sides. :func:`decode` never
-evaluates code or unpickles: it only rebuilds plain containers, strings and
-numeric arrays of four fixed dtypes.
+evaluates code or unpickles: it only rebuilds plain containers, strings,
+sympy text and numeric arrays of four fixed dtypes.
 """
 
 import base64
@@ -39,6 +45,7 @@ MAX_ELEMENTS = 1_000_000
 MAX_ITEMS = 1_000
 MAX_DEPTH = 8
 MAX_STR = 10_000
+MAX_SYMPY_TEXT = 1_000_000
 
 
 class WireError(ValueError):
@@ -92,14 +99,14 @@ def _is_sympy(obj):
     return isinstance(module, str) and module.split(".")[0] == "sympy"
 
 
-def encode(obj, depth=0, evaluate=None):
+def encode(obj, depth=0):
     """Encode `obj` as a JSON-able value of the wire format.
 
     Numbers and numeric arrays become base64 buffers of a fixed dtype;
     tuples, lists and dicts with string keys are encoded item by item; a
-    sympy object becomes its ``srepr``, its free symbols and, when
-    `evaluate` (a dict of symbol name -> number) is given, its numeric value
-    at those values; anything else becomes its type name and a short repr.
+    sympy object becomes its ``srepr`` text; a sympy input for the child
+    (an object with a ``sympy_text`` attribute) travels as that text;
+    anything else becomes its type name and a short repr.
     """
     import numpy as np
 
@@ -111,8 +118,10 @@ def encode(obj, depth=0, evaluate=None):
         return {"t": "bool", "v": obj}
     if isinstance(obj, str):
         return {"t": "str", "v": obj[:MAX_STR]}
+    if type(obj).__name__ == "SympyInput" and isinstance(getattr(obj, "text", None), str):
+        return {"t": "sympy_in", "v": obj.text}
     if _is_sympy(obj):
-        return _encode_sympy(obj, evaluate)
+        return _encode_sympy(obj)
     if isinstance(obj, (int, float, complex, np.generic)) and not isinstance(obj, (str, bytes)):
         try:
             out = _encode_array(np, np.asarray(obj), scalar=True)
@@ -127,55 +136,34 @@ def encode(obj, depth=0, evaluate=None):
     if isinstance(obj, (tuple, list)):
         if len(obj) > MAX_ITEMS:
             return {"t": "toolarge", "shape": [len(obj)]}
-        return {"t": type(obj).__name__, "v": [encode(x, depth + 1, evaluate) for x in obj]}
+        return {"t": type(obj).__name__, "v": [encode(x, depth + 1) for x in obj]}
     if isinstance(obj, dict):
         if len(obj) > MAX_ITEMS:
             return {"t": "toolarge", "shape": [len(obj)]}
         return {
             "t": "dict",
-            "v": [[str(k)[:200], encode(v, depth + 1, evaluate)] for k, v in obj.items()],
+            "v": [[str(k)[:200], encode(v, depth + 1)] for k, v in obj.items()],
         }
     return {"t": "object", "type": type(obj).__name__[:100], "repr": _safe_repr(obj)}
 
 
-def _encode_sympy(obj, evaluate):
-    import numpy as np
+def _encode_sympy(obj):
     import sympy
 
-    out = {"t": "sympy", "srepr": _safe_repr(obj, 2000)}
-    free = getattr(obj, "free_symbols", set())
-    out["free"] = sorted(str(s) for s in free)[:100]
-    if evaluate is not None:
-        subs = {s: evaluate[str(s)] for s in free if str(s) in evaluate}
-        try:
-            # evalf(subs=...) is an order of magnitude faster than subs() followed by evalf().
-            value = obj.evalf(subs=subs)
-            if isinstance(value, sympy.MatrixBase):
-                arr = np.array(value.tolist(), dtype=complex)
-            else:
-                arr = np.asarray(complex(value))
-            if np.all(np.abs(arr.imag) <= 1e-12 * np.maximum(1.0, np.abs(arr.real))):
-                arr = arr.real
-            out["value"] = _encode_array(np, arr, scalar=arr.ndim == 0)
-        except BaseException as exc:
-            left = sorted(str(s) for s in free if str(s) not in evaluate)
-            why = f"depends on {', '.join(left)}" if left else f"{type(exc).__name__}: {exc}"
-            out["value_error"] = f"could not evaluate the expression numerically ({why})"[:500]
-    return out
+    text = sympy.srepr(obj)
+    if not isinstance(text, str) or len(text) > MAX_SYMPY_TEXT:
+        return {"t": "toolarge", "shape": [len(text) if isinstance(text, str) else 0]}
+    return {"t": "sympy", "v": text}
 
 
-class SympyValue:
-    """A sympy result decoded in the parent: its srepr, free symbols and numeric value."""
+class SympyText:
+    """A sympy answer as it arrives in the parent: ``srepr`` text, parsed later as data."""
 
-    def __init__(self, srepr, free, value, value_error):
-        self.srepr = srepr
-        self.free = free
-        self.value = value
-        self.value_error = value_error
+    def __init__(self, text):
+        self.text = text
 
     def __repr__(self):
-        text = self.srepr if len(self.srepr) <= 120 else self.srepr[:120] + "..."
-        return f"sympy {text}"
+        return f"sympy {self.text[:120]}"
 
 
 class Opaque:
@@ -204,7 +192,7 @@ def _need(cond, what):
         raise WireError(what)
 
 
-def decode(msg, depth=0):
+def decode(msg, depth=0, sympy_inputs=False):
     """Rebuild a value from :func:`encode`'s output, validating every field.
 
     Raises
@@ -248,7 +236,7 @@ def decode(msg, depth=0):
     if tag in ("tuple", "list"):
         items = msg.get("v")
         _need(isinstance(items, list) and len(items) <= MAX_ITEMS, "bad sequence")
-        seq = [decode(x, depth + 1) for x in items]
+        seq = [decode(x, depth + 1, sympy_inputs) for x in items]
         return tuple(seq) if tag == "tuple" else seq
     if tag == "dict":
         items = msg.get("v")
@@ -256,16 +244,16 @@ def decode(msg, depth=0):
         out = {}
         for pair in items:
             _need(isinstance(pair, list) and len(pair) == 2 and isinstance(pair[0], str), "bad dict item")
-            out[pair[0]] = decode(pair[1], depth + 1)
+            out[pair[0]] = decode(pair[1], depth + 1, sympy_inputs)
         return out
     if tag == "sympy":
-        srepr, free = msg.get("srepr"), msg.get("free")
-        _need(isinstance(srepr, str), "bad srepr")
-        _need(isinstance(free, list) and all(isinstance(s, str) for s in free), "bad free symbols")
-        value = decode(msg["value"], depth + 1) if "value" in msg else None
-        error = msg.get("value_error")
-        _need(error is None or isinstance(error, str), "bad value_error")
-        return SympyValue(srepr[:2000], free, value, error)
+        _need(isinstance(msg.get("v"), str) and len(msg["v"]) <= MAX_SYMPY_TEXT, "bad sympy text")
+        return SympyText(msg["v"])
+    if tag == "sympy_in":
+        _need(sympy_inputs and isinstance(msg.get("v"), str), "unexpected sympy input")
+        import sympy
+
+        return sympy.sympify(msg["v"])
     if tag == "object":
         _need(isinstance(msg.get("type"), str) and isinstance(msg.get("repr"), str), "bad object")
         return Opaque(msg["type"][:100], msg["repr"][:400])
@@ -400,7 +388,10 @@ def _seccomp(block_signals):
         return False
     ctypes, libc = _libc()
     blocked = [56, 57, 58, 59, 322, 435,  # clone, fork, vfork, execve, execveat, clone3
-               41, 53, 101, 425, 272, 308, 165]  # socket, socketpair, ptrace, io_uring_setup, unshare, setns, mount
+               41, 53, 101, 425, 272, 308, 165,  # socket, socketpair, ptrace, io_uring_setup, unshare, setns, mount
+               166, 428, 429, 430, 431, 432, 442,  # umount2, open_tree, move_mount, fsopen, fsconfig, fsmount, mount_setattr
+               310, 311, 312, 434, 438,  # process_vm_readv/writev, kcmp, pidfd_open, pidfd_getfd
+               298, 321, 323, 248, 249, 250]  # perf_event_open, bpf, userfaultfd, add_key, request_key, keyctl
     if block_signals:
         blocked += [62, 200, 234, 129, 297]  # kill, tkill, tgkill, rt_sigqueueinfo, rt_tgsigqueueinfo
     n = len(blocked)
@@ -423,6 +414,43 @@ def _seccomp(block_signals):
 
     fprog = Prog(len(prog), ctypes.cast(buf, ctypes.c_void_p))
     return libc.prctl(22, 2, ctypes.byref(fprog), 0, 0) == 0  # PR_SET_SECCOMP, SECCOMP_MODE_FILTER
+
+
+def private_workdir(workdir, size, files):
+    """Mount a tmpfs of `size` bytes and `files` inodes on `workdir`, in a mount namespace of this process's own.
+
+    This is the submission's disk quota: writing more fails with ENOSPC. It
+    must run while the process is still single-threaded (before numpy).
+    Returns True if the quota holds; the parent then also watches the folder
+    when it does not.
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    ctypes, libc = _libc()
+    libc.mount.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_ulong, ctypes.c_char_p]
+    CLONE_NEWNS, CLONE_NEWUSER = 0x00020000, 0x10000000
+    MS_NOSUID, MS_NODEV, MS_REC, MS_PRIVATE = 2, 4, 1 << 14, 1 << 18
+    uid, gid = os.getuid(), os.getgid()
+    if libc.unshare(CLONE_NEWNS) != 0:
+        # Without CAP_SYS_ADMIN: a user namespace of our own, mapping our ids to themselves.
+        if libc.unshare(CLONE_NEWUSER | CLONE_NEWNS) != 0:
+            return False
+        try:
+            with open("/proc/self/setgroups", "w") as fh:
+                fh.write("deny")
+            with open("/proc/self/uid_map", "w") as fh:
+                fh.write(f"{uid} {uid} 1")
+            with open("/proc/self/gid_map", "w") as fh:
+                fh.write(f"{gid} {gid} 1")
+        except OSError:
+            return False
+    if libc.mount(b"none", b"/", None, MS_REC | MS_PRIVATE, None) != 0:
+        return False
+    options = f"size={int(size)},nr_inodes={int(files) + 1},mode=0700".encode()
+    if libc.mount(b"tmpfs", os.fsencode(workdir), b"tmpfs", MS_NOSUID | MS_NODEV, options) != 0:
+        return False
+    os.chdir(workdir)  # the old working directory is the folder beneath the mount
+    return True
 
 
 def lock_down(config):
@@ -483,6 +511,10 @@ def _describe_exception(exc):
         pass
     info["timeout"] = isinstance(exc, TimeLimitExceeded)
     info["not_implemented"] = isinstance(exc, _NOT_IMPLEMENTED)
+    if info["not_implemented"]:
+        owner = _stub_owner(exc)
+        if owner:
+            info["stub"] = owner[:100]
     info["value_error"] = isinstance(exc, _VALUE_ERROR)
     if isinstance(exc, _SYSTEM_EXIT):
         info["exit"] = _safe_repr(exc.code, 100)
@@ -495,6 +527,18 @@ def _describe_exception(exc):
     if line:
         info["where"] = f"{line[0][1:-1]}, line {line[1]}"
     return info
+
+
+def _stub_owner(exc):
+    """Name of the notebook function whose body raised `exc` (a NotImplementedError)."""
+    name = None
+    tb = exc.__traceback__
+    while tb is not None:
+        code = tb.tb_frame.f_code
+        if code.co_filename.startswith("<cell ") and code.co_name != "<module>":
+            name = code.co_name
+        tb = tb.tb_next
+    return name
 
 
 def main():
@@ -510,9 +554,14 @@ def main():
             n = write(result_fd, view)
             view = view[n:]
 
+    quota = config.get("quota") or {}
+    tmpfs = False
+    if quota and config.get("private_tmpfs", True):
+        tmpfs = private_workdir(os.getcwd(), quota["bytes"], quota["files"])
     sys.path[:] = list(config["sys_path"])
     os.environ.update({"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"})
-    import numpy  # noqa: F401  (loaded before the sandbox closes the file system)
+    import numpy  # loaded before the sandbox closes the file system
+    import random
     import signal
     import time
     import warnings
@@ -523,6 +572,7 @@ def main():
     os.close(devnull)
 
     sandbox = lock_down(config)
+    sandbox["quota"] = "tmpfs" if tmpfs else "watchdog"
     sys.meta_path.insert(
         0,
         _Blocker(
@@ -531,6 +581,9 @@ def main():
         ),
     )
     send({"ev": "ready", "sandbox": sandbox})
+    # The same notebook draws the same "random" numbers in every run.
+    random.seed(0)
+    numpy.random.seed(0)
 
     def on_alarm(signum, frame):
         raise TimeLimitExceeded("time limit exceeded")
@@ -543,6 +596,13 @@ def main():
             return fn(*args, **kwargs)
         finally:
             signal.setitimer(signal.ITIMER_REAL, 0)
+
+    def flush():
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except BaseException:
+                pass
 
     namespace = {"__name__": "__main__", "__builtins__": __builtins__}
     skip = set(request.get("skip_cells", []))
@@ -564,6 +624,7 @@ def main():
                 run_with_limit(cell_budget, exec, code, namespace)
             except BaseException as exc:
                 error = _describe_exception(exc)
+        flush()
         send({"ev": "cell_end", "index": index, "error": error})
 
     for task in request["tasks"]:
@@ -584,9 +645,8 @@ def main():
         out["module"] = module[:200] if isinstance(module, str) else _safe_repr(module, 200)
         deadline = time.monotonic() + budget
         for case in task["cases"]:
-            args = decode(case["args"])
-            kwargs = decode(case["kwargs"])
-            evaluate = decode(case["evaluate"]) if case.get("evaluate") else None
+            args = decode(case["args"], sympy_inputs=True)
+            kwargs = decode(case["kwargs"], sympy_inputs=True)
             left = deadline - time.monotonic()
             if left <= 0:
                 out["results"].append({"error": {"type": "TimeoutError", "message": "time limit exceeded",
@@ -597,7 +657,7 @@ def main():
                 start = time.monotonic()
                 try:
                     value = run_with_limit(left, fn, *args, **kwargs)
-                    res = {"ok": run_with_limit(max(deadline - time.monotonic(), 0.5), encode, value, 0, evaluate)}
+                    res = {"ok": run_with_limit(max(deadline - time.monotonic(), 0.5), encode, value)}
                 except BaseException as exc:
                     res = {"error": _describe_exception(exc)}
                 res["seconds"] = time.monotonic() - start
@@ -611,13 +671,10 @@ def main():
             out["results"].append(res)
             if res.get("error", {}).get("timeout"):
                 break
+        flush()
         send(out)
+    flush()
     send({"ev": "done"})
-    try:
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except BaseException:
-        pass
     # Skip interpreter shutdown: no atexit handler or __del__ of the submission runs.
     os._exit(EXIT_DONE)
 

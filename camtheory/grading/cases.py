@@ -101,3 +101,25 @@ def random_homography(rng):
 def circle_point(s):
     """Rational parametrisation of the unit circle: ``((1 - s^2) / (1 + s^2), 2 s / (1 + s^2))``."""
     return np.array([(1 - s * s) / (1 + s * s), 2 * s / (1 + s * s)])
+
+
+# ---------------------------------------------------------------------------------------------
+# The ladder: simple inputs a student can redo by hand (never random)
+# ---------------------------------------------------------------------------------------------
+
+#: Axis-aligned quarter turns (point-rotating, right-handed) about x, y and z, exactly.
+QUARTER_X = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+QUARTER_Y = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+QUARTER_Z = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+#: A quarter turn about z then about x: not symmetric, and not its own transpose.
+QUARTER_XZ = QUARTER_X @ QUARTER_Z
+
+
+def simple_rotations():
+    """The identity, then quarter turns: the rotations of the ladder, simplest first."""
+    return [np.eye(3), QUARTER_Z, QUARTER_X, QUARTER_XZ]
+
+
+def simple_intrinsic(f=1.0, sx=1.0, sy=1.0, c0=0.0, r0=0.0):
+    """W with small integer entries (f = 1 and unit pixels by default)."""
+    return intrinsic(f, sx, sy, c0, r0)

@@ -1,5 +1,8 @@
 """Build the student notebooks from the instructor sources, or check they are up to date.
 
+The exercises folder is the course's (``course.toml``, see
+:mod:`camtheory.grading.course`), never a path inside the installed package.
+
 Layout::
 
     exercises/src/<name>.md    instructor source (jupytext MyST markdown, solutions between markers)
@@ -12,11 +15,10 @@ from camtheory.grading.notebook import build_notebook, notebook_text
 
 
 def default_exercises_dir():
-    """``./exercises`` if it exists, else the ``exercises`` folder of this checkout."""
-    here = Path.cwd() / "exercises"
-    if (here / "src").is_dir():
-        return here
-    return Path(__file__).resolve().parents[2] / "exercises"
+    """The exercises folder of the course found from the working directory (see :class:`Course`)."""
+    from camtheory.grading.course import Course
+
+    return Course.find().exercises_dir
 
 
 def sources(exercises_dir=None):
@@ -34,26 +36,26 @@ def student_path(source):
     return source.parent.parent / f"{source.stem}.ipynb"
 
 
-def _outdated(exercises_dir):
+def _outdated(exercises_dir, book_url=""):
     """(student notebook path, fresh text) for each notebook missing or differing from a fresh build."""
     out = []
     for src in sources(exercises_dir):
         target = student_path(src)
-        fresh = notebook_text(build_notebook(src, "student"))
+        fresh = notebook_text(build_notebook(src, "student", book_url))
         if not target.exists() or target.read_text(encoding="utf-8") != fresh:
             out.append((target, fresh))
     return out
 
 
-def stale(exercises_dir=None):
+def stale(exercises_dir=None, book_url=""):
     """Student notebooks that are missing or differ from a fresh build of their source."""
-    return [target for target, _ in _outdated(exercises_dir)]
+    return [target for target, _ in _outdated(exercises_dir, book_url)]
 
 
-def build(exercises_dir=None):
+def build(exercises_dir=None, book_url=""):
     """Write every student notebook whose content changed; return the paths written."""
     written = []
-    for target, fresh in _outdated(exercises_dir):
+    for target, fresh in _outdated(exercises_dir, book_url):
         target.write_text(fresh, encoding="utf-8")
         written.append(target)
     return written

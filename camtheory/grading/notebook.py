@@ -16,20 +16,15 @@ notebooks written deterministically (no outputs, fixed cell ids), so a
 committed student notebook can be compared byte for byte with a fresh build.
 
 Cells tagged ``skip-grading`` (the "check your work" cell) are left out when
-a submission is graded. IPython syntax (``!cmd``, ``%magic``) is replaced by
-``pass`` so that the rest of the cell still runs.
+a submission is graded; reading submissions is :mod:`camtheory.grading.intake`'s job.
 """
 
-import json
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
 SKIP_TAG = "skip-grading"
-#: Largest notebook the grader will read, in bytes.
-MAX_NOTEBOOK_BYTES = 20_000_000
 
 _DEF = re.compile(r"^(\s*)def\s+([A-Za-z_][A-Za-z0-9_]*)\s*\(")
 
@@ -108,7 +103,11 @@ def _cell_id(exercise, index):
     return f"{exercise}-{index:02d}"[-64:]
 
 
-def build_notebook(source_path, variant="student"):
+#: Where hints link the book when the course names no book_url: the build beside the exercises folder.
+LOCAL_BOOK = "../_build/html"
+
+
+def build_notebook(source_path, variant="student", book_url=""):
     """Build the student or solution notebook of an instructor source.
 
     Parameters
@@ -116,6 +115,9 @@ def build_notebook(source_path, variant="student"):
     source_path : str or Path
         A jupytext MyST-markdown file, ``<exercise>.md``.
     variant : {"student", "solution"}
+    book_url : str
+        Replaces ``{{ book }}`` in markdown cells (links of the hints to the
+        book's sections); empty: the locally built book, ``../_build/html``.
 
     Returns
     -------
@@ -148,7 +150,8 @@ def build_notebook(source_path, variant="student"):
             text = transform_code(cell.source, variant, where=f"{source_path.name}, cell {i}")
             new = nbformat.v4.new_code_cell(text, metadata=metadata)
         elif cell.cell_type == "markdown":
-            new = nbformat.v4.new_markdown_cell(cell.source, metadata=metadata)
+            text = cell.source.replace("{{ book }}", (book_url or LOCAL_BOOK).rstrip("/"))
+            new = nbformat.v4.new_markdown_cell(text, metadata=metadata)
         else:
             new = nbformat.v4.new_raw_cell(cell.source, metadata=metadata)
         new["id"] = _cell_id(exercise, i)
@@ -161,114 +164,3 @@ def notebook_text(nb):
     import nbformat
 
     return nbformat.writes(nb, version=4) + "\n"
-
-
-# ---------------------------------------------------------------------------------------------
-# Submissions: read a notebook and extract the code to run
-# ---------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class CodeCell:
-    """A code cell of a submission: its index among all cells and its runnable source."""
-
-    index: int
-    source: str
-
-
-@dataclass(frozen=True)
-class Submission:
-    """What the grader needs from a notebook file."""
-
-    path: Path
-    exercise: str
-    cells: tuple
-
-    @property
-    def code(self):
-        """All runnable code, cells separated by blank lines (for static inspection)."""
-        return "\n\n".join(c.source for c in self.cells)
-
-
-def _source_text(cell, index):
-    src = cell.get("source", "")
-    if isinstance(src, list):
-        if not all(isinstance(s, str) for s in src):
-            raise NotebookError(f"cell {index}: source must be text")
-        return "".join(src)
-    if not isinstance(src, str):
-        raise NotebookError(f"cell {index}: source must be text, got {type(src).__name__}")
-    return src
-
-
-def strip_ipython(source):
-    """Replace IPython-only lines (``!cmd``, ``%magic``) by ``pass``; drop ``%%`` cell magics.
-
-    Returns the runnable Python source (possibly empty).
-    """
-    lines = source.split("\n")
-    first = next((ln.strip() for ln in lines if ln.strip()), "")
-    if first.startswith("%%"):
-        return ""
-    out = []
-    for line in lines:
-        stripped = line.lstrip()
-        if stripped.startswith(("!", "%")):
-            out.append(line[: len(line) - len(stripped)] + "pass")
-        else:
-            out.append(line)
-    return "\n".join(out)
-
-
-def read_submission(path, exercise=None):
-    """Read a submitted notebook and return its runnable code cells.
-
-    Parameters
-    ----------
-    path : str or Path
-        An ``.ipynb`` file.
-    exercise : str, optional
-        Exercise to grade against. By default the notebook's
-        ``metadata["camtheory"]["exercise"]``, else the file name's stem.
-
-    Raises
-    ------
-    NotebookError
-        If the file cannot be read, is too large, or is not a notebook.
-    """
-    path = Path(path)
-    try:
-        size = path.stat().st_size
-    except OSError as exc:
-        raise NotebookError(f"cannot read {path}: {exc.strerror or exc}") from exc
-    if size > MAX_NOTEBOOK_BYTES:
-        raise NotebookError(f"the notebook is {size} bytes, more than the limit of {MAX_NOTEBOOK_BYTES}")
-    try:
-        with open(path, "rb") as fh:
-            nb = json.loads(fh.read().decode("utf-8"))
-    except OSError as exc:
-        raise NotebookError(f"cannot read {path}: {exc.strerror or exc}") from exc
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise NotebookError(f"not a notebook (invalid JSON): {exc}") from exc
-    if not isinstance(nb, dict) or not isinstance(nb.get("cells"), list):
-        raise NotebookError("not a notebook: no list of cells")
-    if exercise is None:
-        meta = nb.get("metadata", {})
-        tagged = meta.get("camtheory", {}) if isinstance(meta, dict) else {}
-        exercise = tagged.get("exercise") if isinstance(tagged, dict) else None
-        if not isinstance(exercise, str):
-            exercise = path.stem
-    cells = []
-    for index, cell in enumerate(nb["cells"]):
-        if not isinstance(cell, dict):
-            raise NotebookError(f"cell {index} is not a cell")
-        if cell.get("cell_type") != "code":
-            continue
-        meta = cell.get("metadata", {})
-        tags = meta.get("tags", []) if isinstance(meta, dict) else []
-        if isinstance(tags, list) and SKIP_TAG in tags:
-            continue
-        source = strip_ipython(_source_text(cell, index))
-        if source.strip():
-            cells.append(CodeCell(index=index, source=source))
-    return Submission(path=path, exercise=exercise, cells=tuple(cells))

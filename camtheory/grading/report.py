@@ -1,21 +1,27 @@
-"""Reports: JSON and CSV files written atomically, and readable text for students.
+"""Reports: the JSON report, the CSV of submissions, the LMS gradebook, feedback files.
 
-A report file is written to a temporary file in the same directory, flushed
-to disk and renamed over the target with :func:`os.replace`, so a reader
-sees the old report or the new one, never half of one.
+Every file is written whole or not at all: to a temporary file in the same
+directory, flushed to disk, then renamed over the target with
+:func:`os.replace`. Every string in a row was cleaned when the row was
+made (:mod:`camtheory.grading.sanitize`); CSV cells are also neutralised
+against formula injection, and a row that cannot be written is replaced by
+an error line rather than losing the rows of everyone else.
 """
 
 import csv
+import hashlib
 import io
 import json
 import os
+import re
 import tempfile
 import time
 from pathlib import Path
 
-from camtheory.grading.grader import STATUSES
+from camtheory.grading import feedback
+from camtheory.grading.sanitize import clean_text, csv_cell
 
-REPORT_VERSION = 1
+REPORT_VERSION = 2
 
 
 def atomic_write_text(path, text):
@@ -39,40 +45,104 @@ def atomic_write_text(path, text):
         raise
 
 
-def report_document(rows, grader=None):
-    """The JSON report: run metadata, a summary, and one row per submission."""
-    meta = {"version": REPORT_VERSION, "generated": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
-    if grader is not None:
-        meta.update({"seed": grader.seed, "timeout": grader.timeout, "total_timeout": grader.total_timeout})
+# ---------------------------------------------------------------------------------------------
+# JSON
+# ---------------------------------------------------------------------------------------------
+
+
+def summary(rows):
     graded = [r for r in rows if r["status"] == "graded"]
-    meta["summary"] = {
+    return {
         "submissions": len(rows),
         "graded": len(graded),
         "errors": len(rows) - len(graded),
         "full_marks": sum(1 for r in graded if r["max_score"] and r["score"] == r["max_score"]),
+        "flagged": sum(1 for r in rows if r.get("flags") or any(t.get("flagged") for t in r.get("tasks", []))),
     }
-    return {**meta, "submissions": rows}
 
 
-def write_json(path, rows, grader=None):
-    atomic_write_text(path, json.dumps(report_document(rows, grader), indent=2, sort_keys=False) + "\n")
+def report_document(rows, settings=None, similarity=None):
+    """The JSON report: run settings (course, seed), a summary, similar pairs, one row per submission."""
+    doc = {"version": REPORT_VERSION, "generated": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+    doc.update(settings or {})
+    doc["summary"] = summary(rows)
+    if similarity is not None:
+        doc["similarity"] = similarity
+    doc["submissions"] = rows
+    return doc
+
+
+def write_json(path, rows, settings=None, similarity=None):
+    atomic_write_text(path, json.dumps(report_document(rows, settings, similarity), indent=1) + "\n")
+
+
+def read_report(path):
+    """A report written by :func:`write_json` (for ``--resume`` and ``--task``)."""
+    try:
+        doc = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"report must be a JSON report written by camtheory grade, got {path} ({exc})") from None
+    if not isinstance(doc, dict) or not isinstance(doc.get("submissions"), list):
+        raise ValueError(f"report must be a JSON report written by camtheory grade, got {path} (no submissions)")
+    return doc
+
+
+def stable_view(doc):
+    """The report without what legitimately differs between two runs (times), for comparing gradings."""
+    doc = json.loads(json.dumps(doc))
+    doc.pop("generated", None)
+    for row in doc.get("submissions", []):
+        row.pop("seconds", None)
+    return doc
+
+
+def file_digest(path):
+    """SHA-256 of a regular file's bytes (the identity of a submission for --resume)."""
+    from camtheory.grading.intake import open_regular
+
+    fd, _ = open_regular(path)
+    h = hashlib.sha256()
+    with os.fdopen(fd, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+# ---------------------------------------------------------------------------------------------
+# CSV of submissions
+# ---------------------------------------------------------------------------------------------
+
+
+def _task_columns(rows):
+    columns = []
+    for row in sorted(rows, key=lambda r: str(r.get("exercise") or "")):
+        for t in row["tasks"]:
+            col = f"{row['exercise']}/{t['task']}"
+            if col not in columns:
+                columns.append(col)
+    return columns
 
 
 def csv_text(rows):
-    """One line per submission; one column per task (points awarded), in order of first appearance."""
-    task_columns = []
-    for row in rows:
-        for t in row["tasks"]:
-            if t["task"] not in task_columns:
-                task_columns.append(t["task"])
+    """One line per submission; one column per task (``exercise/task``, points), grouped by exercise."""
+    columns = _task_columns(rows)
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(["submission", "exercise", "score", "max_score", "status", "flagged", "reason", *task_columns])
+    writer.writerow(["submission", "student", "exercise", "score", "max_score", "status", "flags", "reason",
+                     *columns])
     for row in rows:
-        points = {t["task"]: t["points"] for t in row["tasks"]}
-        flagged = " ".join(t["task"] for t in row["tasks"] if t["flagged"])
-        writer.writerow([row["submission"], row["exercise"] or "", row["score"], row["max_score"], row["status"],
-                         flagged, row["reason"], *[points.get(c, "") for c in task_columns]])
+        try:
+            points = {f"{row['exercise']}/{t['task']}": t["points"] for t in row["tasks"]}
+            flags = list(row.get("flags", [])) + [f"{t['task']}: {'; '.join(t['flags'])}"
+                                                  for t in row["tasks"] if t.get("flags")]
+            cells = [row["submission"], row.get("student"), row.get("exercise"), row["score"], row["max_score"],
+                     row["status"], " | ".join(flags), row["reason"], *[points.get(c, "") for c in columns]]
+            line = io.StringIO()
+            csv.writer(line, lineterminator="\n").writerow([csv_cell(c) for c in cells])
+            buf.write(line.getvalue())
+        except Exception as exc:  # one broken row must not cost the others theirs
+            writer.writerow([csv_cell(str(row.get("submission", "?"))), "", "", "", "", "error", "",
+                             csv_cell(f"this row could not be written ({type(exc).__name__})")])
     return buf.getvalue()
 
 
@@ -80,27 +150,108 @@ def write_csv(path, rows):
     atomic_write_text(path, csv_text(rows))
 
 
-_MARK = {"passed": "PASS", "not_implemented": "TODO", "missing": "MISSING"}
+# ---------------------------------------------------------------------------------------------
+# Gradebook: one row per student, one column per assignment (LMS import)
+# ---------------------------------------------------------------------------------------------
 
 
-def format_row(row, details=True):
-    """Readable feedback for one submission, as `camtheory check` prints it."""
-    name = Path(row["submission"]).name
-    lines = []
-    if row["status"] != "graded":
-        lines.append(f"{name}: could not be graded: {row['reason']}")
-        return "\n".join(lines)
-    lines.append(f"{name} ({row['exercise']}): {row['score']} of {row['max_score']} points")
-    for err in row["notebook_errors"]:
-        if err["type"] == "NotImplementedError":
-            continue  # an example cell calling a stub: the task lines below say it already
-        where = f" ({err['where']})" if err.get("where") else ""
-        lines.append(f"  note: cell {err['cell']} raised {err['type']}: {err['message'][:200]}{where}")
-    for t in row["tasks"]:
-        mark = _MARK.get(t["status"], "FAIL")
-        lines.append(f"  [{mark:>7}] {t['task']}: {t['points']}/{t['max_points']} "
-                     f"({STATUSES[t['status']]}, {t['cases_passed']}/{t['cases_total']} checks)")
-        if details and t["status"] != "passed":
-            for fl in t["feedback"].split("\n"):
-                lines.append(f"            {fl}")
-    return "\n".join(lines)
+def read_roster(path):
+    """``[{"student", "id", "name"}]`` from a roster CSV with a ``student`` column (``id``, ``name`` optional)."""
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            reader = csv.DictReader(fh)
+            if not reader.fieldnames or "student" not in reader.fieldnames:
+                raise ValueError(f"roster must be a CSV with a 'student' column, got columns {reader.fieldnames}")
+            out = []
+            for rec in reader:
+                key = (rec.get("student") or "").strip()
+                if key:
+                    out.append({"student": key, "id": (rec.get("id") or key).strip(),
+                                "name": (rec.get("name") or "").strip()})
+            return out
+    except OSError as exc:
+        raise ValueError(f"roster must be a readable CSV file, got {path} ({exc.strerror})") from None
+
+
+def gradebook(rows, course, roster=None):
+    """(CSV text, notes) of the gradebook: ``id``, ``name``, one column per assignment, ``total``.
+
+    Students come from the roster when there is one (in its order; students
+    without a submission get empty cells), else from the submissions. When a
+    student handed in one exercise twice, the higher score counts and a note
+    says so; submissions whose student is not on the roster are left out and
+    listed in the notes.
+    """
+    exercises = sorted({r["exercise"] for r in rows if r.get("exercise")})
+    columns = [course.assignment_of(e) for e in exercises]
+    best, notes = {}, []
+    for row in rows:
+        if row["status"] != "graded" or not row.get("student"):
+            continue
+        key = (row["student"], row["exercise"])
+        if key in best:
+            notes.append(f"{row['student']} handed in {row['exercise']} more than once: the higher score counts")
+            if row["score"] <= best[key]["score"]:
+                continue
+        best[key] = row
+    if roster is not None:
+        students = roster
+        known = {s["student"] for s in roster}
+        for student in sorted({k[0] for k in best} - known):
+            notes.append(f"{student} is not on the roster: left out of the gradebook")
+    else:
+        students = [{"student": s, "id": s, "name": ""} for s in sorted({k[0] for k in best})]
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(["id", "name", *columns, "total"])
+    for s in students:
+        scores = [best.get((s["student"], e), {}).get("score") for e in exercises]
+        total = sum(x for x in scores if x is not None)
+        writer.writerow([csv_cell(s["id"]), csv_cell(s["name"]), *[("" if x is None else x) for x in scores],
+                         round(total, 6)])
+    return buf.getvalue(), notes
+
+
+def write_gradebook(path, rows, course, roster=None):
+    text, notes = gradebook(rows, course, roster)
+    atomic_write_text(path, text)
+    return notes
+
+
+# ---------------------------------------------------------------------------------------------
+# Feedback files
+# ---------------------------------------------------------------------------------------------
+
+_SAFE = re.compile(r"[^A-Za-z0-9_.-]+")
+
+
+def _component(text, fallback):
+    name = _SAFE.sub("_", clean_text(text or "")).strip("._")[:80]
+    return name or fallback
+
+
+def feedback_paths(row, folder):
+    """(markdown, html) paths of one row's feedback files under `folder`: ``<student>/<exercise>.md``."""
+    stem = Path(str(row["submission"])).stem
+    digest = hashlib.sha1(str(row["submission"]).encode("utf-8", "replace")).hexdigest()[:10]
+    student = _component(row.get("student"), f"submission-{digest}")
+    name = _component(row.get("exercise") or stem, f"notebook-{digest}")
+    base = Path(folder) / student / name
+    return base.with_suffix(".md"), base.with_suffix(".html")
+
+
+def write_feedback(rows, folder):
+    """Write a Markdown and an HTML feedback file per submission; return the paths written."""
+    folder = Path(folder)
+    written, used = [], set()
+    for row in rows:
+        md, page = feedback_paths(row, folder)
+        if md in used:  # two submissions of one student and exercise: keep both files
+            suffix = hashlib.sha1(str(row["submission"]).encode("utf-8", "replace")).hexdigest()[:8]
+            md, page = md.with_name(f"{md.stem}-{suffix}.md"), page.with_name(f"{page.stem}-{suffix}.html")
+        used.add(md)
+        md.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(md, feedback.markdown(row))
+        atomic_write_text(page, feedback.html_page(row))
+        written += [md, page]
+    return written

@@ -1,13 +1,21 @@
 """Run one submission in its own sandboxed child process and collect its outputs.
 
-The parent (this module) starts ``python -I -S -B -c <_child.py>`` in a new
+The parent (this module) starts ``python -s -S -B -c <_child.py>`` in a new
 session and a fresh temporary working folder, with a minimal environment,
 and talks to it over pipes:
 
 * stdin carries the request (code cells and task inputs), then is closed;
 * a dedicated result pipe carries one JSON event per line back;
-* stdout and stderr are drained continuously and only their first bytes
-  are kept, so megabytes of printing cost nothing but CPU time.
+* stdout and stderr are drained continuously (until the child's end, after
+  its last event too) and only their first bytes are kept, so megabytes of
+  printing cost nothing but CPU time.
+
+What the child may read is decided here and enforced by the kernel
+(Landlock): a private folder of links to the standard library (without its
+``site-packages``) and to exactly the packages the exercise grants (numpy,
+and sympy where the exercise needs it). Whatever the submission does to
+``sys.path`` or ``sys.meta_path``, scipy, OpenCV, scikit-image and camtheory
+itself cannot be read, so they cannot be imported.
 
 A watchdog enforces a time budget on every cell and every task (the child
 has its own interval timer; the watchdog covers code that defeats it) and a
@@ -19,6 +27,7 @@ restart removes one cell or one task, so the loop ends.
 """
 
 import atexit
+import importlib.util
 import json
 import os
 import selectors
@@ -45,10 +54,12 @@ GRACE = 1.0
 STARTUP_TIMEOUT = 30.0
 #: Seconds of harness work allowed between two cells or tasks.
 HARNESS_SLACK = 10.0
-#: Modules a submission may not import; it must write the functions itself.
+#: Modules a submission may not import: a friendly message; the kernel enforces the rule (see _environment).
 BLOCKED_MODULES = ("camtheory", "scipy", "cv2", "skimage", "sklearn", "torch", "transforms3d", "pytransform3d")
-#: Packages the child can import besides the standard library.
-CHILD_PACKAGES = ("numpy", "numpy.libs", "sympy", "mpmath")
+#: What each grantable package needs on disk besides itself.
+PACKAGE_FILES = {"numpy": ("numpy", "numpy.libs"), "sympy": ("sympy", "mpmath")}
+#: Entries of the standard-library folder the child never sees: installed packages live there.
+HIDDEN_STDLIB = ("site-packages", "dist-packages")
 
 DEFAULT_LIMITS = {
     "as": 3 * 1024**3,  # address space, bytes
@@ -57,39 +68,74 @@ DEFAULT_LIMITS = {
     "nproc": 0,
     "core": 0,
 }
+#: Disk quota of one submission: total bytes and number of files in its working folder.
+DEFAULT_QUOTA = {"bytes": 64 * 1024**2, "files": 128}
 
 _CHILD_SOURCE = Path(_child.__file__).read_text(encoding="utf-8")
-_PKG_LOCK = threading.Lock()
-_PKG_DIR = []
+_ENV_LOCK = threading.Lock()
+_ENVIRONMENTS = {}
 
 
-def _package_dir():
-    """A private directory of symlinks to the packages the child may import (created once)."""
-    with _PKG_LOCK:
-        if _PKG_DIR:
-            return _PKG_DIR[0]
-        import numpy
-
-        site = Path(numpy.__file__).resolve().parents[1]
-        pkg = Path(tempfile.mkdtemp(prefix="camtheory-grading-packages-"))
-        targets = []
-        for name in CHILD_PACKAGES:
-            target = site / name
-            if target.exists():
-                os.symlink(target, pkg / name)
-                targets.append(str(target))
-        atexit.register(shutil.rmtree, pkg, True)
-        _PKG_DIR.append((str(pkg), targets))
-        return _PKG_DIR[0]
-
-
-def _stdlib_paths():
-    paths = []
+def _stdlib_dirs():
+    out = []
     for key in ("stdlib", "platstdlib"):
         p = sysconfig.get_paths().get(key)
-        if p and os.path.isdir(p) and p not in paths:
-            paths.append(p)
-    return paths
+        if p and os.path.isdir(p) and os.path.realpath(p) not in out:
+            out.append(os.path.realpath(p))
+    return out
+
+
+def _package_dirs(name):
+    """Real folders of package `name` and of what it needs (``numpy.libs``, ``mpmath``), as installed here."""
+    out = []
+    for part in PACKAGE_FILES[name]:
+        base = part.split(".")[0]
+        spec = importlib.util.find_spec(base)
+        if spec is None or not spec.submodule_search_locations:
+            if part == base:
+                raise RuntimeError(f"the grader needs {base} installed to grade exercises that use it")
+            continue
+        folder = Path(list(spec.submodule_search_locations)[0]).resolve()
+        target = folder if part == base else folder.parent / part
+        if target.is_dir():
+            out.append(target)
+    return out
+
+
+def _environment(packages):
+    """(sys.path, read paths) of the child for `packages`: a private folder of links, created once per set.
+
+    ``stdlib/`` links every entry of the standard library except its
+    ``site-packages``; ``packages/`` links exactly the granted packages. The
+    read paths are the link folder and the links' real targets, nothing else.
+    """
+    key = tuple(sorted(set(packages) | {"numpy"}))
+    with _ENV_LOCK:
+        if key in _ENVIRONMENTS:
+            return _ENVIRONMENTS[key]
+        root = Path(tempfile.mkdtemp(prefix="camtheory-grading-env-"))
+        atexit.register(shutil.rmtree, root, True)
+        sys_path, reads = [], [str(root)]
+        for i, stdlib in enumerate(_stdlib_dirs()):
+            link_dir = root / f"stdlib{i}"
+            link_dir.mkdir()
+            for entry in sorted(os.listdir(stdlib)):
+                if entry in HIDDEN_STDLIB:
+                    continue
+                target = os.path.join(stdlib, entry)
+                os.symlink(target, link_dir / entry)
+                reads.append(os.path.realpath(target))
+            sys_path += [str(link_dir), str(link_dir / "lib-dynload")]
+        pkg_dir = root / "packages"
+        pkg_dir.mkdir()
+        for name in key:
+            for target in _package_dirs(name):
+                os.symlink(target, pkg_dir / target.name)
+                reads.append(str(target))
+        sys_path.append(str(pkg_dir))
+        reads.append("/dev/urandom")
+        _ENVIRONMENTS[key] = (sys_path, sorted(set(reads)))
+        return _ENVIRONMENTS[key]
 
 
 @dataclass
@@ -119,6 +165,10 @@ class _Run:
     stderr: bytearray = field(default_factory=bytearray)
     stdout_bytes: int = 0
     stderr_bytes: int = 0
+    workdir: str = ""
+    quota: dict = None
+    quota_checked: float = 0.0
+    watch_quota: bool = True
 
 
 def _describe_end(run):
@@ -151,21 +201,24 @@ def _kill(proc):
         pass
 
 
-def _spawn_and_talk(request, *, deadline, limits, sandbox):
+def _spawn_and_talk(request, *, deadline, limits, sandbox, packages, quota):
     """Start one child, feed it `request`, and collect its events until it ends or is killed."""
     run = _Run()
     workdir = tempfile.mkdtemp(prefix="camtheory-grade-")
-    pkg_dir, pkg_targets = _package_dir()
+    run.workdir, run.quota = workdir, quota
+    sys_path, read_paths = _environment(packages)
     r_fd, w_fd = os.pipe()
     config = {
         "result_fd": w_fd,
-        "sys_path": _stdlib_paths() + [os.path.join(p, "lib-dynload") for p in _stdlib_paths()] + [pkg_dir],
-        "read_paths": _stdlib_paths() + [pkg_dir] + pkg_targets + ["/dev/urandom", "/usr/share/zoneinfo"],
+        "sys_path": sys_path,
+        "read_paths": read_paths,
         "write_paths": [workdir, os.devnull],
         "limits": limits,
+        "quota": quota,
         "blocked_modules": list(BLOCKED_MODULES),
         "landlock": sandbox,
         "seccomp": sandbox,
+        "private_tmpfs": sandbox,
     }
     env = {
         "PATH": "/usr/bin:/bin",
@@ -173,6 +226,7 @@ def _spawn_and_talk(request, *, deadline, limits, sandbox):
         "LC_ALL": "C.UTF-8",
         "HOME": workdir,
         "TMPDIR": workdir,
+        "PYTHONHASHSEED": "0",  # the same set and dict orders in every run
         "OPENBLAS_NUM_THREADS": "1",
         "OMP_NUM_THREADS": "1",
         "MKL_NUM_THREADS": "1",
@@ -182,7 +236,7 @@ def _spawn_and_talk(request, *, deadline, limits, sandbox):
     proc = None
     try:
         proc = subprocess.Popen(
-            [sys.executable, "-I", "-S", "-B", "-c", _CHILD_SOURCE, json.dumps(config)],
+            [sys.executable, "-s", "-S", "-B", "-c", _CHILD_SOURCE, json.dumps(config)],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
@@ -217,6 +271,37 @@ def _spawn_and_talk(request, *, deadline, limits, sandbox):
     return run
 
 
+def _over_quota(run):
+    """True when the working folder holds more than the quota (the watchdog, where no tmpfs holds it)."""
+    total = count = 0
+    stack = [run.workdir]
+    while stack:
+        try:
+            entries = list(os.scandir(stack.pop()))
+        except OSError:
+            continue
+        for entry in entries:
+            count += 1
+            if count > run.quota["files"]:
+                return True
+            try:
+                if entry.is_dir(follow_symlinks=False):
+                    stack.append(entry.path)
+                else:
+                    total += entry.stat(follow_symlinks=False).st_blocks * 512
+            except OSError:
+                continue
+            if total > run.quota["bytes"]:
+                return True
+    return False
+
+
+#: Seconds between two checks of the working folder by the quota watchdog.
+QUOTA_INTERVAL = 0.2
+#: Seconds the parent keeps reading stdout and stderr after the child's last event.
+DRAIN_TIMEOUT = 2.0
+
+
 def _talk(proc, r_fd, payload, run, total_deadline, budgets):
     sel = selectors.DefaultSelector()
     for f in (proc.stdin, proc.stdout, proc.stderr):
@@ -230,10 +315,21 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
     buf = bytearray()
     received = 0
     activity_deadline = time.monotonic() + STARTUP_TIMEOUT
+    drain_until = None
     open_streams = {"stdout", "stderr", "result"}
     try:
         while open_streams:
             now = time.monotonic()
+            if run.done:
+                # The child sent its last event: keep what it printed, for a moment, then stop.
+                if "stdout" not in open_streams and "stderr" not in open_streams or now >= drain_until:
+                    return
+            elif run.quota and run.watch_quota and now - run.quota_checked >= QUOTA_INTERVAL:
+                run.quota_checked = now
+                if _over_quota(run):
+                    run.killed = (f"the submission wrote more than its disk quota "
+                                  f"({run.quota['bytes'] // 1024**2} MiB in at most {run.quota['files']} files)")
+                    return
             if now >= total_deadline:
                 run.killed = "the submission used up its total time limit"
                 run.timed_out = True
@@ -246,7 +342,9 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
                 else:
                     run.killed = "the process stopped answering"
                 return
-            timeout = min(total_deadline, activity_deadline) - now
+            timeout = min(total_deadline, activity_deadline, drain_until or total_deadline) - now
+            if run.quota and run.watch_quota and not run.done:
+                timeout = min(timeout, QUOTA_INTERVAL)
             for key, _ in sel.select(timeout=timeout):
                 name = key.data
                 if name == "stdin":
@@ -294,9 +392,12 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
                         return
                     if new_deadline is not None:
                         activity_deadline = new_deadline
-                    if run.done:
-                        return
-            if "result" not in open_streams and not run.done:
+                    if run.done and drain_until is None:
+                        drain_until = time.monotonic() + DRAIN_TIMEOUT
+                        activity_deadline = drain_until + 1
+            if run.done:
+                continue
+            if "result" not in open_streams:
                 # The child closed its result pipe: wait briefly for it to exit, then report.
                 try:
                     run.returncode = proc.wait(timeout=2)
@@ -323,6 +424,9 @@ def _handle_event(line, run, budgets):
     now = time.monotonic()
     if kind == "ready" and not run.events:
         run.events.append(ev)
+        # Sent before any submission code runs, so it tells the truth about the quota.
+        sandbox = ev.get("sandbox") if isinstance(ev.get("sandbox"), dict) else {}
+        run.watch_quota = sandbox.get("quota") != "tmpfs"
         return now + HARNESS_SLACK
     if kind in ("cell", "task", "cell_end", "task_end"):
         base = kind.split("_")[0]
@@ -350,7 +454,8 @@ def _handle_event(line, run, budgets):
     return None
 
 
-def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, sandbox=True):
+def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, sandbox=True, packages=("numpy",),
+                   quota=None):
     """Run a submission's cells and tasks in child processes, restarting after fatal errors.
 
     Parameters
@@ -368,13 +473,18 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
         Resource limits for the child (see ``DEFAULT_LIMITS``); the CPU
         limit is derived from `total_timeout`.
     sandbox : bool
-        Apply Landlock and seccomp where available.
+        Apply Landlock, seccomp and the private tmpfs where available.
+    packages : sequence of str
+        Third-party packages the child may read (see ``PACKAGE_FILES``).
+    quota : dict, optional
+        ``{"bytes", "files"}`` of the working folder (default ``DEFAULT_QUOTA``).
 
     Returns
     -------
     Outcome
     """
     limits = dict(DEFAULT_LIMITS if limits is None else limits)
+    quota = dict(DEFAULT_QUOTA if quota is None else quota)
     limits.setdefault("cpu", int(total_timeout) + 2)
     deadline = time.monotonic() + total_timeout
     out = Outcome()
@@ -384,7 +494,8 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     first = True
     while True:
         request = {"cells": cell_list, "skip_cells": skip, "cell_budget": cell_budget, "tasks": pending}
-        run = _spawn_and_talk(request, deadline=deadline, limits=limits, sandbox=sandbox)
+        run = _spawn_and_talk(request, deadline=deadline, limits=limits, sandbox=sandbox, packages=packages,
+                              quota=quota)
         if first:
             out.stdout, out.stderr = bytes(run.stdout), bytes(run.stderr)
             first = False

@@ -1,17 +1,35 @@
-"""Vocabulary of the hidden tests: cases, tasks, exercises and comparisons.
+"""Vocabulary of the hidden tests: cases, check groups, misconceptions, tasks, exercises.
 
 A hidden-test module (``tests/grading/tasks_<exercise>.py``) defines
 
 ``EXERCISE``
-    The exercise name, e.g. ``"ch6_rotations"``; the student notebook
-    ``exercises/<EXERCISE>.ipynb`` carries the same name in its metadata.
+    The exercise name, e.g. ``"ch6_rotations"``.
 ``TITLE``
     A human title.
+``PACKAGES`` (optional)
+    The third-party packages a submission may import, default ``("numpy",)``.
+    The grading sandbox lets the child read exactly these (and the standard
+    library); ``("numpy", "sympy")`` for the symbolic exercises.
 ``TASKS``
-    A list of :class:`Task`. Each names the function the student writes,
-    its points, the ``camtheory`` reference it is compared with, and a
-    generator of :class:`Case` (random inputs and edge cases) drawn from a
-    seeded ``numpy.random.Generator``.
+    A list of :class:`Task`.
+
+A task is graded by named :class:`Group` s of checks, each with its points:
+"random poses" (1 point), "zbar <= 0 raises ValueError" (1 point). A group
+scores its points when every one of its cases passes, so a task earns partial
+credit group by group. Random cases come from a generator seeded by the
+course seed, so the same notebook always gets the same cases; edge cases are
+fixed and always run.
+
+Feedback is built from two more things a task may carry:
+
+* each group's *ladder* (``Group.simple``): a few simple inputs (identity
+  rotation, quarter turns, integer points, f = 1), simplest first. They are
+  run with the others but never scored; when the group fails, the simplest
+  ladder case that still fails is shown, so the student can redo it by hand.
+* the task's catalogue of :class:`Misconception` s, each a *mutant* of the
+  reference (R transposed, Euler factors reversed, degrees for radians ...).
+  When the student's outputs agree with a mutant on every failing case, the
+  feedback names the misconception and points to the book's section on it.
 
 The expected answer of a case is whatever the reference returns, or the
 ValueError it raises, computed in the grading process. Only the inputs are
@@ -19,7 +37,9 @@ ever sent to the process that runs the submission.
 """
 
 import importlib.util
-import os
+import inspect
+import sys
+import textwrap
 import warnings
 import zlib
 from dataclasses import dataclass, field
@@ -31,6 +51,10 @@ import numpy as np
 #: Default tolerances of :func:`close`: results are compared in float64.
 RTOL = 1e-7
 ATOL = 1e-9
+#: Third-party packages a submission may import unless its exercise says otherwise.
+DEFAULT_PACKAGES = ("numpy",)
+#: Packages an exercise may grant (each brings what it needs: sympy needs mpmath).
+KNOWN_PACKAGES = ("numpy", "sympy")
 
 
 @dataclass(frozen=True)
@@ -41,13 +65,13 @@ class Case:
     ----------
     args, kwargs
         The student's function is called as ``fn(*args, **kwargs)``. Values
-        must be numbers, numpy arrays, strings, None, or tuples, lists and
-        dicts of those (they cross a pipe).
+        must be numbers, numpy arrays, strings, None, sympy objects
+        (:class:`SympyInput`), or tuples, lists and dicts of those.
     note
         Short description shown in the feedback, e.g. ``"gimbal lock"``.
     evaluate
-        For symbolic tasks: symbol name -> number. A sympy result is
-        evaluated at these values in the child, and the number is compared.
+        For symbolic tasks: symbol name -> number. The sympy result is
+        evaluated at these values in the grading process and the number compared.
     ref_args, ref_kwargs
         Arguments of the reference when they differ from the student's.
     """
@@ -59,14 +83,117 @@ class Case:
     ref_args: Optional[tuple] = None
     ref_kwargs: Optional[Mapping[str, Any]] = None
 
+    def reference_call(self):
+        args = self.args if self.ref_args is None else self.ref_args
+        kwargs = self.kwargs if self.ref_kwargs is None else self.ref_kwargs
+        return tuple(args), dict(kwargs)
+
+
+@dataclass(frozen=True)
+class SympyInput:
+    """A sympy expression or matrix passed to a student's function, given as sympy source text.
+
+    The child (which may import sympy) builds it with ``sympy.sympify``; the
+    grading process never evaluates the text.
+    """
+
+    text: str
+
 
 @dataclass(frozen=True)
 class Expected:
-    """What the reference did for one case: returned `value`, or raised `error`, and whether it warned."""
+    """What the reference (or a mutant) did for one case: returned `value`, or raised `error`, and whether it warned."""
 
     value: Any = None
     error: Optional[str] = None
     warned: bool = False
+
+
+@dataclass(frozen=True)
+class Group:
+    """A named group of checks of one task, worth `points` when all its cases pass.
+
+    Parameters
+    ----------
+    name
+        Shown to the student, e.g. ``"off-axis centroid"`` or ``"bad input raises ValueError"``.
+    points
+        Points of the group (a task's points are the sum over its groups).
+    cases
+        ``cases(rng)`` yields the group's :class:`Case` objects; `rng` is the
+        task's seeded generator, so the cases are the same in every run with
+        the same course seed.
+    simple
+        ``simple()`` yields the group's ladder: simple inputs, simplest first,
+        never scored; the simplest one that fails is shown when the group fails.
+    """
+
+    name: str
+    points: float
+    cases: Callable[[np.random.Generator], Iterable[Case]]
+    simple: Optional[Callable[[], Iterable[Case]]] = None
+
+
+@dataclass(frozen=True)
+class Section:
+    """A section of the book: the page (file stem under ``book/``), its label and its title."""
+
+    page: str
+    label: str
+    title: str
+
+    def url(self, book_url):
+        """Link to the section in a built book at `book_url` (a folder URL), or None without one."""
+        if not book_url:
+            return None
+        return f"{book_url.rstrip('/')}/{self.page}.html#{self.label}"
+
+    def text(self):
+        chapter = self.page.split("_")[0].lstrip("0")
+        where = f"chapter {chapter}" if chapter.isdigit() else self.page
+        return f"{where}, section “{self.title}”"
+
+
+@dataclass(frozen=True)
+class Misconception:
+    """A common mistake, written as a mutant of the reference.
+
+    Parameters
+    ----------
+    name
+        Short name, e.g. ``"R transposed"``.
+    explain
+        One sentence for the student, e.g. "Your matrix is what you get with
+        R^T in place of R: ...".
+    section
+        Where the book explains the point.
+    make
+        ``make(reference)`` returns the mutant: a function with the
+        reference's signature that makes the mistake. `make` must be a
+        top-level function of its module that uses only numpy (``np``) and
+        its argument, so that its source, applied to the student's own
+        function, also plants the mistake in a notebook (see :meth:`plant_source`).
+    plant
+        Notebook code that plants the mistake, when the default (the source
+        of `make` applied to the task's function) does not fit, e.g. for a
+        sympy task whose reference is numeric.
+    """
+
+    name: str
+    explain: str
+    section: Section
+    make: Callable[[Callable], Callable]
+    plant: Optional[str] = None
+
+    def mutant(self, reference):
+        return self.make(reference)
+
+    def plant_source(self, function):
+        """Code cell that turns a correct ``function`` of a notebook into this mutant."""
+        if self.plant is not None:
+            return textwrap.dedent(self.plant).strip() + "\n"
+        source = textwrap.dedent(inspect.getsource(self.make))
+        return f"{source}\n{function} = {self.make.__name__}({function})\n"
 
 
 @dataclass(frozen=True)
@@ -77,12 +204,10 @@ class Task:
     ----------
     function
         Name of the function the student defines in the notebook.
-    points
-        Points awarded when every case passes (all or nothing).
     reference
         Callable computing the expected answer from the case's arguments.
-    cases
-        ``cases(rng)`` yields the task's :class:`Case` objects.
+    groups
+        The task's :class:`Group` s; the task's points are their sum.
     compare
         ``compare(expected_value, got, case)`` returns None when `got` is
         right, else a short reason. Defaults to :func:`close`.
@@ -90,20 +215,57 @@ class Task:
         If True, the student's function must issue a warning (any
         ``Warning``) on every case where the reference warns.
     symbolic
-        If True the function returns a sympy object; it is evaluated at
-        ``case.evaluate`` before comparison.
+        If True the function returns a sympy object, sent back as text and
+        evaluated at ``case.evaluate`` by the grading process.
+    misconceptions
+        The catalogue of common mistakes of this task.
+    examples
+        ``examples()`` yields the public checks: the cases of the notebook's
+        example cells, released to students with their expected values.
+    forbid
+        Names the task's code may not use (checked statically over the
+        function and every function of the notebook it calls), e.g.
+        ``("sympy",)`` for a numeric task of a sympy exercise.
     """
 
     function: str
-    points: int
     reference: Callable
-    cases: Callable[[np.random.Generator], Iterable[Case]]
+    groups: tuple
     compare: Optional[Callable] = None
     warns: bool = False
     symbolic: bool = False
+    misconceptions: tuple = ()
+    examples: Optional[Callable[[], Iterable[Case]]] = None
+    forbid: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "groups", tuple(self.groups))
+        object.__setattr__(self, "misconceptions", tuple(self.misconceptions))
+        object.__setattr__(self, "forbid", tuple(self.forbid))
+        if not self.groups:
+            raise ValueError(f"task {self.function}: groups must hold at least one Group, got none")
+        names = [g.name for g in self.groups]
+        if len(set(names)) != len(names):
+            raise ValueError(f"task {self.function}: group names must be unique, got {names}")
+        for g in self.groups:
+            if not g.points > 0:
+                raise ValueError(f"task {self.function}, group {g.name!r}: points must be positive, got {g.points}")
+        mnames = [m.name for m in self.misconceptions]
+        if len(set(mnames)) != len(mnames):
+            raise ValueError(f"task {self.function}: misconception names must be unique, got {mnames}")
+
+    @property
+    def points(self):
+        return sum(g.points for g in self.groups)
 
     def comparator(self):
         return self.compare if self.compare is not None else close()
+
+    def group(self, name):
+        for g in self.groups:
+            if g.name == name:
+                return g
+        raise KeyError(name)
 
 
 @dataclass(frozen=True)
@@ -114,6 +276,7 @@ class Exercise:
     title: str
     tasks: tuple
     path: Path
+    packages: tuple = DEFAULT_PACKAGES
 
     @property
     def max_score(self):
@@ -131,25 +294,31 @@ class Exercise:
 # ---------------------------------------------------------------------------------------------
 
 
-def expected_for(task, case):
-    """Run the reference on `case` and record its answer, its ValueError, or its warning.
+def expected_for(fn, case, *, reference=True):
+    """Run `fn` (a reference or a mutant) on `case` and record its answer, its ValueError, or its warning.
 
-    Any exception other than ValueError is a bug in the hidden tests and propagates.
+    With ``reference=True`` any exception other than ValueError is a bug in the
+    hidden tests and propagates; a mutant's other exceptions are recorded as
+    errors (a mutant need not handle every input).
     """
-    args = case.args if case.ref_args is None else case.ref_args
-    kwargs = case.kwargs if case.ref_kwargs is None else case.ref_kwargs
+    args, kwargs = case.reference_call()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            value = task.reference(*args, **dict(kwargs))
+            value = fn(*args, **kwargs)
         except ValueError as exc:
             return Expected(error=f"ValueError: {exc}", warned=bool(caught))
+        except Exception as exc:
+            if reference:
+                raise
+            return Expected(error=f"{type(exc).__name__}: {exc}", warned=bool(caught))
     return Expected(value=value, warned=any(issubclass(w.category, Warning) for w in caught))
 
 
-def task_rng(seed, exercise, function):
-    """Independent, reproducible generator for one task of one grading run."""
-    return np.random.default_rng([int(seed) & 0xFFFFFFFF, zlib.crc32(f"{exercise}/{function}".encode())])
+def group_rng(seed, exercise, function, group):
+    """Independent, reproducible generator for one group of one task: fixed by the course seed."""
+    key = zlib.crc32(f"{exercise}/{function}/{group}".encode())
+    return np.random.default_rng([int(seed) & 0xFFFFFFFF, (int(seed) >> 32) & 0xFFFFFFFF, key])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -173,7 +342,8 @@ def _numeric(got):
     return arr if arr.dtype.kind in "iufcb" else None
 
 
-def _describe(got):
+def describe(got):
+    """A few words on what `got` is (for feedback)."""
     if isinstance(got, np.ndarray):
         return f"an array of shape {got.shape}"
     if isinstance(got, (tuple, list)):
@@ -190,7 +360,7 @@ def compare_values(expected, got, rtol=RTOL, atol=ATOL, where="the result"):
     """
     if isinstance(expected, (tuple, list)) and not _is_number_list(expected):
         if not isinstance(got, (tuple, list)) or len(got) != len(expected):
-            return f"{where} should be a tuple of {len(expected)} values, got {_describe(got)}"
+            return f"{where} should be a tuple of {len(expected)} values, got {describe(got)}"
         for i, (e, g) in enumerate(zip(expected, got)):
             reason = compare_values(e, g, rtol, atol, where=f"item {i} of {where}")
             if reason:
@@ -198,28 +368,26 @@ def compare_values(expected, got, rtol=RTOL, atol=ATOL, where="the result"):
         return None
     if isinstance(expected, (bool, np.bool_)):
         if not isinstance(got, (bool, np.bool_)):
-            return f"{where} should be True or False, got {_describe(got)}"
+            return f"{where} should be True or False, got {describe(got)}"
         return None if bool(got) == bool(expected) else f"{where} is {bool(got)}, expected {bool(expected)}"
     exp = np.asarray(expected)
     arr = _numeric(got)
     if arr is None:
-        return f"{where} should be numeric with shape {exp.shape}, got {_describe(got)}"
+        return f"{where} should be numeric with shape {exp.shape}, got {describe(got)}"
     if arr.shape != exp.shape:
         return f"{where} has shape {arr.shape}, expected shape {exp.shape}"
     if exp.dtype.kind == "b":
         wrong = int(np.count_nonzero(arr.astype(bool) != exp))
         return f"{where}: {wrong} of {exp.size} entries differ" if wrong else None
-    ok = np.isclose(arr, exp, rtol=rtol, atol=atol, equal_nan=True)
+    with np.errstate(all="ignore"):
+        ok = np.isclose(arr, exp, rtol=rtol, atol=atol, equal_nan=True)
     if np.all(ok):
         return None
-    # Show the first wrong entry at full precision: the printed arrays round to a few digits.
     first = tuple(int(i) for i in np.argwhere(~ok)[0])
     e, g = exp[first], arr[first]
     at = f" at index {first}" if first else ""
-    rel = abs(g - e) / abs(e) if e != 0 and np.isfinite(e) else None
-    detail = f"; relative error {float(rel):.3g}" if rel is not None and np.isfinite(rel) else ""
     return (f"{where}: {int(np.count_nonzero(~ok))} of {exp.size} entries differ; first{at}: "
-            f"expected {e:.15g}, got {g:.15g}{detail} (tolerance rtol={rtol:g}, atol={atol:g})")
+            f"expected {e:.6g}, got {g:.6g} (tolerance rtol={rtol:g}, atol={atol:g})")
 
 
 def _is_number_list(x):
@@ -232,27 +400,43 @@ def close(rtol=RTOL, atol=ATOL):
     def compare(expected, got, case):
         return compare_values(expected, got, rtol, atol)
 
+    compare.tolerance = (rtol, atol)
     return compare
 
 
-def symbolic(rtol=RTOL, atol=ATOL, must_not_contain=()):
+def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
     """Comparator for a sympy result: its value at ``case.evaluate`` must match the reference.
 
-    `must_not_contain` lists symbol names the simplified result may not
-    depend on (a proof by simplification: the parameter must cancel).
+    The student's expression arrives as text, is parsed by
+    :mod:`camtheory.grading.symtext` in the grading process (never evaluated
+    as code) and evaluated there. `must_not_contain` lists symbol names the
+    result may not depend on (they must cancel); `must_contain` lists names it
+    must still contain. Either may be a callable ``case -> names``.
     """
-    from camtheory.grading._child import SympyValue
+
+    def names(spec, case):
+        return tuple(spec(case)) if callable(spec) else tuple(spec)
 
     def compare(expected, got, case):
-        if not isinstance(got, SympyValue):
-            return f"the result should be a sympy expression or matrix, got {_describe(got)}"
-        left = sorted(set(must_not_contain) & set(got.free))
-        if left:
-            return f"the simplified result still contains {', '.join(left)}: it should cancel"
-        if got.value_error:
-            return got.value_error
-        return compare_values(expected, got.value, rtol, atol, where="its value")
+        from camtheory.grading.symtext import SympyAnswer
 
+        if not isinstance(got, SympyAnswer):
+            return f"the result should be a sympy expression or matrix, got {describe(got)}"
+        if got.error:
+            return got.error
+        left = sorted(set(names(must_not_contain, case)) & got.free)
+        if left:
+            return f"the result still contains {', '.join(left)}: it should cancel"
+        missing = sorted(set(names(must_contain, case)) - got.free)
+        if missing:
+            return f"the result no longer contains {', '.join(missing)}: it should depend on it here"
+        try:
+            value = got.evaluate(dict(case.evaluate or {}))
+        except ValueError as exc:
+            return f"could not evaluate the expression numerically ({exc})"
+        return compare_values(expected, value, rtol, atol, where="its value")
+
+    compare.tolerance = (rtol, atol)
     return compare
 
 
@@ -260,18 +444,8 @@ def symbolic(rtol=RTOL, atol=ATOL, must_not_contain=()):
 # Loading the hidden tests
 # ---------------------------------------------------------------------------------------------
 
-HIDDEN_ENV = "CAMTHEORY_HIDDEN_TESTS"
 
-
-def default_hidden_dir():
-    """Where the hidden tests live: ``$CAMTHEORY_HIDDEN_TESTS``, else ``tests/grading`` of this checkout."""
-    env = os.environ.get(HIDDEN_ENV)
-    if env:
-        return Path(env)
-    return Path(__file__).resolve().parents[2] / "tests" / "grading"
-
-
-def load_exercises(hidden_dir=None):
+def load_exercises(hidden_dir):
     """Load every ``tasks_*.py`` module of `hidden_dir` and return ``{name: Exercise}``.
 
     Raises
@@ -280,18 +454,17 @@ def load_exercises(hidden_dir=None):
         If the directory holds no hidden tests, or a module lacks EXERCISE,
         TITLE or TASKS, or two modules claim the same exercise.
     """
-    hidden_dir = Path(hidden_dir) if hidden_dir is not None else default_hidden_dir()
+    hidden_dir = Path(hidden_dir)
     files = sorted(hidden_dir.glob("tasks_*.py"))
     if not files:
-        raise ValueError(
-            f"hidden_dir must hold tasks_*.py hidden-test modules, got none in {hidden_dir} "
-            f"(pass --tests DIR or set ${HIDDEN_ENV})"
-        )
+        raise ValueError(f"hidden_dir must hold tasks_*.py hidden-test modules, got none in {hidden_dir}")
     out = {}
     for path in files:
         module_name = f"camtheory_hidden_tests.{path.stem}"
         spec = importlib.util.spec_from_file_location(module_name, path)
         module = importlib.util.module_from_spec(spec)
+        # Registered so that inspect.getsource finds the mutants' source.
+        sys.modules[module_name] = module
         spec.loader.exec_module(module)
         for attr in ("EXERCISE", "TITLE", "TASKS"):
             if not hasattr(module, attr):
@@ -303,5 +476,9 @@ def load_exercises(hidden_dir=None):
         functions = [t.function for t in tasks]
         if len(set(functions)) != len(functions):
             raise ValueError(f"{path}: task functions must be unique, got {functions}")
-        out[name] = Exercise(name=name, title=module.TITLE, tasks=tasks, path=path)
+        packages = tuple(getattr(module, "PACKAGES", DEFAULT_PACKAGES))
+        unknown = sorted(set(packages) - set(KNOWN_PACKAGES))
+        if unknown or "numpy" not in packages:
+            raise ValueError(f"{path}: PACKAGES must include numpy and name only {KNOWN_PACKAGES}, got {packages}")
+        out[name] = Exercise(name=name, title=module.TITLE, tasks=tasks, path=path, packages=packages)
     return out

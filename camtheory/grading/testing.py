@@ -49,7 +49,7 @@ def variant_notebook(exercise, path, variant="solution", extra_cells=(), exercis
     extra_cells : sequence of str
         Code cells appended at the end (later definitions override earlier ones).
     exercises_dir : str or Path, optional
-        Folder holding ``src/<exercise>.md`` (default: this checkout's ``exercises``).
+        Folder holding ``src/<exercise>.md`` (default: the exercises of the course found from here).
     """
     import nbformat
 
