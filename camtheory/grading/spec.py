@@ -74,6 +74,8 @@ class Case:
         evaluated at these values in the grading process and the number compared.
     ref_args, ref_kwargs
         Arguments of the reference when they differ from the student's.
+    tags
+        Free labels a comparator may read (e.g. ``("t cancels",)``).
     """
 
     args: tuple = ()
@@ -82,6 +84,7 @@ class Case:
     evaluate: Optional[Mapping[str, float]] = None
     ref_args: Optional[tuple] = None
     ref_kwargs: Optional[Mapping[str, Any]] = None
+    tags: tuple = ()
 
     def reference_call(self):
         args = self.args if self.ref_args is None else self.ref_args

@@ -62,3 +62,24 @@ def variant_notebook(exercise, path, variant="solution", extra_cells=(), exercis
     path = Path(path)
     path.write_text(notebook_text(nb), encoding="utf-8")
     return path
+
+
+def plant_notebook(exercise, path, function, code, variant="solution", exercises_dir=None):
+    """The `variant` notebook of `exercise` with `code` inserted right after the cell that defines `function`.
+
+    Planted there, a mistake reaches the task's own example cells too, as it
+    would in a student's notebook.
+    """
+    import nbformat
+
+    exercises_dir = Path(exercises_dir) if exercises_dir is not None else default_exercises_dir()
+    nb = build_notebook(exercises_dir / "src" / f"{exercise}.md", variant)
+    at = next((i for i, c in enumerate(nb.cells) if c.cell_type == "code" and f"def {function}(" in c.source), None)
+    if at is None:
+        raise ValueError(f"function must be defined in a code cell of {exercise}, got {function!r} (not found)")
+    cell = nbformat.v4.new_code_cell(code)
+    cell["id"] = f"planted-{function}"[:64]
+    nb.cells.insert(at + 1, cell)
+    path = Path(path)
+    path.write_text(notebook_text(nb), encoding="utf-8")
+    return path

@@ -3,7 +3,7 @@
 import numpy as np
 
 from camtheory import pinhole
-from camtheory.grading.spec import Case, Task, close
+from camtheory.grading.spec import Case, Group, Task, close
 
 EXERCISE = "ch1_pinhole"
 TITLE = "The pinhole camera and the thin lens"
@@ -59,12 +59,14 @@ def excess_cases(rng):
 
 
 TASKS = [
-    Task("physical_projection", 2, lambda Xc, f: pinhole.image_plane_point(Xc, f, model="physical"),
-         projection_cases),
-    Task("virtual_projection", 1, lambda Xc, f: pinhole.image_plane_point(Xc, f, model="virtual"),
-         projection_cases),
-    Task("thin_lens_image_distance", 2, pinhole.thin_lens_image_distance, image_distance_cases),
-    Task("thin_lens_object_distance", 2, pinhole.thin_lens_object_distance, object_distance_cases),
-    # No absolute tolerance: an excess of 1e-14 must come out with 9 correct digits.
-    Task("image_distance_excess", 2, pinhole.image_distance_excess, excess_cases, compare=close(rtol=1e-9, atol=0.0)),
+    Task("physical_projection", lambda Xc, f: pinhole.image_plane_point(Xc, f, model="physical"),
+         [Group("all checks", 2, projection_cases)]),
+    Task("virtual_projection", lambda Xc, f: pinhole.image_plane_point(Xc, f, model="virtual"),
+         [Group("all checks", 1, projection_cases)]),
+    Task("thin_lens_image_distance", pinhole.thin_lens_image_distance,
+         [Group("all checks", 2, image_distance_cases)]),
+    Task("thin_lens_object_distance", pinhole.thin_lens_object_distance,
+         [Group("all checks", 2, object_distance_cases)]),
+    Task("image_distance_excess", pinhole.image_distance_excess,
+         [Group("all checks", 2, excess_cases)], compare=close(rtol=1e-9, atol=0.0)),
 ]

@@ -10,7 +10,7 @@ from camtheory.grading.cases import (
     random_pose,
     rotation_about_z,
 )
-from camtheory.grading.spec import Case, Task, close
+from camtheory.grading.spec import Case, Group, Task, close
 
 EXERCISE = "ch2_frames"
 TITLE = "Frames and the collinearity equations"
@@ -80,10 +80,14 @@ def collinearity_cases(rng):
 
 
 TASKS = [
-    Task("object_to_camera", 2, frames.object_to_camera, object_to_camera_cases),
-    Task("camera_to_image", 1, frames.camera_to_image, camera_to_image_cases, warns=True),
-    Task("image_to_pixel", 1, frames.image_to_pixel, image_to_pixel_cases),
-    Task("pixel_to_image", 1, frames.pixel_to_image, pixel_to_image_cases),
-    Task("collinearity", 3, frames.collinearity, collinearity_cases, compare=close(rtol=1e-9, atol=1e-6),
-         warns=True),
+    Task("object_to_camera", frames.object_to_camera,
+         [Group("all checks", 2, object_to_camera_cases)]),
+    Task("camera_to_image", frames.camera_to_image,
+         [Group("all checks", 1, camera_to_image_cases)], warns=True),
+    Task("image_to_pixel", frames.image_to_pixel,
+         [Group("all checks", 1, image_to_pixel_cases)]),
+    Task("pixel_to_image", frames.pixel_to_image,
+         [Group("all checks", 1, pixel_to_image_cases)]),
+    Task("collinearity", frames.collinearity,
+         [Group("all checks", 3, collinearity_cases)], compare=close(rtol=1e-9, atol=1e-6), warns=True),
 ]

@@ -4,7 +4,7 @@ import numpy as np
 
 from camtheory import camera
 from camtheory.grading.cases import intrinsic, points_at_depths, points_in_front, random_intrinsics, random_pose
-from camtheory.grading.spec import Case, Task, close
+from camtheory.grading.spec import Case, Group, Task, close
 
 EXERCISE = "ch3_projection_matrix"
 TITLE = "Homogeneous coordinates and P = W M"
@@ -61,16 +61,16 @@ def decompose_cases(rng):
 
 
 TASKS = [
-    Task("intrinsic_matrix", 1, camera.intrinsic_matrix, intrinsic_cases),
-    Task("exterior_matrix", 1, camera.exterior_matrix, exterior_cases),
-    Task("projection_matrix", 2,
-         lambda f, sx, sy, c0, r0, R, T: camera.intrinsic_matrix(f, sx, sy, c0, r0) @ camera.exterior_matrix(R, T),
-         projection_cases),
-    Task("project_homogeneous", 2, camera.project_homogeneous, project_cases, compare=close(rtol=1e-9, atol=1e-6),
-         warns=True),
-    Task("decompose_projection_matrix", 3, lambda P: tuple(camera.decompose_projection_matrix(P)), decompose_cases,
-         compare=close(rtol=1e-7, atol=1e-7)),
-    Task("camera_center", 1,
-         lambda P: (lambda d: -d.R.T @ d.T)(camera.decompose_projection_matrix(P)), decompose_cases,
-         compare=close(rtol=1e-7, atol=1e-6)),
+    Task("intrinsic_matrix", camera.intrinsic_matrix,
+         [Group("all checks", 1, intrinsic_cases)]),
+    Task("exterior_matrix", camera.exterior_matrix,
+         [Group("all checks", 1, exterior_cases)]),
+    Task("projection_matrix", lambda f, sx, sy, c0, r0, R, T: camera.intrinsic_matrix(f, sx, sy, c0, r0) @ camera.exterior_matrix(R, T),
+         [Group("all checks", 2, projection_cases)]),
+    Task("project_homogeneous", camera.project_homogeneous,
+         [Group("all checks", 2, project_cases)], compare=close(rtol=1e-9, atol=1e-6), warns=True),
+    Task("decompose_projection_matrix", lambda P: tuple(camera.decompose_projection_matrix(P)),
+         [Group("all checks", 3, decompose_cases)], compare=close(rtol=1e-7, atol=1e-7)),
+    Task("camera_center", lambda P: (lambda d: -d.R.T @ d.T)(camera.decompose_projection_matrix(P)),
+         [Group("all checks", 1, decompose_cases)], compare=close(rtol=1e-7, atol=1e-6)),
 ]

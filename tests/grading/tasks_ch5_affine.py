@@ -4,9 +4,10 @@ import numpy as np
 
 from camtheory import affine, approximations
 from camtheory.grading.cases import intrinsic, points_in_front, random_intrinsics, random_pose, random_rotation
-from camtheory.grading.spec import Case, Task, close, symbolic
+from camtheory.grading.spec import Case, Group, Task, close, symbolic
 
 EXERCISE = "ch5_affine"
+PACKAGES = ("numpy", "sympy")
 TITLE = "Affine and non-perspective cameras"
 
 
@@ -95,11 +96,16 @@ def _jacobian(W, R, T, X):
 
 
 TASKS = [
-    Task("affine_matrix", 2, affine.affine_matrix, affine_matrix_cases),
-    Task("relative_coordinates", 1, affine.AffineCamera.relative, relative_cases),
-    Task("fit_affine_camera", 3, _fit, fit_cases, compare=close(rtol=1e-7, atol=1e-7)),
-    Task("affine_from_projection", 1, _from_projection, from_projection_cases),
-    Task("weak_perspective_M", 1, _weak_M, weak_M_cases),
-    Task("perspective_jacobian", 3, _jacobian, jacobian_cases, compare=symbolic(rtol=1e-8, atol=1e-10),
-         symbolic=True),
+    Task("affine_matrix", affine.affine_matrix,
+         [Group("all checks", 2, affine_matrix_cases)]),
+    Task("relative_coordinates", affine.AffineCamera.relative,
+         [Group("all checks", 1, relative_cases)]),
+    Task("fit_affine_camera", _fit,
+         [Group("all checks", 3, fit_cases)], compare=close(rtol=1e-7, atol=1e-7)),
+    Task("affine_from_projection", _from_projection,
+         [Group("all checks", 1, from_projection_cases)]),
+    Task("weak_perspective_M", _weak_M,
+         [Group("all checks", 1, weak_M_cases)]),
+    Task("perspective_jacobian", _jacobian,
+         [Group("all checks", 3, jacobian_cases)], compare=symbolic(rtol=1e-8, atol=1e-10), symbolic=True),
 ]

@@ -11,7 +11,7 @@ import numpy as np
 
 from camtheory import rotations
 from camtheory.grading.cases import random_angles, random_rotation, random_unit
-from camtheory.grading.spec import Case, Task, compare_values
+from camtheory.grading.spec import Case, Group, Task, compare_values
 
 EXERCISE = "ch6_rotations"
 TITLE = "Rotations"
@@ -156,14 +156,20 @@ def axis_angle_quaternion_cases(rng):
 
 
 TASKS = [
-    Task("rotation_x", 1, rotations.rotation_x, angle_cases),
-    Task("euler_to_matrix", 2, rotations.euler_to_matrix, euler_cases),
-    Task("matrix_to_euler", 3, rotations.matrix_to_euler, matrix_to_euler_cases, compare=compare_euler, warns=True),
-    Task("axis_angle_to_matrix", 2, rotations.axis_angle_to_matrix, axis_angle_cases),
-    Task("matrix_to_axis_angle", 3, rotations.matrix_to_axis_angle, matrix_to_axis_angle_cases,
-         compare=compare_axis_angle),
-    Task("quaternion_to_matrix", 2, rotations.quaternion_to_matrix, quaternion_cases),
-    Task("matrix_to_quaternion", 3, rotations.matrix_to_quaternion, matrix_to_quaternion_cases,
-         compare=compare_quaternion),
-    Task("axis_angle_to_quaternion", 1, rotations.axis_angle_to_quaternion, axis_angle_quaternion_cases),
+    Task("rotation_x", rotations.rotation_x,
+         [Group("all checks", 1, angle_cases)]),
+    Task("euler_to_matrix", rotations.euler_to_matrix,
+         [Group("all checks", 2, euler_cases)]),
+    Task("matrix_to_euler", rotations.matrix_to_euler,
+         [Group("all checks", 3, matrix_to_euler_cases)], compare=compare_euler, warns=True),
+    Task("axis_angle_to_matrix", rotations.axis_angle_to_matrix,
+         [Group("all checks", 2, axis_angle_cases)]),
+    Task("matrix_to_axis_angle", rotations.matrix_to_axis_angle,
+         [Group("all checks", 3, matrix_to_axis_angle_cases)], compare=compare_axis_angle),
+    Task("quaternion_to_matrix", rotations.quaternion_to_matrix,
+         [Group("all checks", 2, quaternion_cases)]),
+    Task("matrix_to_quaternion", rotations.matrix_to_quaternion,
+         [Group("all checks", 3, matrix_to_quaternion_cases)], compare=compare_quaternion),
+    Task("axis_angle_to_quaternion", rotations.axis_angle_to_quaternion,
+         [Group("all checks", 1, axis_angle_quaternion_cases)]),
 ]

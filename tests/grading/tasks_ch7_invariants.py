@@ -4,9 +4,10 @@ import numpy as np
 
 from camtheory import invariants
 from camtheory.grading.cases import circle_point, collinear_points, random_homography
-from camtheory.grading.spec import Case, Task, close, symbolic
+from camtheory.grading.spec import Case, Group, Task, close, symbolic
 
 EXERCISE = "ch7_invariants"
+PACKAGES = ("numpy", "sympy")
 TITLE = "Perspective invariants"
 
 
@@ -96,13 +97,19 @@ def _proof_reference(t, a, b, c, d):
 
 
 TASKS = [
-    Task("cross_ratio_1d", 1, invariants.cross_ratio_1d, cross_ratio_1d_cases),
-    Task("cross_ratio", 2, invariants.cross_ratio, cross_ratio_cases, compare=close(rtol=1e-8, atol=1e-10)),
-    Task("line_intersection", 1, invariants.line_intersection, line_cases),
-    Task("pencil_cross_ratio", 2, invariants.pencil_cross_ratio, pencil_cases, compare=close(rtol=1e-8, atol=1e-10)),
-    Task("apply_homography", 1, invariants.apply_homography, homography_cases),
-    Task("chasles_check", 2, _chasles, chasles_cases),
-    Task("chasles_proof", 3, _proof_reference, proof_cases, compare=symbolic(rtol=1e-8, atol=1e-10,
-                                                                              must_not_contain=("t",)),
-         symbolic=True),
+    Task("cross_ratio_1d", invariants.cross_ratio_1d,
+         [Group("all checks", 1, cross_ratio_1d_cases)]),
+    Task("cross_ratio", invariants.cross_ratio,
+         [Group("all checks", 2, cross_ratio_cases)], compare=close(rtol=1e-8, atol=1e-10)),
+    Task("line_intersection", invariants.line_intersection,
+         [Group("all checks", 1, line_cases)]),
+    Task("pencil_cross_ratio", invariants.pencil_cross_ratio,
+         [Group("all checks", 2, pencil_cases)], compare=close(rtol=1e-8, atol=1e-10)),
+    Task("apply_homography", invariants.apply_homography,
+         [Group("all checks", 1, homography_cases)]),
+    Task("chasles_check", _chasles,
+         [Group("all checks", 2, chasles_cases)]),
+    Task("chasles_proof", _proof_reference,
+         [Group("all checks", 3, proof_cases)], compare=symbolic(rtol=1e-8, atol=1e-10,
+                                                                              must_not_contain=("t",)), symbolic=True),
 ]
