@@ -10,13 +10,16 @@ import numpy as np
 import pytest
 
 from camtheory.cli import main
-from camtheory.grading import _child
-from camtheory.grading.flags import flag_reference_use
-from camtheory.grading.grader import fmt
-from camtheory.grading.notebook import CodeCell, NotebookError, read_submission, strip_ipython, transform_code
-from camtheory.grading.report import atomic_write_text, csv_text, format_row
-from camtheory.grading.spec import Case, Task, compare_values, expected_for
+from camtheory.grading import _child, _inspect, feedback, report
+from camtheory.grading.course import Course, CourseError, identify
+from camtheory.grading.intake import IntakeError, open_regular, read_submission
+from camtheory.grading.notebook import NotebookError, transform_code
+from camtheory.grading.report import atomic_write_text, csv_text
+from camtheory.grading.sanitize import clean_row, clean_text, csv_cell
+from camtheory.grading.spec import Case, Expected, Group, Misconception, Section, Task, compare_values, expected_for
+from camtheory.grading.symtext import SympyAnswer, SymbolicTextError, parse
 from camtheory.grading.testing import write_notebook
+from camtheory.grading.verify import Prepared, PreparedCase, fmt, judge
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -86,20 +89,51 @@ def test_decode_rejects_malformed_messages(msg):
 
 
 def test_decode_never_evaluates_sympy_text():
-    msg = {"t": "sympy", "srepr": "__import__('os')._exit(1)", "free": ["x"], "value_error": None}
-    out = _child.decode(msg)
-    assert isinstance(out, _child.SympyValue) and out.srepr.startswith("__import__") and out.value is None
+    out = _child.decode({"t": "sympy", "v": "__import__('os')._exit(1)"})
+    assert isinstance(out, _child.SympyText) and out.text.startswith("__import__")
+    with pytest.raises(_child.WireError):
+        _child.decode({"t": "sympy_in", "v": "Symbol('x')"})  # only the child builds sympy inputs
 
 
-def test_sympy_results_are_evaluated_by_symbol_name():
+# ---------------------------------------------------------------------------------------------
+# Symbolic answers are parsed as data in the grading process
+# ---------------------------------------------------------------------------------------------
+
+
+def test_symbolic_answers_are_parsed_and_evaluated_by_symbol_name():
     sympy = pytest.importorskip("sympy")
-    x, y = sympy.symbols("x y", real=True)
-    msg = _child.encode(sympy.Matrix([[x * y, x + 1]]), evaluate={"x": 2.0, "y": 3.0})
-    out = _child.decode(json.loads(json.dumps(msg)))
-    assert out.free == ["x", "y"]
-    np.testing.assert_allclose(out.value, [[6.0, 3.0]])
-    partial = _child.decode(_child.encode(x * y, evaluate={"x": 2.0}))
-    assert partial.value is None and "depends on y" in partial.value_error
+    x, y, t = sympy.symbols("x y t", real=True)
+    expr = sympy.Matrix([[x * y, sympy.sin(t) / (x + 1)], [sympy.Rational(1, 3) * sympy.pi, sympy.sqrt(y)]])
+    ans = SympyAnswer(sympy.srepr(expr))
+    assert ans.error is None and ans.free == {"x", "y", "t"}
+    got = ans.evaluate({"x": 2.0, "y": 3.0, "t": 0.5})
+    want = np.array(expr.subs({x: 2.0, y: 3.0, t: 0.5}).evalf().tolist(), dtype=float)
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    with pytest.raises(ValueError, match="depends on t"):
+        ans.evaluate({"x": 2.0, "y": 3.0})
+    assert SympyAnswer(sympy.srepr(x + sympy.Float(1.5) - 2)).evaluate({"x": 1.0}) == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("text", [
+    "__import__('os').system('true')",
+    "Symbol('x').__class__",
+    "(lambda: 1)()",
+    "Add(Symbol('x'), eval('1'))",
+    "Function('f')(Symbol('x'))",
+    "Symbol('x', evil=print)",
+    "Integer(2) + Integer(3)",
+    "Add(" * 300 + "Integer(1)" + ")" * 300,
+    "Integer(1" + "0" * 5000 + ")",
+])
+def test_symbolic_text_outside_the_grammar_is_refused(text):
+    with pytest.raises(SymbolicTextError):
+        parse(text)
+    assert SympyAnswer(text).error is not None
+
+
+def test_symbolic_text_size_is_bounded():
+    huge = "Add(" + ", ".join(["Symbol('x')"] * 250_000) + ")"
+    assert "more than" in SympyAnswer(huge).error or "longer than" in SympyAnswer(huge).error
 
 
 # ---------------------------------------------------------------------------------------------
@@ -128,46 +162,47 @@ def test_expected_records_value_error_and_warnings():
             warnings.warn("zero")
         return np.sqrt(x)
 
-    task = Task("f", 1, reference, lambda rng: [])
-    assert expected_for(task, Case(args=(4.0,))).value == 2.0
-    assert expected_for(task, Case(args=(-1.0,))).error.startswith("ValueError: x must be")
-    assert expected_for(task, Case(args=(0.0,))).warned
+    assert expected_for(reference, Case(args=(4.0,))).value == 2.0
+    assert expected_for(reference, Case(args=(-1.0,))).error.startswith("ValueError: x must be")
+    assert expected_for(reference, Case(args=(0.0,))).warned
     with pytest.raises(ZeroDivisionError):  # a bug in a hidden test is loud, not a silent pass
-        expected_for(Task("g", 1, lambda: 1 / 0, lambda rng: []), Case())
+        expected_for(lambda: 1 / 0, Case())
+    # A mutant's other exceptions are recorded, not raised.
+    assert expected_for(lambda: 1 / 0, Case(), reference=False).error.startswith("ZeroDivisionError")
 
 
-def test_fmt_is_short_and_readable():
+def test_fmt_shows_at_most_four_significant_digits():
     assert fmt(0.1 + 0.2) == "0.3"
-    assert fmt((1.0, np.array([1.0, 2.0]))) == "(1, array([1., 2.]))"
-    assert len(fmt(np.zeros(10_000))) <= 400
+    assert fmt(3.14159265) == "3.142"
+    assert fmt(np.array([[1.23456789, 2.0], [1e-9, -5.5]])) == "array([[1.235, 2], [1e-09, -5.5]])"
+    assert fmt((1.0, [2.5, "x"])) == "(1, [2.5, 'x'])"
+    assert len(fmt(np.zeros(10_000))) < 400
+
+
+def test_a_task_refuses_groups_without_points_or_with_twin_names():
+    with pytest.raises(ValueError, match="at least one Group"):
+        Task("f", np.sqrt, [])
+    with pytest.raises(ValueError, match="unique"):
+        Task("f", np.sqrt, [Group("a", 1, lambda rng: []), Group("a", 1, lambda rng: [])])
+    with pytest.raises(ValueError, match="positive"):
+        Task("f", np.sqrt, [Group("a", 0, lambda rng: [])])
+    assert Task("f", np.sqrt, [Group("a", 0.5, lambda rng: []), Group("b", 1, lambda rng: [])]).points == 1.5
 
 
 # ---------------------------------------------------------------------------------------------
-# Notebooks
+# Instructor sources
 # ---------------------------------------------------------------------------------------------
-
-SOURCE = '''def f(x):
-    """doc"""
-    y = 1
-    ### BEGIN SOLUTION
-    y = x + 1
-    ### END SOLUTION
-    return y'''
 
 
 def test_student_variant_replaces_the_region_by_an_indented_stub():
-    out = transform_code(SOURCE, "student")
-    assert '    raise NotImplementedError("f: write your solution here")' in out
-    assert "x + 1" not in out and "BEGIN" not in out
-    assert out.splitlines()[:3] == SOURCE.splitlines()[:3] and out.endswith("return y")
+    src = "def f(x):\n    \"\"\"Doc.\"\"\"\n    ### BEGIN SOLUTION\n    return 2 * x\n    ### END SOLUTION\n"
+    out = transform_code(src, "student")
+    assert out == "def f(x):\n    \"\"\"Doc.\"\"\"\n    raise NotImplementedError(\"f: write your solution here\")\n"
 
 
 def test_solution_variant_drops_only_the_markers():
-    out = transform_code(SOURCE, "solution")
-    assert "y = x + 1" in out and "SOLUTION" not in out
-    ns = {}
-    exec(out, ns)
-    assert ns["f"](2) == 3
+    src = "def f(x):\n    ### BEGIN SOLUTION\n    return 2 * x\n    ### END SOLUTION\n"
+    assert transform_code(src, "solution") == "def f(x):\n    return 2 * x\n"
 
 
 @pytest.mark.parametrize("bad, words", [
@@ -180,66 +215,313 @@ def test_unbalanced_markers_are_refused_with_the_line(bad, words):
         transform_code(bad, "student", where="src.md, cell 3")
 
 
+# ---------------------------------------------------------------------------------------------
+# Intake: regular files only, read and analysed by a bounded child
+# ---------------------------------------------------------------------------------------------
+
+
 def test_ipython_syntax_is_neutralised():
-    assert strip_ipython("if True:\n    !ls -l\n%matplotlib inline\nx = 1") == "if True:\n    pass\npass\nx = 1"
-    assert strip_ipython("%%timeit\nx = 1") == ""
+    strip = _inspect.strip_ipython
+    assert strip("if True:\n    !ls -l\n%matplotlib inline\nx = 1") == "if True:\n    pass\npass\nx = 1"
+    assert strip("%%timeit\nx = 1") == ""
 
 
-def test_read_submission_skips_the_check_cell_and_names_the_exercise(tmp_path):
+def test_read_submission_skips_the_check_cell_and_reports_the_claimed_exercise(tmp_path):
     import nbformat
 
     nb = nbformat.v4.new_notebook(metadata={"camtheory": {"exercise": "ch6_rotations"}})
     nb.cells = [nbformat.v4.new_markdown_cell("text"), nbformat.v4.new_code_cell("x = 1"),
-                nbformat.v4.new_code_cell("check('me')", metadata={"tags": ["skip-grading"]})]
+                nbformat.v4.new_code_cell("check()", metadata={"tags": ["skip-grading"]})]
     path = tmp_path / "renamed.ipynb"
     nbformat.write(nb, path)
     sub = read_submission(path)
-    assert sub.exercise == "ch6_rotations" and [c.index for c in sub.cells] == [1]
-    assert read_submission(write_notebook(tmp_path / "ch2_frames.ipynb", ["y = 2"])).exercise == "ch2_frames"
+    assert sub.claimed_exercise == "ch6_rotations" and [c.index for c in sub.cells] == [1]
+    assert read_submission(write_notebook(tmp_path / "ch2_frames.ipynb", ["y = 2"])).claimed_exercise is None
 
 
 @pytest.mark.parametrize("text, words", [("[]", "no list of cells"), ("{bad json", "invalid JSON"),
-                                         ('{"cells": [3]}', "is not a cell")])
+                                         ('{"cells": [3]}', "is not a cell"), ("\xff\xfe", "not UTF-8"),
+                                         ("[" * 100_000 + "]" * 100_000, "nested too deeply")])
 def test_read_submission_refuses_what_is_not_a_notebook(tmp_path, text, words):
     path = tmp_path / "x.ipynb"
-    path.write_text(text)
-    with pytest.raises(NotebookError, match=words):
+    path.write_bytes(text.encode("latin-1"))
+    with pytest.raises(IntakeError, match=words):
         read_submission(path)
 
 
+def test_only_regular_files_are_opened(tmp_path):
+    real = write_notebook(tmp_path / "real.ipynb", ["x = 1"])
+    (tmp_path / "link.ipynb").symlink_to(real)
+    (tmp_path / "zero.ipynb").symlink_to("/dev/zero")
+    os.mkfifo(tmp_path / "fifo.ipynb")
+    (tmp_path / "dir.ipynb").mkdir()
+    for name, words in [("link", "symbolic link"), ("zero", "symbolic link"), ("fifo", "a FIFO"),
+                        ("dir", "a directory"), ("missing", "cannot read")]:
+        with pytest.raises(IntakeError, match=words):
+            open_regular(tmp_path / f"{name}.ipynb")
+    with pytest.raises(IntakeError, match="more than the limit"):
+        open_regular(real, max_bytes=10)
+    fd, st = open_regular(real)
+    os.close(fd)
+    assert st.st_size > 0
+
+
+def test_a_pathological_notebook_costs_the_grading_process_nothing(tmp_path):
+    import resource
+    import time
+
+    source = "x = " + "a[" * 20_000 + "0" + "]" * 20_000
+    path = write_notebook(tmp_path / "deep.ipynb", [source] * 40)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    start = time.monotonic()
+    try:
+        sub = read_submission(path)
+        assert len(sub.cells) == 40  # the parser gives up on the cells; the runner reports them
+    except IntakeError:
+        pass
+    assert time.monotonic() - start < 60
+    # Parsing happened in the bounded child: this process grew by well under 100 MB.
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 100_000
+
+
 # ---------------------------------------------------------------------------------------------
-# Flags
+# Static rules
 # ---------------------------------------------------------------------------------------------
 
 
-def cells(*sources):
-    return [CodeCell(i, s) for i, s in enumerate(sources)]
+def _flags(sources, tasks):
+    import ast
+
+    trees = [(i, ast.parse(s)) for i, s in enumerate(sources) if s]
+    return _inspect.analyse(trees, tasks)
 
 
 def test_flags_follow_aliases_strings_and_calls_but_not_innocent_code():
-    flagged = flag_reference_use(cells(
+    flagged = _flags([
         "import numpy as np\nfrom camtheory.rotations import quaternion_to_matrix as q2m",
         "def a(q):\n    return q2m(q)",
         "def b(q):\n    return a(q) + 1",
         "c = __import__('camtheory').rotations.rotation_x",
         "def d(x):\n    return np.sqrt(x)",
         "def e(x):\n    import camtheory.frames\n    return x",
-        "def broken(:\n",
-    ), ["a", "b", "c", "d", "e", "broken"])
+    ], [{"function": f} for f in "abcde"])
     assert set(flagged) == {"a", "b", "c", "e"}
-    assert flagged["a"].startswith("cell 1, line 2: uses q2m")
-    assert "calls a" in flagged["b"]
+    assert any("cell 0, line 2: imports from camtheory.rotations" in r for r in flagged["a"])
+    assert any("which b uses" in r for r in flagged["b"])
 
 
-def test_a_later_clean_definition_clears_the_flag():
-    flagged = flag_reference_use(cells("import camtheory as ct\ndef a(x):\n    return ct.x(x)",
-                                       "def a(x):\n    return x"), ["a"])
-    assert flagged == {}
+def test_forbidden_names_are_found_through_aliases_helpers_and_dynamic_code():
+    tasks = [{"function": f, "forbid": ["sympy"]} for f in ("cross", "helper_user", "dyn", "innocent", "local")]
+    flagged = _flags([
+        "import numpy as np\nimport sympy as sp\nt, a = sp.symbols('t a')",
+        "def cross(A, B):\n    return float(sp.Matrix(A).dot(sp.Matrix(B)))",
+        "def _h(x):\n    from sympy import Matrix\n    return Matrix(x)\ndef helper_user(x):\n    return _h(x)",
+        "def dyn(x):\n    m = __import__('sy' + 'mpy')\n    return m.sqrt(x)",
+        "def innocent(x):\n    \"\"\"Unlike sympy, this is numeric.\"\"\"\n    return np.sqrt(x)",
+        "def local(x):\n    t = x * 2\n    return t",  # a local t is not the top-level t = sp.symbols(...)
+    ], tasks)
+    assert set(flagged) == {"cross", "helper_user", "dyn"}
+    assert any("dynamic code" in r for r in flagged["dyn"])
+
+
+def test_a_rule_sees_every_definition_of_a_helper():
+    flagged = _flags(["import sympy as sp\ndef h(x):\n    return sp.sqrt(x)", "def h(x):\n    return x",
+                      "def f(x):\n    return h(x)"], [{"function": "f", "forbid": ["sympy"]}])
+    assert "f" in flagged
 
 
 # ---------------------------------------------------------------------------------------------
-# Reports
+# Sanitising
 # ---------------------------------------------------------------------------------------------
+
+
+def test_unsafe_characters_are_escaped_visibly():
+    assert clean_text("a\nb\x1b[31mred\udc80\u202eevil") == "a\\nb\\x1b[31mred\\udc80\\u202eevil"
+    assert clean_text("line 1\nline 2\x07", keep_newlines=True) == "line 1\nline 2\\x07"
+    row = clean_row({"submission": "x\udc80.ipynb", "output": {"stdout_head": "a\nb"}, "tasks": [{"x": "\r9/9"}]})
+    assert row == {"submission": "x\\udc80.ipynb", "output": {"stdout_head": "a\nb"}, "tasks": [{"x": "\\r9/9"}]}
+    json.dumps(row, ensure_ascii=False).encode("utf-8")  # no lone surrogate left
+
+
+@pytest.mark.parametrize("cell", ["=HYPERLINK(\"http://x\")", "+1+1", "-2+3", "@SUM(A1)", "\tx", "\rx"])
+def test_csv_cells_that_could_be_formulas_are_neutralised(cell):
+    assert csv_cell(cell).startswith("'")
+    assert csv_cell(3) == 3 and csv_cell(-2.5) == -2.5 and csv_cell("plain") == "plain"
+
+
+# ---------------------------------------------------------------------------------------------
+# Courses and names
+# ---------------------------------------------------------------------------------------------
+
+
+def _course(tmp_path, text='[course]\nname = "c"\nseed = 5\n', names=("ch1_pinhole", "ch4_approximations")):
+    (tmp_path / "course.toml").write_text(text, encoding="utf-8")
+    (tmp_path / "exercises").mkdir(exist_ok=True)
+    for n in names:
+        (tmp_path / "exercises" / f"{n}.ipynb").write_text("{}", encoding="utf-8")
+    return Course.find(tmp_path)
+
+
+def test_a_course_is_found_from_the_folder_its_parents_or_the_environment(tmp_path, monkeypatch):
+    course = _course(tmp_path)
+    assert course.seed == 5 and course.name == "c" and course.exercises_dir == tmp_path / "exercises"
+    deep = tmp_path / "a" / "b"
+    deep.mkdir(parents=True)
+    assert Course.find(start=deep).root == tmp_path
+    monkeypatch.setenv("CAMTHEORY_COURSE", str(tmp_path))
+    assert Course.find().root == tmp_path
+    monkeypatch.delenv("CAMTHEORY_COURSE")
+    with pytest.raises(CourseError, match="no course.toml"):
+        Course.find(start="/")
+    with pytest.raises(CourseError, match="must be a folder holding course.toml"):
+        Course.find(tmp_path / "a")
+
+
+@pytest.mark.parametrize("text, words", [("[course]\nseed = -1\n", "seed"), ("[course]\nrole = 'x'\n", "role"),
+                                         ("[grading]\ntimeout = 0\n", "timeout"), ("[course\n", "cannot read"),
+                                         ("[grading]\npattern = 'x'\n", "pattern")])
+def test_a_bad_course_file_is_refused_with_the_setting(tmp_path, text, words):
+    with pytest.raises(CourseError, match=words):
+        _course(tmp_path, text)
+
+
+def test_the_instructor_naming_decides_student_and_exercise(tmp_path):
+    course = _course(tmp_path, '[course]\nname = "c"\n[assignments]\n"HW 4" = "ch4_approximations"\n')
+    assert identify("subs/alice_ch4.ipynb", course) == ("alice", "ch4_approximations")
+    assert identify("subs/ch4_approximations (1).ipynb", course) == ("subs", "ch4_approximations")
+    assert identify("subs/bob/ch1_pinhole.ipynb", course) == ("bob", "ch1_pinhole")
+    assert identify("subs/notes.ipynb", course) == ("notes", None)
+    assert identify("in/HW 4/carol.ipynb", course, "{exercise}/{student}.ipynb") == ("carol", "ch4_approximations")
+    assert identify("in/x.ipynb", course, "{exercise}/{student}.ipynb") == ("x", None)
+
+
+# ---------------------------------------------------------------------------------------------
+# Judging: groups, partial credit, the stubbed helper, misconceptions
+# ---------------------------------------------------------------------------------------------
+
+
+def _double_wrong(f):
+    def g(x):
+        return 3 * x
+    return g
+
+
+def _prep():
+    task = Task("f", lambda x: 2 * x, [Group("numbers", 1, lambda rng: []), Group("bad input", 0.5, lambda rng: [])],
+                misconceptions=[Misconception("tripled", "You multiply by three instead of two here.",
+                                              Section("01_pinhole", "sec-x", "X"), _double_wrong)])
+    cases = (PreparedCase("numbers", True, Case(args=(1.0,)), Expected(value=2.0), (Expected(value=3.0),)),
+             PreparedCase("numbers", True, Case(args=(2.0,)), Expected(value=4.0), (Expected(value=6.0),)),
+             PreparedCase("numbers", False, Case(args=(0.5,), note="simple"), Expected(value=1.0), (Expected(value=1.5),)),
+             PreparedCase("bad input", True, Case(args=(-1.0,)), Expected(error="ValueError: x < 0"),
+                          (Expected(value=-3.0),)))
+    return Prepared(task=task, cases=cases, payload={})
+
+
+def _ok(v):
+    return {"ok": _child.encode(v), "warnings": []}
+
+
+def test_groups_give_partial_credit_and_name_the_misconception():
+    from camtheory.grading.diagnose import make_diagnose
+
+    prep = _prep()
+    right = {"results": [_ok(2.0), _ok(4.0), _ok(1.0), {"error": {"type": "ValueError", "value_error": True}}],
+             "module": "__main__"}
+    assert judge(prep, right, None, {})["points"] == 1.5
+    no_check = dict(right, results=right["results"][:3] + [_ok(-2.0)])
+    out = judge(prep, no_check, None, {}, make_diagnose())
+    assert out["status"] == "partial" and out["points"] == 1
+    tripled = dict(right, results=[_ok(3.0), _ok(6.0), _ok(1.5), {"error": {"type": "ValueError", "value_error": True}}])
+    out = judge(prep, tripled, None, {}, make_diagnose("https://book.example/"))
+    numbers = out["groups"][0]
+    assert out["points"] == 0.5 and not numbers["passed"]
+    assert numbers["misconception"]["name"] == "tripled"
+    assert numbers["misconception"]["url"] == "https://book.example/01_pinhole.html#sec-x"
+    assert numbers["simplest"]["call"] == "f(0.5)"
+
+
+def test_a_stubbed_helper_is_named():
+    prep = _prep()
+    stub = {"error": {"type": "NotImplementedError", "not_implemented": True, "stub": "rotation_x"}}
+    out = judge(prep, {"results": [stub] * 4, "module": "__main__"}, None, {})
+    assert out["status"] == "not_implemented"
+    assert out["summary"] == "f calls rotation_x, which is not implemented yet (it raises NotImplementedError)"
+
+
+def test_judge_flags_rules_and_the_reference_itself_and_survives_garbage():
+    prep = _prep()
+    ok = {"results": [_ok(2.0)] * 4, "module": "camtheory.rotations"}
+    out = judge(prep, ok, None, {})
+    assert out["status"] == "flagged" and out["points"] == 0 and "reference function itself" in out["summary"]
+    out = judge(prep, dict(ok, module="__main__"), ["cell 2, line 1: uses sympy"], {})
+    assert out["status"] == "flagged" and "uses sympy" in out["summary"]
+    assert judge(prep, {"results": ["not a dict"] * 4, "module": "__main__"}, None, {})["status"] == "error"
+    missing = judge(prep, {"missing": True}, None, {3: {"type": "SyntaxError", "message": "bad"}})
+    assert missing["status"] == "missing" and "cell 3 raised SyntaxError" in missing["summary"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Feedback and reports
+# ---------------------------------------------------------------------------------------------
+
+
+def _graded_row():
+    from camtheory.grading.diagnose import make_diagnose
+
+    prep = _prep()
+    raw = {"results": [_ok(3.0), _ok(6.0), _ok(1.5), {"error": {"type": "ValueError", "value_error": True}}],
+           "module": "__main__"}
+    t = judge(prep, raw, None, {}, make_diagnose())
+    t["feedback"] = feedback.task_text(t)
+    return {"submission": "sub/a<b>.ipynb", "student": "a", "exercise": "ex", "score": t["points"],
+            "max_score": 1.5, "status": "graded", "reason": "", "tasks": [t], "notebook_errors": [], "flags": [],
+            "output": {"stdout_head": "printed <here>\n"}}
+
+
+def test_text_html_and_markdown_say_the_same_things():
+    row = _graded_row()
+    txt, md, page = feedback.text(row), feedback.markdown(row), feedback.html_page(row)
+    for words in ("a<b>.ipynb (ex): 0.5 of 1.5 points", "numbers", "tripled", "f(0.5)", "chapter 1, section"):
+        assert words in txt and words in md, words
+        assert feedback.html.escape(words, quote=True) in page, words
+    assert "<b>" not in page.replace("<b>", "", 0) or "a&lt;b&gt;" in page  # student text is escaped
+    assert "printed &lt;here&gt;" in page and "PARTIAL" in txt
+
+
+def test_csv_groups_task_columns_by_exercise_and_survives_hostile_text():
+    rows = [_graded_row(), dict(_graded_row(), submission="=HYPERLINK(1).ipynb", exercise="ex2"),
+            {"submission": "c.ipynb", "exercise": None, "score": 0, "max_score": 0, "status": "error",
+             "reason": "-cmd|x", "tasks": [], "flags": []}]
+    table = list(csv.reader(io.StringIO(csv_text(rows))))
+    assert table[0][-2:] == ["ex/f", "ex2/f"]
+    assert table[2][0] == "'=HYPERLINK(1).ipynb" and table[3][7] == "'-cmd|x"
+
+
+def test_the_gradebook_has_one_row_per_student_from_the_roster(tmp_path):
+    course = _course(tmp_path, '[course]\nname = "c"\n[assignments]\n"HW 4" = "ch4_approximations"\n')
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student,id,name\nalice,1001,Alice A\nbob,1002,Bob B\n", encoding="utf-8")
+
+    def row(student, exercise, score):
+        return {"submission": f"{student}_{exercise}.ipynb", "student": student, "exercise": exercise,
+                "score": score, "max_score": 9, "status": "graded"}
+
+    rows = [row("alice", "ch1_pinhole", 9), row("alice", "ch4_approximations", 4), row("alice", "ch4_approximations", 7),
+            row("carol", "ch1_pinhole", 3)]
+    text, notes = report.gradebook(rows, course, report.read_roster(roster))
+    table = list(csv.reader(io.StringIO(text)))
+    assert table == [["id", "name", "ch1_pinhole", "HW 4", "total"], ["1001", "Alice A", "9", "7", "16"],
+                     ["1002", "Bob B", "", "", "0"]]
+    assert any("more than once" in n for n in notes) and any("carol is not on the roster" in n for n in notes)
+
+
+def test_feedback_files_stay_inside_their_folder(tmp_path):
+    row = dict(_graded_row(), student="../../etc/x", exercise="../ex")
+    md, page = report.feedback_paths(row, tmp_path / "fb")
+    assert md.resolve().is_relative_to((tmp_path / "fb").resolve()) and md.suffix == ".md" and page.suffix == ".html"
+    written = report.write_feedback([row, row], tmp_path / "fb")
+    assert len(written) == 4 and all(p.exists() for p in written)
 
 
 def test_atomic_write_leaves_the_old_report_when_writing_fails(tmp_path, monkeypatch):
@@ -259,48 +541,34 @@ def test_atomic_write_leaves_the_old_report_when_writing_fails(tmp_path, monkeyp
     assert target.read_text() == "new report"
 
 
-def _row(name, tasks, status="graded"):
-    return {"submission": name, "exercise": "ex", "score": sum(t["points"] for t in tasks),
-            "max_score": sum(t["max_points"] for t in tasks), "status": status, "reason": "", "tasks": tasks,
-            "notebook_errors": []}
+# ---------------------------------------------------------------------------------------------
+# Finding the notebook check() runs in
+# ---------------------------------------------------------------------------------------------
 
 
-def _task(name, points, max_points, status="passed"):
-    return {"task": name, "points": points, "max_points": max_points, "status": status, "feedback": "fb",
-            "cases_passed": 1, "cases_total": 2, "flagged": status == "flagged"}
+def test_check_finds_its_notebook_whatever_its_name(tmp_path, monkeypatch):
+    from camtheory.grading import locate
 
-
-def test_csv_has_one_line_per_submission_and_one_column_per_task():
-    rows = [_row("a.ipynb", [_task("f", 1, 1), _task("g", 0, 2, "flagged")]),
-            _row("b.ipynb", [_task("f", 0, 1, "failed"), _task("h", 2, 2)]),
-            _row("c.ipynb", [], status="error")]
-    table = list(csv.reader(io.StringIO(csv_text(rows))))
-    assert table[0] == ["submission", "exercise", "score", "max_score", "status", "flagged", "reason", "f", "g", "h"]
-    assert table[1][:3] == ["a.ipynb", "ex", "1"] and table[1][5] == "g" and table[1][7:] == ["1", "0", ""]
-    assert table[2][7:] == ["0", "", "2"] and table[3][4] == "error"
-
-
-def test_format_row_marks_each_task():
-    text = format_row(_row("a.ipynb", [_task("f", 1, 1), _task("g", 0, 2, "not_implemented")]))
-    assert "a.ipynb (ex): 1 of 3 points" in text
-    assert "[   PASS] f: 1/1" in text and "[   TODO] g: 0/2 (not implemented" in text and "fb" in text
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(locate, "_kernel_id", lambda: None)
+    monkeypatch.delenv("JPY_SESSION_NAME", raising=False)
+    with pytest.raises(locate.NotebookNotFound, match="check\\('your_notebook.ipynb'\\)"):
+        locate.current_notebook()
+    a = write_notebook(tmp_path / "alice ch4 (1).ipynb", ["x = 1"], exercise="ch4_approximations")
+    write_notebook(tmp_path / "scratch.ipynb", ["x = 1"])  # no exercise metadata: never chosen
+    assert locate.current_notebook()[0] == a
+    b = write_notebook(tmp_path / "other.ipynb", ["x = 2"], exercise="ch4_approximations")
+    os.utime(a, (1, 1))
+    assert locate.current_notebook()[0] == b
+    monkeypatch.setenv("JPY_SESSION_NAME", str(a))
+    assert locate.current_notebook() == (a, "the Jupyter session")
+    monkeypatch.setattr(locate, "_ipython_namespace", lambda: {"__vsc_ipynb_file__": str(b)})
+    assert locate.current_notebook() == (b, "VS Code")
 
 
 # ---------------------------------------------------------------------------------------------
 # Command line
 # ---------------------------------------------------------------------------------------------
-
-
-def test_cli_grade_writes_json_and_csv_and_check_sets_the_exit_status(tmp_path, capsys):
-    good = ROOT / "exercises" / "ch1_pinhole.ipynb"
-    report, table = tmp_path / "g.json", tmp_path / "g.csv"
-    assert main(["grade", str(good), "--report", str(report), "--csv", str(table), "--timeout", "5"]) == 0
-    doc = json.loads(report.read_text())
-    assert doc["summary"] == {"submissions": 1, "graded": 1, "errors": 0, "full_marks": 0}
-    assert table.read_text().count("\n") == 2
-    assert main(["check", str(good), "--timeout", "5"]) == 1  # the untouched notebook is not full marks
-    out = capsys.readouterr().out
-    assert "ch1_pinhole.ipynb (ch1_pinhole): 0 of" in out and "[   TODO]" in out
 
 
 def test_cli_refuses_bad_arguments_before_grading(tmp_path, capsys):
@@ -310,23 +578,16 @@ def test_cli_refuses_bad_arguments_before_grading(tmp_path, capsys):
     assert main(["grade", "x.ipynb", "--report", str(tmp_path / "missing" / "r.json")]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert not (tmp_path / "r.json").exists()
+    assert main(["grade", "x.ipynb", "--report", str(tmp_path / "r.json"), "--task", "nothing"]) == 2
+    assert "task must name a graded function" in capsys.readouterr().err
 
 
-def test_judge_flags_a_function_that_is_the_reference_itself_and_reads_raw_results():
-    from camtheory.grading.grader import Prepared, judge
-    from camtheory.grading.spec import Expected
+def test_cli_help_does_not_import_the_grader():
+    import subprocess
+    import sys
 
-    task = Task("f", 2, np.sqrt, lambda rng: [])
-    prep = Prepared(task=task, cases=(Case(args=(4.0,)),), expected=(Expected(value=2.0),), payload={})
-    ok = {"results": [{"ok": _child.encode(2.0), "warnings": []}], "module": "__main__"}
-    assert judge(prep, ok, None, {})["status"] == "passed"
-    same = dict(ok, module="camtheory.rotations")
-    out = judge(prep, same, None, {})
-    assert out["status"] == "flagged" and out["points"] == 0 and "reference function itself" in out["feedback"]
-    wrong = {"results": [{"ok": _child.encode(3.0), "warnings": []}], "module": "__main__"}
-    out = judge(prep, wrong, None, {})
-    assert out["status"] == "failed" and "expected: 2" in out["feedback"] and "got:      3" in out["feedback"]
-    garbage = {"results": ["not a dict"], "module": "__main__"}
-    assert judge(prep, garbage, None, {})["status"] == "error"
-    missing = judge(prep, {"missing": True}, None, {3: {"type": "SyntaxError", "message": "bad"}})
-    assert missing["status"] == "missing" and "cell 3 raised SyntaxError" in missing["feedback"]
+    code = ("import sys, contextlib, io\nfrom camtheory import cli\n"
+            "with contextlib.suppress(SystemExit), contextlib.redirect_stdout(io.StringIO()):\n    cli.main(['--help'])\n"
+            "print(sorted(m for m in sys.modules if m.startswith(('camtheory.grading', 'sympy'))))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

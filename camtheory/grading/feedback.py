@@ -72,6 +72,18 @@ def group_details(g):
     return lines
 
 
+def task_text(t):
+    """Feedback of one task as lines of text: its summary, then each failed group's explanation."""
+    lines = [t["summary"]]
+    if t["status"] in ("passed", "flagged", "missing", "crashed", "not_run"):
+        return "\n".join(lines)
+    for g in t["groups"]:
+        if not g["passed"]:
+            lines.append(f"{g['name']}: {g['cases_passed']} of {g['cases_total']} checks passed")
+            lines += [f"  {line}" for line in group_details(g)]
+    return "\n".join(lines)
+
+
 def text(row, details=True):
     """Plain text, as ``camtheory check`` prints it."""
     lines = [headline(row)]

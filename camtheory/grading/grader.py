@@ -23,6 +23,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from camtheory.grading import _child
 from camtheory.grading.course import Course, identify
 from camtheory.grading.diagnose import make_diagnose
+from camtheory.grading.feedback import task_text
 from camtheory.grading.intake import IntakeError, read_submission
 from camtheory.grading.runner import run_submission
 from camtheory.grading.sanitize import clean_row
@@ -182,7 +183,11 @@ class Grader:
             row["status"] = "error"
             row["reason"] = f"grader error: {type(exc).__name__}: {exc}"
         row["seconds"] = round(time.monotonic() - start, 3)
-        return clean_row(row)
+        row = clean_row(row)
+        # Composed from the cleaned parts, so its only line breaks are the grader's own.
+        for t in row["tasks"]:
+            t["feedback"] = task_text(t)
+        return row
 
     def _intake(self, path, ex):
         tasks = [{"function": t.function, "forbid": list(t.forbid)} for t in ex.tasks] if ex else []

@@ -65,5 +65,6 @@ def csv_cell(value):
         return str(value)
     if isinstance(value, (int, float)):
         return value
-    text = clean_text(value)
-    return "'" + text if text.startswith(FORMULA_START) else text
+    raw = value if isinstance(value, str) else str(value)
+    text = clean_text(raw)
+    return "'" + text if raw.startswith(FORMULA_START) or text.startswith(FORMULA_START) else text
