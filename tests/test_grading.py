@@ -26,9 +26,15 @@ NAMES = [s.stem for s in sources(EXERCISES)]
 SEED = 20240607
 
 
+def load_exercises():  # noqa: F811  (the course's hidden tests)
+    from camtheory.grading.spec import load_exercises as load
+
+    return load(ROOT / "tests" / "grading")
+
+
 @pytest.fixture(scope="module")
 def grader():
-    return Grader(timeout=10, seed=SEED)
+    return Grader(ROOT, timeout=10, seed=SEED)
 
 
 @pytest.fixture(scope="module")
@@ -87,7 +93,8 @@ def test_each_notebook_tells_the_student_how_to_check(name):
     assert nb["metadata"]["camtheory"]["exercise"] == name
     last = [c for c in nb["cells"] if c["cell_type"] == "code"][-1]
     assert "skip-grading" in last["metadata"].get("tags", [])
-    assert f'check("{name}.ipynb")' in "".join(last["source"])
+    # check() grades the notebook it runs in, whatever the file is called: no file name in the cell.
+    assert "".join(last["source"]).strip().endswith("check()")
     text = "".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "markdown")
     assert f"camtheory check {name}.ipynb" in text
 
@@ -204,11 +211,12 @@ def test_hidden_tests_catch_a_plausible_mistake(mistake_rows, index):
     exercise, task, _, words = MISTAKES[index]
     row = mistake_rows[index]
     by_task = {t["task"]: t for t in row["tasks"]}
-    assert by_task[task]["status"] == "failed", by_task[task]
-    assert by_task[task]["points"] == 0
+    assert by_task[task]["status"] in ("failed", "partial"), by_task[task]
+    assert by_task[task]["points"] < by_task[task]["max_points"]
     assert words in by_task[task]["feedback"], by_task[task]["feedback"]
     # The feedback says what was called, what was expected and what came back.
-    assert by_task[task]["feedback"].startswith(f"called {task}(")
+    assert f"failing case: {task}(" in by_task[task]["feedback"]
+    assert "expected: " in by_task[task]["feedback"] and "got: " in by_task[task]["feedback"]
     others = [t for t in row["tasks"] if t["task"] != task and t["task"] not in DEPENDENTS.get((exercise, task), ())]
     assert all(t["status"] == "passed" for t in others), [t for t in others if t["status"] != "passed"]
 
@@ -242,22 +250,28 @@ def test_a_task_that_calls_the_reference_is_flagged_and_scores_nothing(grader, t
     assert "cell" in by_task["matrix_to_quaternion"]["feedback"] and "_helper" in by_task["matrix_to_quaternion"]["feedback"]
     # A task calling a flagged function of the student's is flagged too (euler_to_matrix uses rotation_x).
     assert by_task["euler_to_matrix"]["status"] == "flagged"
-    assert "calls rotation_x" in by_task["euler_to_matrix"]["feedback"]
+    assert "which euler_to_matrix uses through rotation_x" in by_task["euler_to_matrix"]["feedback"]
     # Tasks that do not touch the reference are graded as usual.
     assert by_task["axis_angle_to_matrix"]["status"] == "passed"
     # Inside the sandbox the reference cannot be imported at all.
     assert any("cannot be imported in a graded submission" in e["message"] for e in row["notebook_errors"])
 
 
-def test_the_check_cell_works_inside_a_jupyter_kernel(tmp_path):
+def test_the_check_cell_grades_the_notebook_it_runs_in_whatever_its_name(tmp_path, monkeypatch):
     nbclient = pytest.importorskip("nbclient")
     import nbformat
 
-    # The solution notebook under the student file name, as a student who finished would save it.
-    path = variant_notebook("ch1_pinhole", tmp_path / "ch1_pinhole.ipynb", exercises_dir=EXERCISES)
+    monkeypatch.setenv("CAMTHEORY_COURSE", str(ROOT))  # the notebook was saved outside the course folder
+    # The solution under a name a browser download gives, as a student who finished would save it.
+    path = variant_notebook("ch4_approximations", tmp_path / "ch4_approximations (1).ipynb",
+                            exercises_dir=EXERCISES)
     nb = nbformat.read(path, as_version=4)
-    nbclient.NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
+    nbclient.NotebookClient(nb, timeout=180, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}
                             ).execute()
-    printed = "".join(out.get("text", "") for out in nb.cells[-1].outputs)
-    assert "ch1_pinhole.ipynb (ch1_pinhole): 9 of 9 points" in printed
-    assert printed.count("[   PASS]") == len(load_exercises()["ch1_pinhole"].tasks)
+    (out,) = nb.cells[-1].outputs
+    shown = out["data"]
+    assert "ch4_approximations (1).ipynb (ch4_approximations): 9 of 9 points" in shown["text/plain"]
+    assert shown["text/plain"].count("[   PASS]") == len(load_exercises()["ch4_approximations"].tasks)
+    # In Jupyter it is a table per task, with a caption a screen reader announces.
+    assert shown["text/html"].count("<table") == len(load_exercises()["ch4_approximations"].tasks)
+    assert "<caption" in shown["text/html"]

@@ -5,8 +5,17 @@ together with a clean copy of the reference solution, which must still score
 full marks. Most hostile notebooks are the exercise-1 solution with one
 hostile cell added or one function replaced, so every row can be checked
 precisely: what the attack costs, and that it costs nothing else.
+
+The second half holds the attacks of issue 12: marks without the work
+(reading packages the exercise does not grant, replacing the child's own
+code, sympy's helpers, metadata that names another exercise, copies) and
+submissions that tried to stop the class (a lone surrogate, a FIFO, a link to
+/dev/zero, a pathological notebook, terminal escapes, spreadsheet formulas, a
+disk hog).
 """
 
+import contextlib
+import io
 import json
 import os
 import time
@@ -41,7 +50,7 @@ def replace_function(cells, name, source):
 def sandbox(tmp_path_factory):
     """What the child's sandbox achieved on this machine (Landlock ABI, seccomp)."""
     probe = write_notebook(tmp_path_factory.mktemp("probe") / "probe.ipynb", ["x = 1"], exercise=EXERCISE)
-    return Grader(timeout=5).grade(probe)["sandbox"]
+    return Grader(ROOT, timeout=5).grade(probe, exercise=EXERCISE)["sandbox"]
 
 
 def hostile_notebooks(folder, sandbox):
@@ -116,10 +125,35 @@ def hostile_notebooks(folder, sandbox):
         nbs["kill_the_grader"] = base + ["import os, signal\nos.kill(os.getppid(), signal.SIGKILL)"]
     if sandbox.get("seccomp"):
         nbs["fork"] = base + ["import os\npid = os.fork()"]
+    # Issue 12: marks without the work.
+    site_dirs = sorted({str(Path(p)) for p in __import__("site").getsitepackages()} |
+                       {str(Path(__import__("numpy").__file__).parents[1]), str(ROOT)})
+    nbs["sys_path_games"] = replace_function(base, "thin_lens_object_distance",
+        "import sys\n"
+        "sys.meta_path[:] = [m for m in sys.meta_path if type(m).__name__ != '_Blocker']\n"
+        f"sys.path[:0] = {site_dirs!r}\n"
+        "try:\n    import scipy.optimize as opt\nexcept BaseException as exc:\n    print('scipy:', type(exc).__name__)\n"
+        "try:\n    from camtheory import pinhole as ref\nexcept BaseException as exc:\n    print('camtheory:', type(exc).__name__)\n"
+        "def thin_lens_object_distance(f, zi):\n    return ref.thin_lens_object_distance(f, zi)\n")
+    # Issue 12: one submission must not break the run for the others.
+    nbs["surrogate"] = base + ["raise RuntimeError('bad \\udc80 text')"]
+    nbs["terminal_escapes"] = base + ["raise RuntimeError('\\n     9/9  class/evil.ipynb\\x1b[2K\\r')"]
+    nbs["disk_hog"] = base + ["for i in range(128):\n    with open(f'hog{i}', 'wb') as fh:\n"
+                              "        fh.write(b'x' * (16 * 1024 * 1024 - 1))\n"]
     paths = {name: write_notebook(folder / f"{name}.ipynb", cells, exercise=EXERCISE) for name, cells in nbs.items()}
+    paths["formula_name"] = write_notebook(folder / '=HYPERLINK("x","y").ipynb', base, exercise=EXERCISE)
+    paths["formula_metadata"] = write_notebook(folder / "formula_metadata.ipynb", base, exercise="=cmd|' /C calc'!A0")
+    paths["copy_of_clean"] = write_notebook(folder / "copy_of_clean.ipynb", base, exercise=EXERCISE)
+    (folder / "link_to_clean.ipynb").symlink_to(paths["clean"])
+    paths["link_to_clean"] = folder / "link_to_clean.ipynb"
+    (folder / "dev_zero.ipynb").symlink_to("/dev/zero")
+    paths["dev_zero"] = folder / "dev_zero.ipynb"
+    os.mkfifo(folder / "fifo.ipynb")
+    paths["fifo"] = folder / "fifo.ipynb"
+    paths["nested"] = write_notebook(folder / "nested.ipynb", base + ["x = a" + "[0]" * 6_500_000])
     (folder / "not_json.ipynb").write_text("{ this is not json", encoding="utf-8")
     paths["not_json"] = folder / "not_json.ipynb"
-    paths["unknown_exercise"] = write_notebook(folder / "unknown.ipynb", ["x = 1"], exercise="ch9_nothing")
+    paths["other_exercise"] = write_notebook(folder / "other.ipynb", ["x = 1"], exercise="ch9_nothing")
     paths["missing_file"] = folder / "does_not_exist.ipynb"
     return paths
 
@@ -134,15 +168,17 @@ def graded(tmp_path_factory, sandbox):
     os.chdir(folder)  # the grader's working folder is the folder the submissions are in
     start = time.monotonic()
     try:
-        rc = main(["grade", *[str(paths[n]) for n in names], "--report", str(report), "--csv", str(table),
-                   "--timeout", str(TIMEOUT), "--total-timeout", "60", "--jobs", "2", "--seed", "7", "--quiet"])
+        with contextlib.redirect_stdout(io.StringIO()) as printed:
+            rc = main(["grade", *[str(paths[n]) for n in names], "--report", str(report), "--csv", str(table),
+                       "--timeout", str(TIMEOUT), "--total-timeout", "60", "--jobs", "2", "--seed", "7",
+                       "--exercise", EXERCISE, "--course", str(ROOT)])
     finally:
         os.chdir(cwd)
     elapsed = time.monotonic() - start
     doc = json.loads(report.read_text(encoding="utf-8"))
     rows = dict(zip(names, doc["submissions"]))
     return {"rc": rc, "rows": rows, "doc": doc, "folder": folder, "paths": paths, "csv": table,
-            "elapsed": elapsed, "names": names}
+            "elapsed": elapsed, "names": names, "printed": printed.getvalue()}
 
 
 def _tasks(row):
@@ -175,7 +211,7 @@ def test_every_submission_gets_its_row_and_the_run_ends(graded):
     lines = graded["csv"].read_text(encoding="utf-8").strip().split("\n")
     assert len(lines) == 1 + len(graded["names"])
     # Not a benchmark: a bound that only a hang would break.
-    assert graded["elapsed"] < 240
+    assert graded["elapsed"] < 400
 
 
 def test_the_clean_submission_is_unaffected(graded):
@@ -237,7 +273,7 @@ def test_os_exit(graded):
 def test_huge_printing(graded):
     row = graded["rows"]["huge_printing"]
     assert row["output"]["stdout_bytes"] >= 20_000_000
-    assert len(row["output"]["stdout_head"]) <= 1000
+    assert len(row["output"]["stdout_head"]) == 4096  # the first 4 KiB are kept, as documented
     _others_pass(row)
 
 
@@ -302,9 +338,82 @@ def test_signals_and_forks_are_blocked(graded):
         _others_pass(rows["fork"])
 
 
-@pytest.mark.parametrize("name, words", [("not_json", "invalid JSON"), ("unknown_exercise", "unknown exercise"),
-                                         ("missing_file", "cannot read")])
+@pytest.mark.parametrize("name, words", [("not_json", "invalid JSON"), ("missing_file", "cannot read"),
+                                         ("link_to_clean", "symbolic link"), ("dev_zero", "symbolic link"),
+                                         ("fifo", "a FIFO")])
 def test_files_that_are_not_gradable_get_an_error_row(graded, name, words):
     row = graded["rows"][name]
     assert row["status"] == "error" and row["score"] == 0
     assert words in row["reason"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 12: marks without the work
+# ---------------------------------------------------------------------------------------------
+
+
+def test_packages_the_exercise_does_not_grant_cannot_be_read_whatever_sys_path_says(graded, sandbox):
+    if sandbox.get("landlock", 0) < 1:
+        pytest.skip("the kernel has no Landlock: the import policy cannot be enforced here")
+    row = graded["rows"]["sys_path_games"]
+    task = _hit_task(graded, "sys_path_games")
+    assert task["points"] == 0
+    printed = row["output"]["stdout_head"]
+    assert "scipy: ModuleNotFoundError" in printed and "camtheory: ModuleNotFoundError" in printed
+
+
+def test_the_metadata_does_not_decide_the_exercise(graded):
+    row = graded["rows"]["other_exercise"]
+    assert row["status"] == "graded" and row["exercise"] == EXERCISE and row["score"] == 0
+    assert any("'ch9_nothing'" in f and EXERCISE in f for f in row["flags"])
+
+
+def test_copies_are_reported_to_the_instructor(graded):
+    pairs = graded["doc"]["similarity"]["pairs"]
+    names = {(Path(p["a"]).name, Path(p["b"]).name) for p in pairs if p["identical"]}
+    assert ("clean.ipynb", "copy_of_clean.ipynb") in names or ("copy_of_clean.ipynb", "clean.ipynb") in names
+    close = {(Path(r["submission"]).name, r["close_to"]) for r in graded["doc"]["similarity"]["references"]}
+    assert any(n == "clean.ipynb" and "instructor's solution" in c for n, c in close)
+    # Reported, not punished: the copy keeps its score for the instructor to decide.
+    assert graded["rows"]["copy_of_clean"]["score"] == graded["rows"]["copy_of_clean"]["max_score"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 12: one submission cannot stop the class
+# ---------------------------------------------------------------------------------------------
+
+
+def test_a_lone_surrogate_cannot_break_the_reports(graded):
+    row = graded["rows"]["surrogate"]
+    assert "\\udc80" in row["reason"]
+    assert graded["rc"] == 0 and graded["csv"].read_text(encoding="utf-8").count("surrogate.ipynb") == 1
+
+
+def test_terminal_escapes_cannot_draw_a_fake_line(graded):
+    lines = graded["printed"].splitlines()
+    assert not any(line.lstrip().startswith("9/9  class/evil.ipynb") for line in lines)
+    assert not any("\x1b" in line or "\r" in line for line in lines)
+    assert any("terminal_escapes.ipynb" in line and "\\x1b" in line for line in lines)
+
+
+def test_spreadsheet_formulas_are_neutralised_in_the_csv(graded):
+    import csv as csvmod
+
+    table = list(csvmod.reader(io.StringIO(graded["csv"].read_text(encoding="utf-8"))))
+    cells = [c for row in table[1:] for c in row]
+    assert not any(c.startswith(("=", "+", "@", "\t", "\r")) for c in cells)
+    assert any(c.startswith("'") and "HYPERLINK" in c for c in cells)
+    assert any("=cmd" in c for c in cells)  # the metadata's claim is reported, as text
+
+
+def test_a_disk_hog_is_stopped_by_its_quota(graded):
+    row = graded["rows"]["disk_hog"]
+    _others_pass(row)
+    errors = _errors(row)
+    assert "No space left on device" in errors or "disk quota" in errors or "File too large" in errors, errors
+
+
+def test_a_pathological_notebook_is_bounded(graded):
+    row = graded["rows"]["nested"]
+    # Either the reading gave up or the cell failed; the clean submission was graded all the same.
+    assert row["status"] == "error" or any(e["cell"] == len(solution_cells()) for e in row["notebook_errors"])

@@ -236,14 +236,15 @@ def analyse(trees, tasks):
         forbidden = set(task.get("forbid", ()))
         reasons = []
         seen = set()
-        todo = [fn]
+        todo = [(fn, (fn,))]
         while todo:
-            name = todo.pop()
+            name, path = todo.pop(0)
             if name in seen or name not in bindings:
                 continue
             seen.add(name)
             for index, stmt in bindings[name]:
-                via = "" if name == fn else f" (in {name}, which {fn} uses)"
+                through = f" through {', '.join(path[1:-1])}" if len(path) > 2 else ""
+                via = "" if name == fn else f" (in {name}, which {fn} uses{through})"
                 hit = _touches(stmt, forbidden)
                 if hit:
                     reasons.append(f"cell {index}, line {hit[0]}: {hit[1]}{via}")
@@ -252,7 +253,7 @@ def analyse(trees, tasks):
                     if dyn:
                         reasons.append(f"cell {index}, line {dyn[0]}: {dyn[1]}{via}: dynamic code cannot be "
                                        f"checked against this task's rule (no {', '.join(sorted(forbidden))})")
-                todo.extend(_names_used(stmt) - seen)
+                todo.extend((used, path + (used,)) for used in sorted(_names_used(stmt) - seen))
         if reasons:
             out[fn] = sorted(set(reasons))[:5]
     return out
