@@ -1,0 +1,226 @@
+"""The exercise loop as students and instructors use it (issue 11).
+
+* the same notebook always gets the same grade (the course seed), and a regrade is a replay;
+* partial credit by check groups; printed output is kept; a stubbed helper is named;
+* one grading run writes the JSON report, the CSV, an LMS gradebook and one feedback file per
+  submission; ``--task`` regrades one task and keeps the rest; ``--resume`` keeps what is done;
+* the student release holds notebooks, public checks and a README, and nothing of the
+  solutions or the hidden tests; ``camtheory check`` in it runs the public checks.
+"""
+
+import csv
+import io
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from camtheory.cli import main
+from camtheory.grading import Grader, check
+from camtheory.grading.course import Course
+from camtheory.grading.exercises import sources, student_path
+from camtheory.grading.notebook import BEGIN, END
+from camtheory.grading.report import read_report, stable_view
+from camtheory.grading.testing import plant_notebook, variant_notebook
+
+ROOT = Path(__file__).resolve().parents[1]
+EXERCISES = ROOT / "exercises"
+COURSE = Course.find(ROOT)
+TASKS4 = COURSE.exercises()["ch4_approximations"]
+
+
+def _task(row, name):
+    return next(t for t in row["tasks"] if t["task"] == name)
+
+
+@pytest.fixture(scope="module")
+def klass(tmp_path_factory):
+    """A small class in the layout {student}/{exercise}.ipynb, with a roster."""
+    folder = tmp_path_factory.mktemp("class")
+    subs = folder / "submissions"
+    weak = TASKS4.task("weak_perspective_matrix")
+    no_check = next(m for m in weak.misconceptions if m.name == "no check of zbar")
+    para = TASKS4.task("paraperspective_matrix").misconceptions[0]
+    made = {
+        ("alice", "ch4_approximations"): lambda p: variant_notebook("ch4_approximations", p, exercises_dir=EXERCISES),
+        ("alice", "ch1_pinhole"): lambda p: variant_notebook("ch1_pinhole", p, exercises_dir=EXERCISES),
+        ("bob", "ch4_approximations"): lambda p: plant_notebook("ch4_approximations", p, "weak_perspective_matrix",
+                                                                no_check.plant_source("weak_perspective_matrix"),
+                                                                exercises_dir=EXERCISES),
+        ("carol", "ch4_approximations"): lambda p: plant_notebook("ch4_approximations", p, "paraperspective_matrix",
+                                                                  para.plant_source("paraperspective_matrix"),
+                                                                  exercises_dir=EXERCISES),
+    }
+    for (student, exercise), make in made.items():
+        (subs / student).mkdir(parents=True, exist_ok=True)
+        make(subs / student / f"{exercise}.ipynb")
+    roster = folder / "roster.csv"
+    roster.write_text("student,id,name\nalice,s1,Alice\nbob,s2,Bob\ncarol,s3,Carol\ndave,s4,Dave\n", encoding="utf-8")
+    return folder, subs, roster
+
+
+def _grade(folder, subs, roster, name, *extra):
+    out = folder / name
+    out.mkdir(exist_ok=True)
+    argv = ["grade", str(subs), "--report", str(out / "grades.json"), "--csv", str(out / "grades.csv"),
+            "--gradebook", str(out / "gradebook.csv"), "--feedback", str(out / "feedback"), "--roster", str(roster),
+            "--pattern", "{student}/{exercise}.ipynb", "--jobs", "2", "--course", str(ROOT), "--quiet", *extra]
+    assert main(argv) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def graded(klass):
+    folder, subs, roster = klass
+    first = _grade(folder, subs, roster, "first")
+    second = _grade(folder, subs, roster, "second", "--seed", str(COURSE.seed))
+    return folder, first, second
+
+
+def test_two_gradings_of_the_same_class_give_identical_reports(graded):
+    _, first, second = graded
+    a, b = read_report(first / "grades.json"), read_report(second / "grades.json")
+    assert a["seed"] == COURSE.seed and a["course"] == "camtheory"
+    assert stable_view(a) == stable_view(b)
+    assert (first / "grades.csv").read_text() == (second / "grades.csv").read_text()
+    assert (first / "gradebook.csv").read_text() == (second / "gradebook.csv").read_text()
+
+
+def test_partial_credit_and_the_misconception_are_in_the_report(graded):
+    _, first, _ = graded
+    rows = {(r["student"], r["exercise"]): r for r in read_report(first / "grades.json")["submissions"]}
+    bob = _task(rows[("bob", "ch4_approximations")], "weak_perspective_matrix")
+    assert bob["status"] == "partial" and bob["points"] == 1.5 and bob["max_points"] == 2
+    bad = next(g for g in bob["groups"] if not g["passed"])
+    assert bad["name"] == "zbar <= 0 raises ValueError" and bad["misconception"]["name"] == "no check of zbar"
+    carol = _task(rows[("carol", "ch4_approximations")], "paraperspective_matrix")
+    assert carol["points"] == 1.5  # on-axis and behind-the-camera groups still pass
+    # Printed output is kept (its first 4 KiB).
+    alice = rows[("alice", "ch4_approximations")]
+    assert alice["output"]["stdout_bytes"] > 0 and "[[" in alice["output"]["stdout_head"]
+
+
+def test_the_gradebook_has_one_row_per_student_and_one_column_per_assignment(graded):
+    _, first, _ = graded
+    table = list(csv.reader(io.StringIO((first / "gradebook.csv").read_text())))
+    assert table[0] == ["id", "name", "ch1_pinhole", "ch4_approximations", "total"]
+    got = {r[0]: r[2:] for r in table[1:]}
+    assert got["s1"] == ["9", "9", "18"] and got["s2"] == ["", "8.5", "8.5"] and got["s4"] == ["", "", "0"]
+
+
+def test_each_submission_gets_a_feedback_file_with_what_check_shows(graded):
+    _, first, _ = graded
+    md = (first / "feedback" / "carol" / "ch4_approximations.md").read_text(encoding="utf-8")
+    page = (first / "feedback" / "carol" / "ch4_approximations.html").read_text(encoding="utf-8")
+    for words in ("weak perspective where para-perspective is asked", "simplest failing case", "off-axis"):
+        assert words in md and words in page
+    assert page.startswith("<!DOCTYPE html>") and "<caption" in page
+
+
+def test_one_task_is_regraded_and_the_others_are_kept(graded, klass):
+    folder, subs, roster = klass
+    out = folder / "regrade"
+    out.mkdir()
+    shutil.copy(graded[1] / "grades.json", out / "grades.json")
+    before = read_report(out / "grades.json")
+    assert main(["grade", str(subs), "--report", str(out / "grades.json"), "--pattern", "{student}/{exercise}.ipynb",
+                 "--task", "centroid_depth", "--course", str(ROOT), "--quiet"]) == 0
+    after = read_report(out / "grades.json")
+    assert after["tasks"] == ["centroid_depth"]
+    for old, new in zip(before["submissions"], after["submissions"]):
+        assert new["score"] == old["score"] and [t["task"] for t in new["tasks"]] == [t["task"] for t in old["tasks"]]
+        if new["exercise"] == "ch4_approximations":
+            assert new["regraded_tasks"] == ["centroid_depth"]
+
+
+def test_an_interrupted_run_resumes_without_regrading_what_is_done(graded, klass):
+    folder, subs, roster = klass
+    out = folder / "resumed"
+    out.mkdir()
+    # An interrupted run left its journal: two rows done, the report not yet written.
+    done = read_report(graded[1] / "grades.json")
+    with open(out / "grades.json.journal", "w", encoding="utf-8") as fh:
+        for row in done["submissions"][:2]:
+            fh.write(json.dumps({"settings": {k: done[k] for k in ("course", "seed", "timeout", "total_timeout",
+                                                                    "tasks")}, "row": row}) + "\n")
+        fh.write('{"settings": {"cut sho')  # the line the interruption cut
+    assert main(["grade", str(subs), "--report", str(out / "grades.json"), "--pattern", "{student}/{exercise}.ipynb",
+                 "--resume", "--course", str(ROOT), "--quiet"]) == 0
+    resumed = read_report(out / "grades.json")
+    assert resumed["submissions"][:2] == done["submissions"][:2]  # kept as they were, times included
+    assert stable_view(resumed)["submissions"] == stable_view(done)["submissions"]
+    assert not (out / "grades.json.journal").exists()
+
+
+def test_a_stubbed_helper_is_named_not_the_function_that_calls_it(tmp_path):
+    stub = "def rotation_x(omega):\n    raise NotImplementedError('rotation_x: write your solution here')\n"
+    path = plant_notebook("ch6_rotations", tmp_path / "ch6_rotations.ipynb", "rotation_x", stub,
+                          exercises_dir=EXERCISES)
+    row = Grader(ROOT).grade(path)
+    t = _task(row, "euler_to_matrix")
+    assert t["status"] == "not_implemented"
+    assert "euler_to_matrix calls rotation_x, which is not implemented yet" in t["feedback"]
+    assert "rotation_x is not implemented yet" in _task(row, "rotation_x")["feedback"]
+
+
+# ---------------------------------------------------------------------------------------------
+# The student release
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def release(tmp_path_factory):
+    target = tmp_path_factory.mktemp("rel") / "student-release"
+    assert main(["exercises", "release", str(target), "--course", str(ROOT)]) == 0
+    return target
+
+
+def test_the_release_holds_what_a_student_needs(release):
+    names = {s.stem for s in sources(EXERCISES)}
+    files = {p.relative_to(release).as_posix() for p in release.rglob("*") if p.is_file()}
+    assert files == ({f"{n}.ipynb" for n in names} | {f"checks/{n}.json" for n in names}
+                     | {"README.md", "requirements.txt", "course.toml"})
+    readme = (release / "README.md").read_text(encoding="utf-8")
+    assert "pip install -r requirements.txt" in readme and "jupyter lab" in readme
+    assert "jupyterlab==" in (release / "requirements.txt").read_text()
+    assert Course.find(release).role == "student" and not Course.find(release).has_hidden_tests
+
+
+def test_the_release_holds_nothing_of_the_solutions_or_hidden_tests(release):
+    everything = "\n".join(p.read_text(encoding="utf-8") for p in release.rglob("*") if p.is_file())
+    assert BEGIN not in everything and END not in everything
+    assert str(COURSE.seed) not in everything  # the course seed stays with the instructor
+    secret = []
+    for src in sources(EXERCISES):
+        text = src.read_text(encoding="utf-8")
+        for region in [part.split(END)[0] for part in text.split(BEGIN)[1:]]:
+            secret += [ln.strip() for ln in region.splitlines() if len(ln.strip()) > 25]
+    for hidden in (ROOT / "tests" / "grading").glob("*.py"):
+        secret += [ln.strip() for ln in hidden.read_text(encoding="utf-8").splitlines()
+                   if len(ln.strip()) > 40 and not ln.strip().startswith(("#", '"""', "from ", "import "))]
+    # A line the handed-out notebooks hold anyway (a function's signature) is no secret.
+    public = "\n".join(student_path(src).read_text(encoding="utf-8") for src in sources(EXERCISES))
+    secret = [line for line in secret if json.dumps(line)[1:-1] not in public and line not in public]
+    assert len(secret) > 100
+    leaked = [line for line in secret if line in everything or json.dumps(line)[1:-1] in everything]
+    assert leaked == []
+
+
+def test_check_in_the_release_runs_the_public_checks(release, capsys, monkeypatch):
+    monkeypatch.chdir(release)
+    # The untouched notebook: every public check fails, and it says that hidden checks come later.
+    assert main(["check", "ch4_approximations.ipynb"]) == 1
+    out = capsys.readouterr().out
+    assert "public checks" in out and "hidden checks" in out
+    # A finished notebook passes every public check.
+    solved = variant_notebook("ch4_approximations", release / "mine.ipynb", exercises_dir=EXERCISES)
+    row = check(solved).row
+    assert row["mode"] == "public" and row["score"] == row["max_score"] > 0
+    expected = sum(len(list(t.examples())) for t in TASKS4.tasks)
+    assert row["max_score"] == expected
+
+
+def test_the_committed_notebooks_are_the_released_ones():
+    for src in sources(EXERCISES):
+        assert student_path(src).exists()
