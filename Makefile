@@ -1,4 +1,4 @@
-# Two entry points for readers and developers: `make book` and `make test`.
+# Two entry points for readers and developers: `make book` and `make test`; and `make lab` for working on the exercises.
 # Each creates .venv and installs requirements.txt (pinned) the first time, or when the pins change.
 PYTHON ?= python3.11
 VENV := .venv
@@ -7,7 +7,7 @@ export PYVISTA_OFF_SCREEN := true
 export VTK_DEFAULT_OPENGL_WINDOW := vtkEGLRenderWindow
 export MPLBACKEND := Agg
 
-.PHONY: book test venv clean
+.PHONY: book test lab venv clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
@@ -23,6 +23,10 @@ book: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest
+
+# JupyterLab on the exercise notebooks (http://localhost:8888; Ctrl-C twice to stop).
+lab: $(STAMP)
+	$(VENV)/bin/jupyter lab --notebook-dir=exercises $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 clean:
 	rm -rf _build

@@ -1,9 +1,12 @@
-"""Measure grading throughput: N submissions, graded with `camtheory grade --jobs J`.
+"""Measure grading throughput and reproducibility: N submissions graded twice with `camtheory grade --jobs J`.
 
 The submissions cycle through the seven exercises; two in three are the
 instructor solutions (every task runs to the end) and one in three the
 untouched student notebook. Each submission runs in its own sandboxed
-process, exactly as in production; the figure includes writing the report.
+process, exactly as in production; the figure includes intake, the run, the
+diagnosis of failures, the similarity report and writing the report. The
+class is graded twice, with the course's own seed: the two reports must be
+identical apart from times.
 
     .venv/bin/python scripts/bench_grading.py            # 100 submissions, 2 jobs
     .venv/bin/python scripts/bench_grading.py -n 20 -j 1
@@ -12,15 +15,27 @@ process, exactly as in production; the figure includes writing the report.
 import argparse
 import json
 import os
+import platform
 import tempfile
 import time
 from pathlib import Path
 
 from camtheory.cli import main as camtheory_main
 from camtheory.grading.exercises import sources
+from camtheory.grading.report import read_report, stable_view
 from camtheory.grading.testing import variant_notebook
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def processor():
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def build_submissions(folder, n):
@@ -34,31 +49,42 @@ def build_submissions(folder, n):
     return paths
 
 
+def grade(paths, report, jobs):
+    start = time.perf_counter()
+    rc = camtheory_main(["grade", *map(str, paths), "--report", str(report), "--jobs", str(jobs), "--quiet",
+                         "--course", str(ROOT)])
+    return rc, time.perf_counter() - start
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("-n", type=int, default=100, help="number of submissions (default 100)")
     parser.add_argument("-j", "--jobs", type=int, default=2, help="parallel jobs (default 2)")
     args = parser.parse_args(argv)
+    load_before = os.getloadavg()
     with tempfile.TemporaryDirectory(prefix="camtheory-bench-") as tmp:
         folder = Path(tmp)
         paths = build_submissions(folder, args.n)
-        report = folder / "grades.json"
-        start = time.perf_counter()
-        rc = camtheory_main(["grade", *map(str, paths), "--report", str(report), "--jobs", str(args.jobs),
-                             "--quiet", "--seed", "1"])
-        elapsed = time.perf_counter() - start
-        doc = json.loads(report.read_text(encoding="utf-8"))
-    rows = doc["submissions"]
+        rc1, first = grade(paths, folder / "first.json", args.jobs)
+        rc2, second = grade(paths, folder / "second.json", args.jobs)
+        a, b = read_report(folder / "first.json"), read_report(folder / "second.json")
+    identical = stable_view(a) == stable_view(b)
+    rows = a["submissions"]
     per_exercise = {}
     for row in rows:
         per_exercise.setdefault(row["exercise"], []).append(row["seconds"])
-    print(f"machine: {os.cpu_count()} cores; exit status {rc}")
+    print(f"machine: {processor()}, {os.cpu_count()} cores; load average before {load_before[0]:.2f}, "
+          f"after {os.getloadavg()[0]:.2f}")
     for name, secs in sorted(per_exercise.items()):
         print(f"  {name:24s} {len(secs):3d} submissions, {sum(secs) / len(secs):.2f} s each on average")
     graded = sum(1 for r in rows if r["status"] == "graded")
-    print(f"graded {graded} of {len(rows)} submissions with --jobs {args.jobs} in {elapsed:.1f} s "
-          f"({args.n / elapsed:.1f} submissions per second)")
-    return 0 if rc == 0 and graded == len(rows) else 1
+    print(f"graded {graded} of {len(rows)} submissions with --jobs {args.jobs} in {first:.1f} s, "
+          f"then again in {second:.1f} s; the two reports are {'identical' if identical else 'DIFFERENT'} "
+          f"apart from times")
+    print(json.dumps({"submissions": len(rows), "jobs": args.jobs, "first_s": round(first, 1),
+                      "second_s": round(second, 1), "per_second": round(args.n / first, 1),
+                      "identical": identical}))
+    return 0 if rc1 == rc2 == 0 and graded == len(rows) and identical else 1
 
 
 if __name__ == "__main__":

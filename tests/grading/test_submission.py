@@ -10,8 +10,7 @@ from pathlib import Path
 import pytest
 
 from camtheory.grading import Grader
-from camtheory.grading.notebook import NotebookError, read_submission
-from camtheory.grading.spec import load_exercises
+from camtheory.grading.course import Course
 
 HIDDEN_DIR = Path(__file__).resolve().parent
 SUBMISSION_ENV = "CAMTHEORY_SUBMISSION"
@@ -23,15 +22,25 @@ def submission_path(config):
     return config.getoption("submission", default=None) or os.environ.get(SUBMISSION_ENV) or None
 
 
+def _grader():
+    return Grader(Course.find(start=HIDDEN_DIR), hidden_dir=HIDDEN_DIR)
+
+
 def _task_params(path):
     """(task, points) of the submission's exercise, or one param that reports why there are none."""
-    try:
-        exercise = read_submission(path).exercise
-        tasks = load_exercises(HIDDEN_DIR)[exercise].tasks
-    except (NotebookError, KeyError):
+    from camtheory.grading.intake import IntakeError, read_submission
+
+    grader = _grader()
+    _, exercise, _ = grader.decide_exercise(path)
+    if exercise is None:  # a student grading their own notebook: its metadata may name the exercise
+        try:
+            exercise = read_submission(path).claimed_exercise
+        except IntakeError:
+            exercise = None
+    if exercise not in grader.exercises:
         # One test that fails with the grader's reason (the row's status is then "error").
         return [pytest.param(None, id="not-gradable")]
-    return [pytest.param(t.function, id=f"{t.function}[{t.points}pt]") for t in tasks]
+    return [pytest.param(t.function, id=f"{t.function}[{t.points:g}pt]") for t in grader.exercises[exercise].tasks]
 
 
 def pytest_generate_tests(metafunc):
@@ -48,7 +57,9 @@ def pytest_generate_tests(metafunc):
 @pytest.fixture(scope="module")
 def graded(request):
     timeout = request.config.getoption("grading_timeout", default=10.0)
-    row = Grader(HIDDEN_DIR, timeout=timeout).grade(submission_path(request.config))
+    grader = _grader()
+    grader.timeout = float(timeout)
+    row = grader.grade(submission_path(request.config), trust_metadata=True)
     score = f"{row['score']}/{row['max_score']}" if row["status"] == "graded" else "not graded"
     print(f"\n{row['submission']}: {score}")
     return row
