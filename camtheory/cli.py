@@ -68,6 +68,10 @@ def _parser():
     g.add_argument("--resume", action="store_true",
                    help="keep the rows of an existing or interrupted report for unchanged submissions")
     g.add_argument("--jobs", type=_positive_int, default=1, help="submissions graded in parallel (default 1)")
+    g.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="grade on this Dask scheduler (tcp://host:8786) instead of local processes")
+    g.add_argument("--cluster", default=None, metavar="local:N",
+                   help="start a local Dask cluster of N workers for this run (a trial of --scheduler)")
     g.add_argument("--total-timeout", type=_positive_float, default=180.0,
                    help="wall-clock seconds for one submission (default 180)")
     g.add_argument("--tests", type=Path, default=None, help="hidden tests to use instead of the course's")

@@ -244,6 +244,39 @@ def local_target(url, origin, html_dir):
     return rel, unquote(parts.fragment)
 
 
+def download_problem(path):
+    """Why a linked download is not what a reader expects, or None.
+
+    A ``.ipynb`` link must give a notebook (nbformat 4 JSON with a list of cells, naming its exercise in
+    ``metadata.camtheory``); a ``.zip`` must be a readable archive holding a README.md and a notebook.
+    """
+    path = Path(path)
+    if path.suffix == ".ipynb":
+        try:
+            nb = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError) as exc:
+            return f"not a notebook ({type(exc).__name__})"
+        if not isinstance(nb, dict) or nb.get("nbformat") != 4 or not isinstance(nb.get("cells"), list):
+            return "not an nbformat 4 notebook with a list of cells"
+        if not nb["cells"] or not isinstance(nb.get("metadata", {}).get("camtheory", {}).get("exercise"), str):
+            return "a notebook without cells or without the exercise it belongs to"
+        return None
+    if path.suffix == ".zip":
+        import zipfile
+
+        try:
+            with zipfile.ZipFile(path) as zf:
+                names = zf.namelist()
+                bad = zf.testzip()
+        except (OSError, zipfile.BadZipFile) as exc:
+            return f"not a zip archive ({type(exc).__name__})"
+        if bad is not None:
+            return f"a damaged zip archive ({bad})"
+        if not any(n.endswith("README.md") for n in names) or not any(n.endswith(".ipynb") for n in names):
+            return "a zip without a README.md and a notebook"
+    return None
+
+
 def check_links(links, origin, html_dir, anchors_of):
     """Check the local links of one page.
 
@@ -273,6 +306,10 @@ def check_links(links, origin, html_dir, anchors_of):
         path = Path(html_dir) / rel
         if not path.is_file():
             problems.append(f"dead link {url[len(origin):]}: no file {rel}")
+            continue
+        why = download_problem(path)
+        if why:
+            problems.append(f"bad download {url[len(origin):]}: {why}")
             continue
         # "#top" scrolls to the top of any HTML document, with or without such an id.
         if fragment and fragment != "top" and rel.endswith(".html") and fragment not in anchors_of(rel):

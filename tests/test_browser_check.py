@@ -117,6 +117,30 @@ def test_check_links_reports_dead_files_and_missing_anchors(tmp_path):
     assert any("missing.html" in p for p in problems)
 
 
+def test_links_to_downloads_must_give_a_notebook_or_a_release(tmp_path):
+    import zipfile
+
+    good = write(tmp_path / "_downloads" / "a" / "ch1.ipynb",
+                 json.dumps({"nbformat": 4, "nbformat_minor": 5, "cells": [{"cell_type": "code"}],
+                             "metadata": {"camtheory": {"exercise": "ch1"}}}))
+    bad_json = write(tmp_path / "_downloads" / "b" / "ch2.ipynb", "<html>404</html>")
+    no_meta = write(tmp_path / "_downloads" / "c" / "ch3.ipynb", json.dumps({"nbformat": 4, "cells": [{}]}))
+    with zipfile.ZipFile(tmp_path / "release.zip", "w") as zf:
+        zf.writestr("release/README.md", "x")
+        zf.writestr("release/ch1.ipynb", "{}")
+    with zipfile.ZipFile(tmp_path / "empty.zip", "w") as zf:
+        zf.writestr("x.txt", "x")
+    write(tmp_path / "broken.zip", "not a zip")
+    assert bc.download_problem(good) is None and bc.download_problem(tmp_path / "release.zip") is None
+    assert "not a notebook" in bc.download_problem(bad_json)
+    assert "exercise" in bc.download_problem(no_meta)
+    assert "README.md" in bc.download_problem(tmp_path / "empty.zip")
+    assert "not a zip" in bc.download_problem(tmp_path / "broken.zip")
+    links = [f"{ORIGIN}/_downloads/a/ch1.ipynb", f"{ORIGIN}/_downloads/b/ch2.ipynb", f"{ORIGIN}/broken.zip"]
+    checked, problems = bc.check_links(links, ORIGIN, tmp_path, lambda rel: set())
+    assert checked == 3 and len(problems) == 2 and all(p.startswith("bad download") for p in problems)
+
+
 @pytest.mark.parametrize(("alt", "src", "missing"), [
     (None, "../_images/a.png", True),
     ("", "../_images/a.png", True),

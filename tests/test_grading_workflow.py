@@ -224,3 +224,18 @@ def test_check_in_the_release_runs_the_public_checks(release, capsys, monkeypatc
 def test_the_committed_notebooks_are_the_released_ones():
     for src in sources(EXERCISES):
         assert student_path(src).exists()
+
+
+def test_a_notebook_that_draws_random_numbers_gets_the_same_grade_twice(tmp_path):
+    # An answer that depends on random draws and on set order: wrong, but wrong the same way every time.
+    noisy = ("import random\n"
+             "def centroid_depth(R, T, X):\n"
+             "    jitter = random.random() + np.random.rand() + len({'a', 'b', 'c'}.__repr__()) * 0\n"
+             "    order = list({str(i) for i in range(20)})\n"
+             "    return float(np.asarray(T)[2]) + (jitter if order[0] < '5' else -jitter)\n")
+    path = variant_notebook("ch4_approximations", tmp_path / "ch4_approximations.ipynb", extra_cells=[noisy],
+                            exercises_dir=EXERCISES)
+    first, second = Grader(ROOT).grade(path), Grader(ROOT).grade(path)
+    a, b = _task(first, "centroid_depth"), _task(second, "centroid_depth")
+    assert a["points"] < a["max_points"]
+    assert a["groups"] == b["groups"]

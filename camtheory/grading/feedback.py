@@ -42,8 +42,10 @@ def _notes(row):
     for err in row.get("notebook_errors", []):
         if err["type"] == "NotImplementedError":
             continue  # an example cell calling a stub: the task lines say it already
-        where = f" ({err['where']})" if err.get("where") else ""
-        out.append(f"cell {err['cell']} raised {err['type']}: {err['message'][:200]}{where}")
+        where = err.get("where") or f"cell {err['cell']}"
+        message = f": {err['message'][:200]}" if err.get("message") else ""
+        why = " (a check of an example cell failed)" if err["type"] == "AssertionError" else ""
+        out.append(f"{where} raised {err['type']}{message}{why}")
     return out
 
 
@@ -59,16 +61,21 @@ def _case_lines(detail, label):
 
 
 def group_details(g):
-    """Lines of explanation for a failed group (shared by the three renderings)."""
+    """Lines of explanation for a failed group (shared by the three renderings).
+
+    The misconception first (what the answers point to), then the simplest
+    input that still fails, then the random case that found the failure.
+    """
     lines = []
-    if g.get("failure"):
-        lines += _case_lines(g["failure"], "failing case")
-    if g.get("simplest"):
-        lines += _case_lines(g["simplest"], "simplest failing case")
     m = g.get("misconception")
     if m:
         lines.append(f"likely misconception: {m['name']}. {m['explain']}")
         lines.append(f"  read: {m['section']}" + (f" ({m['url']})" if m.get("url") else ""))
+    if g.get("simplest"):
+        lines += _case_lines(g["simplest"], "simplest failing case")
+    if g.get("failure"):
+        label = "found by" if g.get("simplest") else "failing case"
+        lines += _case_lines(g["failure"], label)
     return lines
 
 

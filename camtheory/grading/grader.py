@@ -18,7 +18,6 @@ from times.
 
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor, as_completed
 
 from camtheory.grading import _child
 from camtheory.grading.course import Course, identify
@@ -154,16 +153,18 @@ class Grader:
             return student, resolved, "given"
         return student, named, "file name" if named else None
 
-    def grade(self, path, exercise=None, *, student=None, trust_metadata=False):
-        """Grade one notebook; always returns its row of the report, never raises.
+    def __getstate__(self):
+        # Sent to Dask workers: everything but the lock.
+        state = dict(self.__dict__)
+        state.pop("_lock")
+        return state
 
-        The exercise is the instructor's decision: `exercise` (``--exercise``),
-        else the course's naming pattern or the file's name. The notebook's
-        metadata only cross-checks it, except with ``trust_metadata=True``
-        (a student checking their own notebook).
-        """
-        start = time.monotonic()
-        row = {
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._lock = threading.Lock()
+
+    def _empty_row(self, path, student):
+        return {
             "submission": str(path),
             "student": student,
             "exercise": None,
@@ -177,8 +178,28 @@ class Grader:
             "flags": [],
             "seed": self.seed,
         }
+
+    def error_row(self, path, exercise, reason, student=None):
+        """The row of a submission that could not be graded, for `reason`."""
+        row = self._empty_row(path, student)
+        row["exercise"] = exercise
+        row["reason"] = reason
+        row["seconds"] = 0.0
+        return clean_row(row)
+
+    def grade(self, path, exercise=None, *, student=None, trust_metadata=False, submission_name=None,
+              decided_by=None):
+        """Grade one notebook; always returns its row of the report, never raises.
+
+        The exercise is the instructor's decision: `exercise` (``--exercise``),
+        else the course's naming pattern or the file's name. The notebook's
+        metadata only cross-checks it, except with ``trust_metadata=True``
+        (a student checking their own notebook).
+        """
+        start = time.monotonic()
+        row = self._empty_row(submission_name or path, student)
         try:
-            self._grade_into(row, path, exercise, student, trust_metadata)
+            self._grade_into(row, path, exercise, student, trust_metadata, decided_by)
         except Exception as exc:  # the grader reports its own failure in the row
             row["status"] = "error"
             row["reason"] = f"grader error: {type(exc).__name__}: {exc}"
@@ -193,8 +214,9 @@ class Grader:
         tasks = [{"function": t.function, "forbid": list(t.forbid)} for t in ex.tasks] if ex else []
         return read_submission(path, tasks)
 
-    def _grade_into(self, row, path, exercise, student, trust_metadata):
+    def _grade_into(self, row, path, exercise, student, trust_metadata, decided_by):
         named_student, name, how = self.decide_exercise(path, exercise)
+        how = decided_by or how
         row["student"] = student or named_student
         ex = self.exercises.get(name) if name else None
         try:
@@ -249,29 +271,31 @@ class Grader:
         row["similarity"] = {"code_hash": sub.code_hash, "fingerprints": list(sub.fingerprints),
                              "functions": {k: list(v) for k, v in sub.function_fingerprints.items()}}
 
-    def grade_many(self, paths, jobs=1, exercise=None, on_row=None):
-        """Grade notebooks, `jobs` at a time, each in its own processes; rows come back in order.
+    def items(self, paths, exercise=None):
+        """``{"path", "exercise", "student"}`` of each path, as the instructor's naming decides them."""
+        out = []
+        for p in paths:
+            student, name, how = self.decide_exercise(p, exercise)
+            out.append({"path": p, "exercise": name, "student": student, "decided_by": how})
+        return out
 
-        `on_row(index, row)` is called as each submission finishes.
+    def grade_many(self, paths, jobs=1, exercise=None, on_row=None, executor=None):
+        """Grade notebooks, `jobs` at a time (or on `executor`), each in its own processes; rows come back in order.
+
+        `on_row(index, row)` is called as each submission finishes. `executor`
+        is a callable ``executor(grader, items)`` yielding (index, row), such as
+        :func:`camtheory.grading.executors.dask` with its cluster bound.
         """
-        jobs = int(jobs)
-        if jobs < 1:
-            raise ValueError(f"jobs must be a positive integer, got {jobs}")
+        from camtheory.grading import executors
+
         paths = list(paths)
+        items = self.items(paths, exercise)
+        stream = executor(self, items) if executor is not None else executors.local(self, items, jobs)
         rows = [None] * len(paths)
-        if jobs == 1 or len(paths) <= 1:
-            for i, p in enumerate(paths):
-                rows[i] = self.grade(p, exercise)
-                if on_row:
-                    on_row(i, rows[i])
-            return rows
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(self.grade, p, exercise): i for i, p in enumerate(paths)}
-            for future in as_completed(futures):
-                i = futures[future]
-                rows[i] = future.result()
-                if on_row:
-                    on_row(i, rows[i])
+        for i, row in stream:
+            rows[i] = row
+            if on_row:
+                on_row(i, row)
         return rows
 
 

@@ -127,7 +127,8 @@ class GradeRun:
                 jf.write(json.dumps({"settings": settings, "row": row}) + "\n")
                 jf.flush()
 
-            grader.grade_many([paths[i] for i in todo], jobs=args.jobs, exercise=args.exercise, on_row=finished)
+            grader.grade_many([paths[i] for i in todo], jobs=args.jobs, exercise=args.exercise, on_row=finished,
+                              executor=self._executor())
 
         if args.task:
             rows = [self._merge(row, previous.get((row["submission"], row.get("digest")))) for row in rows]
@@ -153,6 +154,19 @@ class GradeRun:
         graded = sum(1 for r in rows if r["status"] == "graded")
         print(f"graded {graded} of {len(rows)} submission(s); report written to {clean_text(args.report)}")
         return 0
+
+    def _executor(self):
+        """None (local threads), or the Dask executor the command line asks for."""
+        scheduler, cluster = getattr(self.args, "scheduler", None), getattr(self.args, "cluster", None)
+        if scheduler is None and cluster is None:
+            return None
+        if scheduler is not None and cluster is not None:
+            raise ValueError("give either --scheduler or --cluster, not both")
+        from camtheory.grading import executors
+
+        if cluster is not None:
+            executors.parse_cluster(cluster)  # refuse a bad value before anything is graded
+        return lambda grader, items: executors.dask(grader, items, scheduler=scheduler, cluster=cluster)
 
     def _merge(self, row, old):
         """The old row with the regraded tasks replaced (``--task``); the new row if there is no old one."""

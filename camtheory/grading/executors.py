@@ -1,0 +1,170 @@
+"""Where submissions are graded: local threads (``--jobs``) or a Dask cluster (``--scheduler``, ``--cluster``).
+
+The unit of work is the same everywhere: one submission, graded by
+:meth:`Grader.grade` (intake child, sandboxed child, judging), one report
+row back. An executor only decides where that runs and yields ``(index,
+row)`` as submissions finish, so the report, the journal and ``--resume``
+work the same on one machine and on a cluster.
+
+On Dask the grader (the hidden tests with every reference and misconception
+answer already computed) travels to the workers once, scattered to all of
+them; each task then carries only one submission's bytes and its
+instructor-decided exercise. Workers need camtheory, numpy and sympy
+installed, not the course folder. A worker that dies in the middle of a
+submission costs a retry on another worker; a submission that ends
+workers ``MAX_ATTEMPTS`` times gets an error row of its own. Dask is
+imported only here, and only when a cluster is asked for.
+"""
+
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+
+from camtheory.grading.intake import IntakeError, open_regular
+
+#: Times a submission is sent to a worker before its row says it keeps ending workers.
+MAX_ATTEMPTS = 3
+
+
+def local(grader, items, jobs=1):
+    """Grade ``items`` (dicts with path, exercise, student) in `jobs` threads; yield (index, row) as they finish."""
+    jobs = int(jobs)
+    if jobs < 1:
+        raise ValueError(f"jobs must be a positive integer, got {jobs}")
+    if jobs == 1 or len(items) <= 1:
+        for i, item in enumerate(items):
+            yield i, _grade(grader, item)
+        return
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(_grade, grader, item): i for i, item in enumerate(items)}
+        for future in as_completed(futures):
+            yield futures[future], future.result()
+
+
+def _grade(grader, item):
+    return grader.grade(item["path"], item["exercise"], student=item.get("student"),
+                        decided_by=item.get("decided_by"))
+
+
+def grade_bytes(grader, data, name, exercise, student, decided_by):
+    """On a worker: grade one submission sent as bytes, as if it were the file `name`."""
+    with tempfile.TemporaryDirectory(prefix="camtheory-worker-") as tmp:
+        path = Path(tmp) / Path(name).name
+        path.write_bytes(data)
+        return grader.grade(path, exercise, student=student, submission_name=name, decided_by=decided_by)
+
+
+def _read(path):
+    """The bytes of a regular file (checked as intake checks it), or the IntakeError."""
+    fd, _ = open_regular(path)
+    with open(fd, "rb", closefd=True) as fh:
+        return fh.read()
+
+
+def _register_hidden_tests(grader):
+    # The hidden-test modules are loaded from files, not importable on a worker: send them by value.
+    import cloudpickle
+
+    for ex in grader.exercises.values():
+        module = sys.modules.get(f"camtheory_hidden_tests.{Path(ex.path).stem}")
+        if module is not None:
+            cloudpickle.register_pickle_by_value(module)
+
+
+def parse_cluster(text):
+    """Workers of ``--cluster local:N``."""
+    kind, _, n = str(text).partition(":")
+    if kind != "local" or not n.isdigit() or int(n) < 1:
+        raise ValueError(f"cluster must be local:N with N >= 1 workers, got {text!r}")
+    return int(n)
+
+
+def dask(grader, items, scheduler=None, cluster=None, on_client=None):
+    """Grade ``items`` on a Dask cluster; yield (index, row) as submissions finish.
+
+    Parameters
+    ----------
+    grader : Grader
+    items : list of dict
+        ``{"path", "exercise", "student"}`` with the exercise decided by the instructor.
+    scheduler : str, optional
+        Address of a running scheduler (``tcp://host:8786``).
+    cluster : str, optional
+        ``local:N``: start a LocalCluster of N single-threaded worker processes for the run.
+    on_client : callable, optional
+        Called with the Client once connected (tests use it to kill a worker).
+    """
+    import dask
+    from distributed import Client, LocalCluster
+    from distributed.client import as_completed as dask_completed
+
+    if (scheduler is None) == (cluster is None):
+        raise ValueError("give exactly one of scheduler (an address) and cluster (local:N)")
+    for ex in grader.exercises.values():
+        grader.prepare(ex)  # every answer computed here, once, before the grader travels
+    _register_hidden_tests(grader)
+    own = None
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0, "logging.distributed": "error"}):
+        if cluster is not None:
+            own = LocalCluster(n_workers=parse_cluster(cluster), threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40)
+            client = Client(own)
+        else:
+            client = Client(scheduler)
+        try:
+            if on_client is not None:
+                on_client(client)
+            shared = client.scatter(grader, broadcast=True, hash=False)
+            futures, attempts = {}, {}
+
+            def submit(i):
+                item = items[i]
+                attempts[i] = attempts.get(i, 0) + 1
+                future = client.submit(grade_bytes, shared, item["data"], item["name"], item["exercise"],
+                                       item.get("student"), item.get("decided_by"), pure=False,
+                                       key=f"grade-{i}-{attempts[i]}")
+                futures[future] = i
+                return future
+
+            window = 4 * max(1, len(client.scheduler_info().get("workers", {})) or 1)
+            order = iter(range(len(items)))
+            queue = dask_completed()
+
+            def feed(n):
+                # Read and send at most `n` more submissions: memory stays bounded for any class size.
+                rows = []
+                while n > 0:
+                    i = next(order, None)
+                    if i is None:
+                        break
+                    item = items[i]
+                    try:
+                        item["data"], item["name"] = _read(item["path"]), str(item["path"])
+                    except IntakeError:
+                        # Not a regular file: its row is written here, without a worker.
+                        rows.append((i, _grade(grader, item)))
+                        continue
+                    queue.add(submit(i))
+                    n -= 1
+                return rows
+
+            yield from feed(window)
+            for future in queue:
+                i = futures.pop(future)
+                try:
+                    row = future.result()
+                except Exception as exc:  # the worker died, or the task could not run there
+                    if attempts[i] < MAX_ATTEMPTS:
+                        queue.add(submit(i))
+                        continue
+                    row = grader.error_row(items[i]["path"], items[i]["exercise"],
+                                           f"grading this submission ended the worker {attempts[i]} times "
+                                           f"({type(exc).__name__}); it was not graded")
+                items[i].pop("data", None)
+                yield i, row
+                yield from feed(1)
+        finally:
+            client.close()
+            if own is not None:
+                own.close()
