@@ -105,7 +105,10 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
         grader.prepare(ex)  # every answer computed here, once, before the grader travels
     _register_hidden_tests(grader)
     own = None
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0, "logging.distributed": "error"}):
+    # Our own retries count the attempts of each submission (allowed-failures 0), and each worker holds only
+    # the submission it runs (worker-saturation 1.0), so a worker's death costs nobody else an attempt.
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0, "distributed.scheduler.worker-saturation": 1.0,
+                          "logging.distributed": "error"}):
         if cluster is not None:
             own = LocalCluster(n_workers=parse_cluster(cluster), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=40)

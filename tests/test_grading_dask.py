@@ -1,0 +1,152 @@
+"""Grading on Dask (issue 17): the same report as local processes, and no row lost when workers die.
+
+A LocalCluster of two single-threaded worker processes grades 50 submissions
+(solutions, untouched notebooks and planted mistakes of four exercises). The
+report must equal the one of ``--jobs 2`` on the same machine (scores,
+statuses, feedback; only times differ); killing a worker in the middle of the
+run must still give all 50 rows; a submission whose worker is killed every time
+it runs must get an error row of its own while every other row is graded.
+"""
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("distributed")
+
+from camtheory.grading import executors  # noqa: E402
+from camtheory.grading.course import Course  # noqa: E402
+from camtheory.grading.grader import Grader  # noqa: E402
+from camtheory.grading.report import stable_view  # noqa: E402
+from camtheory.grading.testing import plant_notebook, variant_notebook  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+COURSE = Course.find(ROOT)
+EXERCISES = ("ch1_pinhole", "ch2_frames", "ch4_approximations", "ch6_rotations")
+N = 50
+
+
+@pytest.fixture(scope="module")
+def klass(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("dask-class")
+    hidden = COURSE.exercises()
+    paths = []
+    for i in range(N):
+        kind = i % 3
+        name = EXERCISES[i % len(EXERCISES)] if kind < 2 else "ch4_approximations"
+        path = folder / f"s{i:02d}_{name}.ipynb"
+        # Submissions 3 and 10 take a few seconds, so that the tests can kill their worker while they run.
+        slow = ["import time\ntime.sleep(4)"] if i in (3, 10) else []
+        if kind == 0:
+            variant_notebook(name, path, extra_cells=slow, exercises_dir=COURSE.exercises_dir)
+        elif kind == 1:
+            variant_notebook(name, path, variant="student", extra_cells=slow, exercises_dir=COURSE.exercises_dir)
+        else:
+            task = hidden[name].tasks[i % len(hidden[name].tasks)]
+            m = task.misconceptions[i % len(task.misconceptions)]
+            plant_notebook(name, path, task.function, m.plant_source(task.function),
+                           exercises_dir=COURSE.exercises_dir)
+        paths.append(path)
+    return paths
+
+
+@pytest.fixture(scope="module")
+def grader():
+    return Grader(COURSE)
+
+
+def _doc(rows):
+    return stable_view({"submissions": rows})
+
+
+@pytest.fixture(scope="module")
+def local_rows(grader, klass):
+    return grader.grade_many(klass, jobs=2)
+
+
+def test_a_local_cluster_gives_the_report_of_local_processes(grader, klass, local_rows):
+    rows = grader.grade_many(klass, executor=lambda g, items: executors.dask(g, items, cluster="local:2"))
+    assert len(rows) == N and all(r["status"] == "graded" for r in rows)
+    assert _doc(rows) == _doc(local_rows)
+
+
+def _kill_when(client, predicate, times, stop):
+    """Kill the worker process (SIGKILL) whose running tasks match `predicate`, up to `times` times."""
+    killed = []
+
+    def loop():
+        while len(killed) < times and not stop.is_set():
+            try:
+                processing = client.processing()
+                pids = client.run(os.getpid)
+            except Exception:
+                time.sleep(0.2)
+                continue
+            for worker, keys in processing.items():
+                if any(predicate(k) for k in keys) and worker in pids:
+                    try:
+                        os.kill(pids[worker], signal.SIGKILL)
+                        killed.append(worker)
+                    except ProcessLookupError:
+                        pass
+                    time.sleep(0.5)
+                    break
+            time.sleep(0.1)
+
+    thread = threading.Thread(target=loop, daemon=True)
+    thread.start()
+    return thread, killed
+
+
+def test_killing_a_worker_mid_run_loses_no_row(grader, klass, local_rows):
+    stop, state = threading.Event(), {}
+
+    def on_client(client):
+        # Kill whichever worker runs submission 10, once.
+        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith("grade-10-"), 1, stop)
+
+    rows = grader.grade_many(klass, executor=lambda g, items: executors.dask(g, items, cluster="local:2",
+                                                                            on_client=on_client))
+    stop.set()
+    assert len(state["killed"]) == 1
+    assert len(rows) == N and all(r["status"] == "graded" for r in rows)
+    assert _doc(rows) == _doc(local_rows)
+
+
+def test_a_submission_that_keeps_ending_workers_gets_its_own_error_row(grader, klass):
+    stop, state = threading.Event(), {}
+    few = klass[:6]
+
+    def on_client(client):
+        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith("grade-3-"),
+                                                      executors.MAX_ATTEMPTS, stop)
+
+    rows = grader.grade_many(few, executor=lambda g, items: executors.dask(g, items, cluster="local:2",
+                                                                          on_client=on_client))
+    stop.set()
+    assert len(state["killed"]) == executors.MAX_ATTEMPTS
+    assert rows[3]["status"] == "error" and "ended the worker 3 times" in rows[3]["reason"]
+    assert all(r["status"] == "graded" for i, r in enumerate(rows) if i != 3)
+
+
+def test_without_a_cluster_dask_is_not_imported():
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom camtheory.grading.grader import Grader\n"
+            f"g = Grader({str(ROOT)!r})\n"
+            "print(any(m.split('.')[0] in ('dask', 'distributed') for m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"
+
+
+def test_a_bad_cluster_is_refused_before_grading(tmp_path, capsys):
+    from camtheory.cli import main
+
+    assert main(["grade", str(tmp_path / "x.ipynb"), "--report", str(tmp_path / "r.json"), "--cluster", "remote:2",
+                 "--course", str(ROOT)]) == 2
+    assert "local:N" in capsys.readouterr().err
