@@ -109,6 +109,14 @@ def physical_behind_refused(correct):
     return physical_projection
 
 
+def physical_no_checks(correct):
+    def physical_projection(Xc, f):
+        X = np.asarray(Xc, dtype=float).reshape(-1, 3)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return -f * X[:, :2] / X[:, 2:]
+    return physical_projection
+
+
 def virtual_physical_sign(correct):
     def virtual_projection(Xc, f):
         return -np.asarray(correct(Xc, f))
@@ -137,6 +145,14 @@ def virtual_behind_refused(correct):
         if np.any(np.asarray(Xc, dtype=float).reshape(-1, 3)[:, 2] < 0):
             raise ValueError("Xc must not contain points behind the camera")
         return correct(Xc, f)
+    return virtual_projection
+
+
+def virtual_no_checks(correct):
+    def virtual_projection(Xc, f):
+        X = np.asarray(Xc, dtype=float).reshape(-1, 3)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return f * X[:, :2] / X[:, 2:]
     return virtual_projection
 
 
@@ -226,6 +242,15 @@ def image_no_focus_check(correct):
     return thin_lens_image_distance
 
 
+def image_no_checks(correct):
+    def thin_lens_image_distance(f, zo):
+        z = np.asarray(zo, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zi = f * z / (z - f)
+        return float(zi) if zi.ndim == 0 else zi
+    return thin_lens_image_distance
+
+
 # ---------------------------------------------------------------------------------------------
 # Task 4: the thin lens, object distance
 # ---------------------------------------------------------------------------------------------
@@ -309,6 +334,15 @@ def object_sign_flipped(correct):
     return thin_lens_object_distance
 
 
+def object_no_checks(correct):
+    def thin_lens_object_distance(f, zi):
+        z = np.asarray(zi, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zo = f * z / (z - f)
+        return float(zo) if zo.ndim == 0 else zo
+    return thin_lens_object_distance
+
+
 # ---------------------------------------------------------------------------------------------
 # Task 5: the relative excess (zi - f) / f
 # ---------------------------------------------------------------------------------------------
@@ -375,6 +409,14 @@ def excess_sign_slip(correct):
     return image_distance_excess
 
 
+def excess_no_checks(correct):
+    def image_distance_excess(f, zo):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            e = f / (np.asarray(zo, dtype=float) - f)
+        return float(e) if e.ndim == 0 else e
+    return image_distance_excess
+
+
 TASKS = [
     Task("physical_projection", _physical, [
         Group("points in front of the camera", 1, front_cases, front_simple),
@@ -392,6 +434,9 @@ TASKS = [
         Misconception("points behind the camera refused", "A point with zc < 0 has an image by the same "
                       "formula (no real camera sees it, but the formula holds): project it, do not raise.",
                       PHYSICAL, physical_behind_refused),
+        Misconception("no input checks", "Your function returns numbers for f <= 0 and for a point with zc = 0: "
+                      "raise ValueError for both (no image plane, or an image at infinity).", PHYSICAL,
+                      physical_no_checks),
     ]),
     Task("virtual_projection", _virtual, [
         Group("points in front of the camera", 0.5, front_cases, front_simple),
@@ -409,6 +454,9 @@ TASKS = [
         Misconception("points behind the camera refused", "A point with zc < 0 has an image by the same "
                       "formula (no real camera sees it, but the formula holds): project it, do not raise.",
                       VIRTUAL, virtual_behind_refused),
+        Misconception("no input checks", "Your function returns numbers for f <= 0 and for a point with zc = 0: "
+                      "raise ValueError for both (no image plane, or an image at infinity).", VIRTUAL,
+                      virtual_no_checks),
     ]),
     Task("thin_lens_image_distance", pinhole.thin_lens_image_distance, [
         Group("objects beyond the focal length", 1, beyond_focus_cases, beyond_focus_simple),
@@ -426,6 +474,9 @@ TASKS = [
                       image_virtual_refused),
         Misconception("no check of zo = f", "An object at zo = f has its image at infinity: raise ValueError "
                       "instead of returning inf.", LENS, image_no_focus_check),
+        Misconception("no input checks", "Your function returns numbers for every input: raise ValueError for "
+                      "f <= 0, for zo <= 0 (no real object) and for zo = f (an image at infinity).", LENS,
+                      image_no_checks),
     ]),
     Task("thin_lens_object_distance", pinhole.thin_lens_object_distance, [
         Group("real images (zi > f)", 1, real_image_cases, real_image_simple),
@@ -444,6 +495,9 @@ TASKS = [
         Misconception("sign slip: 1/zo = 1/zi - 1/f", "Your zo has the opposite sign of the right one: "
                       "1/zo = 1/f - 1/zi, so zo = f zi / (zi - f), positive for a real object.", LENS,
                       object_sign_flipped),
+        Misconception("no input checks", "Your function returns numbers for every input: raise ValueError for "
+                      "f <= 0, for zi = f (an object at infinity) and for 0 <= zi < f (no real object).", LENS,
+                      object_no_checks),
     ]),
     Task("image_distance_excess", pinhole.image_distance_excess, [
         Group("near objects", 1, near_cases, near_simple),
@@ -462,5 +516,7 @@ TASKS = [
         Misconception("sign slip in the thin lens", "Your excess is -f / (zo + f), from zi = f zo / (zo + f); "
                       "the thin lens gives zi = f zo / (zo - f), so the excess is f / (zo - f).", LENS,
                       excess_sign_slip),
+        Misconception("no input checks", "Your excess is right where it exists, but f <= 0, zo <= 0 and zo = f "
+                      "must raise ValueError, as in task 3.", LENS, excess_no_checks),
     ]),
 ]

@@ -205,6 +205,14 @@ def image_no_zero_check(correct):
     return camera_to_image
 
 
+def image_no_checks(correct):
+    def camera_to_image(Xc, f):
+        X = np.asarray(Xc, dtype=float).reshape(-1, 3)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return f * X[:, :2] / X[:, 2:]
+    return camera_to_image
+
+
 # ---------------------------------------------------------------------------------------------
 # Tasks 3 and 4: image plane to pixels and back
 # ---------------------------------------------------------------------------------------------
@@ -274,6 +282,12 @@ def to_pixel_divided(correct):
     return image_to_pixel
 
 
+def to_pixel_no_check(correct):
+    def image_to_pixel(U, sx, sy, c0, r0):
+        return np.asarray(U, dtype=float).reshape(-1, 2) * np.array([sx, sy]) + np.array([c0, r0])
+    return image_to_pixel
+
+
 def to_image_cases(rng):
     yield Case(args=(rng.uniform(0, 1000, (9, 2)), *_pixel_parameters(rng)))
     yield Case(args=(rng.uniform(0, 1000, 2), *_pixel_parameters(rng)), note="a single pixel of shape (2,)")
@@ -317,6 +331,13 @@ def to_image_multiplied(correct):
     def pixel_to_image(p, sx, sy, c0, r0):
         correct(p, sx, sy, c0, r0)  # the same input checks
         return (np.asarray(p, dtype=float).reshape(-1, 2) - np.array([c0, r0])) * np.array([sx, sy])
+    return pixel_to_image
+
+
+def to_image_no_check(correct):
+    def pixel_to_image(p, sx, sy, c0, r0):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return (np.asarray(p, dtype=float).reshape(-1, 2) - np.array([c0, r0])) / np.array([sx, sy])
     return pixel_to_image
 
 
@@ -424,6 +445,18 @@ def collinearity_no_warning(correct):
     return collinearity
 
 
+def collinearity_no_zero_check(correct):
+    def collinearity(X, f, sx, sy, c0, r0, R, T):
+        X = np.asarray(X, dtype=float).reshape(-1, 3)
+        R, T = np.asarray(R, dtype=float), np.asarray(T, dtype=float)
+        Xc = X @ R.T + T
+        if np.all(Xc[:, 2] != 0):
+            return correct(X, f, sx, sy, c0, r0, R, T)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.column_stack([sx * f * Xc[:, 0] / Xc[:, 2] + c0, sy * f * Xc[:, 1] / Xc[:, 2] + r0])
+    return collinearity
+
+
 TASKS = [
     Task("object_to_camera", frames.object_to_camera, [
         Group("random poses", 1.5, pose_cases, pose_simple),
@@ -465,6 +498,9 @@ TASKS = [
         Misconception("no check of zc = 0", "A point with zc = 0 lies on the camera plane and has its image at "
                       "infinity: raise ValueError instead of returning inf or nan.", IMAGE_PLANE,
                       image_no_zero_check),
+        Misconception("no input checks or warnings", "Your function returns numbers for f = 0 and zc = 0 "
+                      "and stays silent for zc < 0: raise ValueError for the first two and warn for the third.",
+                      IMAGE_PLANE, image_no_checks),
     ]),
     Task("image_to_pixel", frames.image_to_pixel, [
         Group("random image points", 0.75, to_pixel_cases, to_pixel_simple),
@@ -479,6 +515,8 @@ TASKS = [
                       to_pixel_principal_point_scaled),
         Misconception("divided by the scale", "Your pixels are u / sx + c0; sx counts pixels per unit length, "
                       "so lengths are multiplied by it: c = sx u + c0.", PIXELS, to_pixel_divided),
+        Misconception("no check of sx, sy = 0", "A zero scale sends every point to one column or row of "
+                      "pixels, which no sensor does: raise ValueError.", PIXELS, to_pixel_no_check),
     ]),
     Task("pixel_to_image", frames.pixel_to_image, [
         Group("random pixels", 0.75, to_image_cases, to_image_simple),
@@ -493,6 +531,8 @@ TASKS = [
                       to_image_principal_point_after),
         Misconception("multiplied by the scale", "Your u is (c - c0) sx; going back from pixels to lengths "
                       "divides by the pixels per unit length: u = (c - c0) / sx.", PIXELS, to_image_multiplied),
+        Misconception("no check of sx, sy = 0", "With a zero scale the division has no answer: raise "
+                      "ValueError instead of returning inf or nan.", PIXELS, to_image_no_check),
     ]),
     Task("collinearity", frames.collinearity, [
         Group("points in front of the camera", 2, collinearity_front_cases, collinearity_front_simple),
@@ -518,5 +558,8 @@ TASKS = [
         Misconception("no warning for points behind the camera", "Your values are right, but points with a "
                       "negative depth must also be announced with warnings.warn(...).", IMAGE_PLANE,
                       collinearity_no_warning),
+        Misconception("no check of zero depth", "A point with depth r31 x + r32 y + r33 z + tz = 0 lies on the "
+                      "camera plane and has no pixel: raise ValueError instead of returning inf or nan.",
+                      COLLINEARITY, collinearity_no_zero_check),
     ]),
 ]

@@ -119,6 +119,12 @@ def W_negative_f_refused(correct):
     return intrinsic_matrix
 
 
+def W_no_check(correct):
+    def intrinsic_matrix(f, sx, sy, c0, r0):
+        return np.array([[f * sx, 0.0, c0], [0.0, f * sy, r0], [0.0, 0.0, 1.0]])
+    return intrinsic_matrix
+
+
 # ---------------------------------------------------------------------------------------------
 # Task 2: M
 # ---------------------------------------------------------------------------------------------
@@ -340,6 +346,17 @@ def project_divided_by_z(correct):
     return project_homogeneous
 
 
+def project_no_zero_check(correct):
+    def project_homogeneous(P, X):
+        X = np.asarray(X, dtype=float).reshape(-1, 3)
+        H = np.hstack([X, np.ones((len(X), 1))]) @ np.asarray(P, dtype=float).T
+        if np.all(H[:, 2] != 0):
+            return correct(P, X)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return H[:, :2] / H[:, 2:]
+    return project_homogeneous
+
+
 # ---------------------------------------------------------------------------------------------
 # Tasks 5 and 6: W, R, T and the centre from P
 # ---------------------------------------------------------------------------------------------
@@ -465,6 +482,31 @@ def decompose_rq_signs_not_fixed(correct):
     return decompose_projection_matrix
 
 
+def decompose_T_sign(correct):
+    def decompose_projection_matrix(P):
+        W, R, T = correct(P)
+        if np.linalg.det(np.asarray(P, dtype=float)[:, :3]) < 0:
+            return W, R, -np.asarray(T)
+        return W, R, T
+    return decompose_projection_matrix
+
+
+def decompose_no_check(correct):
+    def decompose_projection_matrix(P):
+        P = np.asarray(P, dtype=float)
+        if np.linalg.det(P[:, :3]) < 0:
+            P = -P
+        A = P[:, :3]
+        s = np.linalg.norm(A[2])
+        a1, a2, r3 = A[0] / s, A[1] / s, A[2] / s
+        c0, r0 = a1 @ r3, a2 @ r3
+        b1, b2 = a1 - c0 * r3, a2 - r0 * r3
+        fsx, fsy = np.linalg.norm(b1), np.linalg.norm(b2)
+        W = np.array([[fsx, 0.0, c0], [0.0, fsy, r0], [0.0, 0.0, 1.0]])
+        return W, np.vstack([b1 / fsx, b2 / fsy, r3]), np.linalg.solve(W, P[:, 3] / s)
+    return decompose_projection_matrix
+
+
 def center_is_T(correct):
     def camera_center(P):
         correct(P)  # the same check of the left block
@@ -500,6 +542,20 @@ def center_sign(correct):
     return camera_center
 
 
+def center_no_check(correct):
+    def camera_center(P):
+        P = np.asarray(P, dtype=float)
+        if np.linalg.det(P[:, :3]) < 0:
+            P = -P
+        A = P[:, :3] / np.linalg.norm(P[2, :3])
+        c0, r0 = A[0] @ A[2], A[1] @ A[2]
+        b1, b2 = A[0] - c0 * A[2], A[1] - r0 * A[2]
+        R = np.vstack([b1 / np.linalg.norm(b1), b2 / np.linalg.norm(b2), A[2]])
+        W = np.array([[np.linalg.norm(b1), 0.0, c0], [0.0, np.linalg.norm(b2), r0], [0.0, 0.0, 1.0]])
+        return -R.T @ np.linalg.solve(W, P[:, 3] / np.linalg.norm(P[2, :3]))
+    return camera_center
+
+
 TASKS = [
     Task("intrinsic_matrix", camera.intrinsic_matrix, [
         Group("random parameters", 0.75, intrinsic_cases, intrinsic_simple),
@@ -516,6 +572,8 @@ TASKS = [
                       "diagonal of W is (f sx, f sy, 1).", MATRICES, W_without_f),
         Misconception("negative f refused", "Here only f = 0 makes W singular: a negative f is a valid "
                       "(inverted) camera, so build its W instead of raising.", MATRICES, W_negative_f_refused),
+        Misconception("no check of f, sx, sy = 0", "With f, sx or sy zero, det W = f^2 sx sy = 0 and W "
+                      "cannot be part of a camera: raise ValueError.", MATRICES, W_no_check),
     ]),
     Task("exterior_matrix", camera.exterior_matrix, [
         Group("random poses", 0.75, exterior_cases, exterior_simple),
@@ -562,6 +620,9 @@ TASKS = [
         Misconception("divided by the object's z", "Your pixels are divided by the point's z in the object "
                       "frame; lambda is the third entry of P (x, y, z, 1), the camera-frame depth.", HOMOGENEOUS,
                       project_divided_by_z),
+        Misconception("no check of lambda = 0", "A point with lambda = 0 lies on the camera plane and has no "
+                      "pixel: raise ValueError instead of returning inf or nan.", HOMOGENEOUS,
+                      project_no_zero_check),
     ]),
     Task("decompose_projection_matrix", _decompose, [
         Group("P = s W [R T] with s > 0", 1.5, positive_scale_cases, positive_scale_simple),
@@ -581,6 +642,12 @@ TASKS = [
         Misconception("RQ signs not fixed", "Your W has a negative diagonal entry or your R has det -1: an RQ "
                       "decomposition is unique only up to signs; flip pairs of signs so that f sx, f sy > 0 and "
                       "det R = +1.", DECOMPOSITION, decompose_rq_signs_not_fixed),
+        Misconception("T divided by |s|", "For s < 0 your W and R are right but T has the wrong sign: the last "
+                      "column of P is s W T, so divide it by s with its sign, not by |s|.", DECOMPOSITION,
+                      decompose_T_sign),
+        Misconception("no check of a singular block", "A P whose left 3x3 block is singular is not a camera "
+                      "(det W R = 0): raise ValueError instead of returning a decomposition.", PMATRIX,
+                      decompose_no_check),
     ]),
     Task("camera_center", _center, [
         Group("P = s W [R T] with s > 0 or s < 0", 0.75, any_scale_cases, any_scale_simple),
@@ -593,5 +660,7 @@ TASKS = [
                       "R^T: C = -R^T T.", CENTRE, center_R_not_transposed),
         Misconception("the sign of the centre", "Your centre is R^T T; the centre is the point with "
                       "R C + T = 0, so C = -R^T T.", CENTRE, center_sign),
+        Misconception("no check of a singular block", "A P whose left 3x3 block is singular is not a camera "
+                      "and has no single centre: raise ValueError.", PMATRIX, center_no_check),
     ]),
 ]
