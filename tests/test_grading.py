@@ -182,12 +182,11 @@ MISTAKES = [
      "    return float(d(A, C) / d(B, C) / (d(A, D) / d(B, D)))\n",
      "expected"),
     ("ch7_invariants", "chasles_proof",  # right value, but not simplified: t is still there
-     "def chasles_proof():\n    t, a, b, c, d = sp.symbols('t a b c d', real=True)\n"
-     "    point = lambda s: sp.Matrix([(1 - s**2) / (1 + s**2), 2 * s / (1 + s**2)])\n"
+     "def chasles_proof(P, A, B, C, D, t):\n"
      "    det = lambda u, w: u[0] * w[1] - u[1] * w[0]\n"
-     "    va, vb, vc, vd = (point(s) - point(t) for s in (a, b, c, d))\n"
+     "    va, vb, vc, vd = (X - P for X in (A, B, C, D))\n"
      "    return det(va, vc) * det(vb, vd) / (det(vb, vc) * det(va, vd))\n",
-     "should cancel"),
+     "still contains t"),
 ]
 
 
