@@ -4,6 +4,12 @@ Each function either returns a clean float array or raises a ValueError that
 names the argument, what was expected and what was received. Checking once at
 the public boundary keeps the numeric code free of defensive branches.
 
+The first part checks plain values (numbers, arrays, points, flags); the later
+parts check what several chapters share: rotations and poses, the intrinsic and
+projection matrices, batches of points and values that broadcast together,
+conics, and grey-level images. A check that only one module needs stays in that
+module.
+
 What counts as numeric: real numbers of any numpy integer or float dtype,
 nested lists of them, and object arrays of real numbers (e.g. sympy numbers).
 Booleans, complex numbers, strings and None are rejected rather than
@@ -15,8 +21,18 @@ import numbers
 
 import numpy as np
 
+from camtheory._numeric import unit_size
+
 #: Tolerance used to decide whether a matrix is a rotation (orthonormal, det +1).
 ROTATION_ATOL = 1e-6
+
+#: Tolerance for the structural entries of an intrinsic matrix: absolute for the last row
+#: (0, 0, 1), relative to max(|f sx|, |f sy|) for W[1, 0]; also the tolerance of the
+#: structural zeros in the last row of a non-perspective projection matrix, relative to p34.
+INTRINSIC_RTOL = 1e-12
+
+#: Largest relative asymmetry accepted in a conic matrix (rounding noise is symmetrised away).
+SYMMETRY_RTOL = 1e-9
 
 
 def _describe(a):
@@ -143,7 +159,7 @@ def as_array(a, name, tail, allow_batch=True):
     return check_finite(arr, name)
 
 
-def as_points(X, name="X", dim=3, allow_empty=True, finite=True):
+def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
     """Return points as a finite (N, dim) float array.
 
     A single point of shape ``(dim,)`` is accepted and returned as ``(1, dim)``.
@@ -157,8 +173,10 @@ def as_points(X, name="X", dim=3, allow_empty=True, finite=True):
     dim : int
         Number of coordinates per point.
     allow_empty : bool
-        If False, N = 0 raises ValueError. The numeric core passes False:
-        projecting no points is almost always a caller's mistake upstream.
+        If False (the default), N = 0 raises ValueError: projecting no points
+        is almost always a caller's mistake upstream. True for the few
+        callers to which an empty set is a legitimate answer (no corners
+        detected in an image).
     finite : bool
         If False, NaN and infinity are let through: for a caller that checks
         finiteness itself on the way (with :func:`check_finite`, for the same
@@ -244,3 +262,161 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     if np.any(det < 0):
         raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {float(np.min(det)):.6g} (a reflection)")
     return R
+
+
+def broadcast_shapes(shapes, what="shapes"):
+    """Broadcast the named shapes (a dict name -> shape), or raise ValueError naming the arguments.
+
+    `what` says which shapes broadcast, e.g. ``"leading shapes"`` when the
+    trailing axes hold matrices or vectors.
+    """
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        names = list(shapes)
+        joined = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+        got = ", ".join(f"{k} {v}" for k, v in shapes.items())
+        raise ValueError(f"{joined} must have broadcastable {what}, got {got}") from None
+
+
+# ----------------------------------------------------------------- poses and camera matrices
+
+
+def as_translation(T, name="T"):
+    """A translation ``(tx, ty, tz)``: a finite array of shape (3,)."""
+    return as_array(T, name, (3,), allow_batch=False)
+
+
+def as_pose(R, T):
+    """The pose ``(R, T)`` of eq. 1: one rotation matrix and one translation."""
+    return as_rotation(R, "R", allow_batch=False), as_translation(T)
+
+
+def focal_products(f, sx, sy):
+    """``f sx`` and ``f sy`` (the diagonal of W), refused when they overflow or underflow to 0."""
+    products = []
+    for name, value in (("sx", sx), ("sy", sy)):
+        prod = f * value
+        if not np.isfinite(prod) or prod == 0:
+            raise ValueError(
+                f"f and {name} must have a product f {name} (an entry of W) that is finite and nonzero in "
+                f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {prod:g}"
+            )
+        products.append(prod)
+    return products
+
+
+def as_intrinsic(W, name="W"):
+    """Return W as a (3, 3) float array of the form [[a, skew, c0], [0, b, r0], [0, 0, 1]], a and b nonzero."""
+    W = as_array(W, name, (3, 3), allow_batch=False)
+    # The last row (0, 0, 1) maps a camera point to its depth: it is dimensionless, so its
+    # tolerance is absolute; W[1, 0] is compared with the pixel scales f sx, f sy. (A tolerance
+    # relative to max|W| used to let W[2, 2] = 1.5 through once f sx was 1e13.)
+    row_error = float(np.abs(W[2] - [0.0, 0.0, 1.0]).max())
+    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), np.finfo(float).tiny)
+    if row_error > INTRINSIC_RTOL or lower_error > INTRINSIC_RTOL:
+        raise ValueError(
+            f"{name} must be an intrinsic matrix [[f sx, skew, c0], [0, f sy, r0], [0, 0, 1]], "
+            f"got {W.tolist()}"
+        )
+    for (i, j), what in (((0, 0), "f sx"), ((1, 1), "f sy")):
+        if W[i, j] == 0:
+            raise ValueError(f"{name} is singular: {name}[{i}, {j}] = {what} must be nonzero, got 0")
+    return W
+
+
+def positive_depth(value, name, quantity=None):
+    """Check that a reference depth is positive; `quantity` is how it follows from argument `name`."""
+    if not value > 0:
+        if quantity is None:
+            raise ValueError(f"{name} must be positive (a depth in front of the camera), got {name} = {value:.6g}")
+        raise ValueError(f"{name} must lie in front of the camera ({quantity} > 0), got {quantity} = {value:.6g}")
+    return value
+
+
+def as_projection_matrix(P, name="P"):
+    """A 3x4 projection matrix: a finite array of shape (3, 4)."""
+    return as_array(P, name, (3, 4), allow_batch=False)
+
+
+def as_affine_projection_matrix(P, name="P"):
+    """Return P as a (3, 4) array with last row (0, 0, 0, p34), p34 nonzero."""
+    P = as_projection_matrix(P, name)
+    # Relative to p34, the constant depth, not to max|P|: pixel scales of 1e10 in the first rows
+    # used to let a depth row (1e-3, 0, 0, 10) pass, and its x-dependence was silently dropped.
+    if P[2, 3] == 0 or np.any(np.abs(P[2, :3]) > INTRINSIC_RTOL * abs(float(P[2, 3]))):
+        raise ValueError(
+            f"{name} must be a non-perspective projection matrix with last row (0, 0, 0, p34), "
+            f"p34 nonzero, got last row {P[2].tolist()}"
+        )
+    return P
+
+
+# ----------------------------------------------------------------- batches of points and values (chapter 7)
+
+
+def broadcast_arrays(arrays, names):
+    """Broadcast `arrays` together (their batch axes; the coordinate axes already agree)."""
+    shape = broadcast_shapes({n: a.shape for n, a in zip(names, arrays)})
+    return [np.broadcast_to(a, shape) for a in arrays]
+
+
+def as_point_arrays(arrays, names, dims):
+    """Return finite float point arrays of one common dimension in `dims`, broadcast together."""
+    out = []
+    for a, name in zip(arrays, names):
+        arr = as_float_array(a, name)
+        if arr.ndim < 1 or arr.shape[-1] not in dims:
+            want = " or ".join(f"(..., {d})" for d in dims)
+            raise ValueError(f"{name} must have shape {want}, got shape {arr.shape}")
+        out.append(check_finite(arr, name))
+    dim_set = {a.shape[-1] for a in out}
+    if len(dim_set) > 1:
+        shapes = ", ".join(f"{n} {a.shape}" for n, a in zip(names, out))
+        raise ValueError(f"{', '.join(names)} must all be points of the same dimension, got {shapes}")
+    return broadcast_arrays(out, names)
+
+
+def as_value_arrays(arrays, names):
+    """Return finite float arrays of any shapes that broadcast together (coordinates, angles)."""
+    return broadcast_arrays([check_finite(as_float_array(a, n), n) for a, n in zip(arrays, names)], names)
+
+
+def as_conic(C, name):
+    """A nonzero symmetric 3x3 conic matrix (rounding asymmetry removed)."""
+    C = as_array(C, name, (3, 3), allow_batch=False)
+    size = np.abs(C).max()
+    if size == 0:
+        raise ValueError(f"{name} must be a nonzero 3x3 matrix, got all zeros")
+    asym = np.abs(C - C.T).max() / size
+    if asym > SYMMETRY_RTOL:
+        raise ValueError(f"{name} must be symmetric, got a relative asymmetry of {asym:.3g}")
+    return 0.5 * (C + C.T)
+
+
+def as_unit_conic(C, name):
+    """A validated conic scaled to unit size: every conic test is independent of the scale of C."""
+    return unit_size(as_conic(C, name), axis=None)
+
+
+# ----------------------------------------------------------------- images (camtheory.images)
+
+
+def as_positive_int(value, name):
+    """A positive integer (a count of pixels, texels or squares); booleans are refused."""
+    if isinstance(value, (bool, np.bool_)) or not float(value).is_integer() or int(value) < 1:
+        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)
+
+
+def as_image(image, name="image"):
+    """A finite, non-empty, non-constant 2-D float image."""
+    img = as_float_array(image, name)
+    if img.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D grey-level array (rows, cols), got shape {img.shape}")
+    if img.size == 0:
+        raise ValueError(f"{name} must not be empty, got shape {img.shape}")
+    check_finite(img, name)
+    if img.max() == img.min():
+        raise ValueError(f"{name} is blank (every pixel equals {img.flat[0]:.6g}): there is nothing to detect")
+    return img

@@ -19,8 +19,15 @@ object frame placed at the centroid. :class:`AffineCamera` holds a general
 
 import numpy as np
 
-from camtheory._validate import as_array, as_points, check_result
-from camtheory.approximations import _as_affine_projection_matrix, _as_intrinsic, _as_pose, _positive_depth
+from camtheory._validate import (
+    as_affine_projection_matrix,
+    as_array,
+    as_intrinsic,
+    as_points,
+    as_pose,
+    check_result,
+    positive_depth,
+)
 
 __all__ = ["affine_matrix", "AffineCamera"]
 
@@ -62,11 +69,11 @@ def affine_matrix(W, R, T, Xbar):
     P_affine : ndarray, shape (3, 4)
         Last row ``(0, 0, 0, zbar_c)``.
     """
-    W = _as_intrinsic(W)
-    R, T = _as_pose(R, T)
+    W = as_intrinsic(W)
+    R, T = as_pose(R, T)
     Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
     xbar_c, ybar_c, zbar_c = R @ Xbar + T
-    _positive_depth(float(zbar_c), "Xbar", "zbar_c = r3 Xbar + tz")
+    positive_depth(float(zbar_c), "Xbar", "zbar_c = r3 Xbar + tz")
     P = np.zeros((3, 4))
     P[:2, :3] = W[:2, :2] @ R[:2]
     P[:2, 3] = W[:2, :2] @ np.array([xbar_c, ybar_c]) + W[:2, 2] * zbar_c
@@ -133,7 +140,7 @@ class AffineCamera:
         p : ndarray, shape (N, 2)
             Pixel coordinates ``(c, r)``.
         """
-        X = as_points(X, "X", allow_empty=False)
+        X = as_points(X, "X")
         return check_result(X @ self._M.T + self._v, "X", "M X + v")
 
     def project_relative(self, Xrel):
@@ -149,7 +156,7 @@ class AffineCamera:
         prel : ndarray, shape (N, 2)
             Image points relative to the image of the reference, ``p' = p - pr``.
         """
-        Xrel = as_points(Xrel, "Xrel", allow_empty=False)
+        Xrel = as_points(Xrel, "Xrel")
         return check_result(Xrel @ self._M.T, "Xrel", "M X'")
 
     @staticmethod
@@ -174,8 +181,8 @@ class AffineCamera:
         Xrel : ndarray, shape (N, 3)
         prel : ndarray, shape (N, 2)
         """
-        X = as_points(X, "X", allow_empty=False)
-        p = as_points(p, "p", dim=2, allow_empty=False)
+        X = as_points(X, "X")
+        p = as_points(p, "p", dim=2)
         if len(X) != len(p):
             raise ValueError(f"X and p must hold the same number of points, got {len(X)} and {len(p)}")
         Xr = X.mean(axis=0) if Xr is None else as_array(Xr, "Xr", (3,), allow_batch=False)
@@ -198,7 +205,7 @@ class AffineCamera:
         -------
         AffineCamera
         """
-        P = _as_affine_projection_matrix(P)
+        P = as_affine_projection_matrix(P)
         with np.errstate(over="ignore"):  # reported by check_result
             Mv = P[:2] / P[2, 3]
         Mv = check_result(Mv, "P", "P[:2] / p34")
@@ -231,8 +238,8 @@ class AffineCamera:
             below 3 (all points coplanar or collinear): then M is not unique,
             since any component of M normal to the points' plane is invisible.
         """
-        X = as_points(X, "X", allow_empty=False)
-        p = as_points(p, "p", dim=2, allow_empty=False)
+        X = as_points(X, "X")
+        p = as_points(p, "p", dim=2)
         if len(X) != len(p):
             raise ValueError(f"X and p must hold the same number of points, got {len(X)} and {len(p)}")
         if len(X) < 4:

@@ -18,6 +18,8 @@ replaced by a constant and the projection becomes an affine map of X, whose
 
 Each function returns the 3x4 matrix; :class:`camtheory.camera.Camera`
 dispatches to them, and :func:`project_affine_matrix` applies one to points.
+:func:`relative_depth_spread` measures the quantity the rules of thumb are
+stated in (weak perspective holds while ``dz < zbar / 20``).
 The intrinsic matrix W may carry a skew ``W[0, 1]``; the formulas use the
 upper-left 2x2 block of W, which for zero skew is ``diag(f sx, f sy)`` as in
 the notes.
@@ -25,7 +27,16 @@ the notes.
 
 import numpy as np
 
-from camtheory._validate import as_array, as_points, as_rotation, as_scalar, check_result
+from camtheory._validate import (
+    as_affine_projection_matrix,
+    as_array,
+    as_intrinsic,
+    as_points,
+    as_pose,
+    as_scalar,
+    check_result,
+    positive_depth,
+)
 
 __all__ = [
     "weak_perspective_matrix",
@@ -33,45 +44,8 @@ __all__ = [
     "scaled_orthographic_matrix",
     "paraperspective_matrix",
     "project_affine_matrix",
+    "relative_depth_spread",
 ]
-
-#: Tolerance for the structural entries of an intrinsic matrix: absolute for the last row
-#: (0, 0, 1), relative to max(|f sx|, |f sy|) for W[1, 0].
-_INTRINSIC_RTOL = 1e-12
-
-
-def _as_intrinsic(W, name="W"):
-    """Return W as a (3, 3) float array of the form [[a, skew, c0], [0, b, r0], [0, 0, 1]], a and b nonzero."""
-    W = as_array(W, name, (3, 3), allow_batch=False)
-    # The last row (0, 0, 1) maps a camera point to its depth: it is dimensionless, so its
-    # tolerance is absolute; W[1, 0] is compared with the pixel scales f sx, f sy. (A tolerance
-    # relative to max|W| used to let W[2, 2] = 1.5 through once f sx was 1e13.)
-    row_error = float(np.abs(W[2] - [0.0, 0.0, 1.0]).max())
-    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), np.finfo(float).tiny)
-    if row_error > _INTRINSIC_RTOL or lower_error > _INTRINSIC_RTOL:
-        raise ValueError(
-            f"{name} must be an intrinsic matrix [[f sx, skew, c0], [0, f sy, r0], [0, 0, 1]], "
-            f"got {W.tolist()}"
-        )
-    for (i, j), what in (((0, 0), "f sx"), ((1, 1), "f sy")):
-        if W[i, j] == 0:
-            raise ValueError(f"{name} is singular: {name}[{i}, {j}] = {what} must be nonzero, got 0")
-    return W
-
-
-def _as_pose(R, T):
-    R = as_rotation(R, "R", allow_batch=False)
-    T = as_array(T, "T", (3,), allow_batch=False)
-    return R, T
-
-
-def _positive_depth(value, name, quantity=None):
-    """Check that a reference depth is positive; `quantity` is how it follows from argument `name`."""
-    if not value > 0:
-        if quantity is None:
-            raise ValueError(f"{name} must be positive (a depth in front of the camera), got {name} = {value:.6g}")
-        raise ValueError(f"{name} must lie in front of the camera ({quantity} > 0), got {quantity} = {value:.6g}")
-    return value
 
 
 def weak_perspective_matrix(W, R, T, zbar):
@@ -102,9 +76,9 @@ def weak_perspective_matrix(W, R, T, zbar):
     P_weak : ndarray, shape (3, 4)
         Last row ``(0, 0, 0, zbar)``.
     """
-    W = _as_intrinsic(W)
-    R, T = _as_pose(R, T)
-    zbar = _positive_depth(as_scalar(zbar, "zbar"), "zbar")
+    W = as_intrinsic(W)
+    R, T = as_pose(R, T)
+    zbar = positive_depth(as_scalar(zbar, "zbar"), "zbar")
     P = np.zeros((3, 4))
     P[:2, :3] = W[:2, :2] @ R[:2]
     P[:2, 3] = W[:2, :2] @ T[:2] + W[:2, 2] * zbar
@@ -178,7 +152,7 @@ def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s):
     sy = as_scalar(sy, "sy", nonzero=True)
     c0 = as_scalar(c0, "c0")
     r0 = as_scalar(r0, "r0")
-    R, T = _as_pose(R, T)
+    R, T = as_pose(R, T)
     s = as_scalar(s, "s", nonzero=True)
     P = np.zeros((3, 4))
     P[0, :3] = s * sx * R[0]
@@ -222,12 +196,12 @@ def paraperspective_matrix(W, R, T, Xbar):
     P_para : ndarray, shape (3, 4)
         ``[[J, pbar - J Xbar], [0, 0, 0, 1]]``.
     """
-    W = _as_intrinsic(W)
-    R, T = _as_pose(R, T)
+    W = as_intrinsic(W)
+    R, T = as_pose(R, T)
     Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
     A = W[:2] @ R
     a = W[:2] @ T
-    dbar = _positive_depth(float(R[2] @ Xbar + T[2]), "Xbar", "r3 Xbar + tz")
+    dbar = positive_depth(float(R[2] @ Xbar + T[2]), "Xbar", "r3 Xbar + tz")
     pbar = (A @ Xbar + a) / dbar
     J = (A - np.outer(pbar, R[2])) / dbar
     P = np.zeros((3, 4))
@@ -235,19 +209,6 @@ def paraperspective_matrix(W, R, T, Xbar):
     P[:2, 3] = pbar - J @ Xbar
     P[2, 3] = 1.0
     return check_result(P, "W, T and Xbar", "P_para")
-
-
-def _as_affine_projection_matrix(P, name="P"):
-    """Return P as a (3, 4) array with last row (0, 0, 0, p34), p34 nonzero."""
-    P = as_array(P, name, (3, 4), allow_batch=False)
-    # Relative to p34, the constant depth, not to max|P|: pixel scales of 1e10 in the first rows
-    # used to let a depth row (1e-3, 0, 0, 10) pass, and its x-dependence was silently dropped.
-    if P[2, 3] == 0 or np.any(np.abs(P[2, :3]) > _INTRINSIC_RTOL * abs(float(P[2, 3]))):
-        raise ValueError(
-            f"{name} must be a non-perspective projection matrix with last row (0, 0, 0, p34), "
-            f"p34 nonzero, got last row {P[2].tolist()}"
-        )
-    return P
 
 
 def project_affine_matrix(P, X):
@@ -267,7 +228,36 @@ def project_affine_matrix(P, X):
     p : ndarray, shape (N, 2)
         Pixel coordinates ``(c, r)``.
     """
-    P = _as_affine_projection_matrix(P)
-    X = as_points(X, "X", allow_empty=False)
+    P = as_affine_projection_matrix(P)
+    X = as_points(X, "X")
     # p34 is the same for every point, so one scalar division suffices.
     return check_result((X @ P[:2, :3].T + P[:2, 3]) / P[2, 3], "X", "the projection")
+
+
+def relative_depth_spread(camera, X):
+    """Relative depth spread ``max |zc - zbar| / zbar`` of points, zbar the depth of their centroid.
+
+    The quantity of the weak-perspective rule ``dz < zbar / 20``: the smaller
+    it is, the closer every linear approximation comes to perspective.
+
+    Parameters
+    ----------
+    camera : camtheory.camera.Camera
+        Any object with the camera's ``depth(X)`` method.
+    X : array_like, shape (N, 3)
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        For bad or empty X, or a centroid that does not lie in front of the camera.
+    """
+    X = as_points(X, "X")
+    zc = camera.depth(X)
+    zbar = float(camera.depth(X.mean(axis=0))[0])
+    if not zbar > 0:
+        raise ValueError(f"the centroid of X must lie in front of the camera, got zbar = {zbar:.6g}")
+    return float(np.abs(zc - zbar).max() / zbar)

@@ -18,17 +18,21 @@ import numpy as np
 
 from camtheory import affine as _affine
 from camtheory import approximations as _approx
-from camtheory._validate import as_array, as_flag, as_points, as_rotation, as_scalar, check_finite, check_result
-from camtheory.frames import (
-    _LARGE,
-    ZERO_DEPTH_RTOL,
-    BehindCameraWarning,
-    _focal_products,
-    _exponent,
-    _report_in_front,
-    _screen_depths,
-    object_to_camera,
+from camtheory._depth import ZERO_DEPTH_RTOL, BehindCameraWarning, report_in_front, screen_depths
+from camtheory._numeric import LARGE, exponent
+from camtheory._validate import (
+    as_array,
+    as_flag,
+    as_points,
+    as_projection_matrix,
+    as_rotation,
+    as_scalar,
+    as_translation,
+    check_finite,
+    check_result,
+    focal_products,
 )
+from camtheory.frames import object_to_camera
 
 __all__ = [
     "MODELS",
@@ -89,7 +93,7 @@ def intrinsic_matrix(f, sx, sy, c0, r0):
     c0 = as_scalar(c0, "c0")
     r0 = as_scalar(r0, "r0")
     # f sx may overflow to inf (f = sx = 1e200) or underflow to 0 (W singular after all).
-    fsx, fsy = _focal_products(values["f"], values["sx"], values["sy"])
+    fsx, fsy = focal_products(values["f"], values["sx"], values["sy"])
     return np.array([[fsx, 0.0, c0], [0.0, fsy, r0], [0.0, 0.0, 1.0]])
 
 
@@ -109,12 +113,8 @@ def exterior_matrix(R, T):
         Maps homogeneous object points ``(x, y, z, 1)`` to ``(xc, yc, zc)``.
     """
     R = as_rotation(R, "R", allow_batch=False)
-    T = as_array(T, "T", (3,), allow_batch=False)
+    T = as_translation(T)
     return np.hstack([R, T[:, None]])
-
-
-def _as_projection_matrix(P, name="P"):
-    return as_array(P, name, (3, 4), allow_batch=False)
 
 
 #: Points per block in :func:`_project`: a block of X and its rows H (24 bytes a point
@@ -141,7 +141,7 @@ def _project_blocks(P, X, xlimit):
     # h = P (X, 1)^T as contiguous rows (3, b) (through its transposed view), then 1-D passes;
     # no (N, 4) copy of X and no element-wise loops over rows of length 3 or 2. The bounds on
     # X and lambda and the finiteness of p are reductions over data still in cache.
-    # Zero depths are reported by _screen_depths, hence no division warnings here.
+    # Zero depths are reported by screen_depths, hence no division warnings here.
     with np.errstate(divide="ignore", invalid="ignore"):
         for a in range(0, n, _BLOCK):
             Xb = X[a : a + _BLOCK]
@@ -171,17 +171,17 @@ def _project(P, X, return_mask, stacklevel):
     """
     pmax = float(np.abs(P).max())
     out = None
-    if pmax >= 1.0 / _LARGE:
-        # Fast path: no rescaling while max(|X|, 1) * max|P| stays below _LARGE.
-        out = _project_blocks(P, X, _LARGE / pmax if pmax * 1.0 <= _LARGE else -1.0)
+    if pmax >= 1.0 / LARGE:
+        # Fast path: no rescaling while max(|X|, 1) * max|P| stays below LARGE.
+        out = _project_blocks(P, X, LARGE / pmax if pmax * 1.0 <= LARGE else -1.0)
     if out is None:
         check_finite(X, "X")
         xmax = max(float(X.max()), -float(X.min()))
         # (X, 1) and P are homogeneous: P (X, 1) / k / m gives the same pixels, and powers of
         # two make the rescaling exact. Then no product below can overflow, nor a tiny P underflow.
-        P = np.ldexp(P, -_exponent(pmax))
+        P = np.ldexp(P, -exponent(pmax))
         if xmax > 1.0:
-            e = _exponent(xmax)
+            e = exponent(xmax)
             X, P = np.ldexp(X, -e), np.column_stack([P[:, :3], np.ldexp(P[:, 3], -e)])
         out = _project_blocks(P, X, np.inf)
     p, lam, xmax, lmin, lmax, finite = out
@@ -189,7 +189,7 @@ def _project(P, X, return_mask, stacklevel):
     # for the whole batch, which is cheap and clears almost every point ...
     tol = ZERO_DEPTH_RTOL * (float(np.abs(P[2, :3]).sum()) * xmax + abs(float(P[2, 3])))
     if lmin > tol and not as_flag(return_mask, "return_mask"):
-        # (every point clearly in front and no mask wanted: what _screen_depths returns, without
+        # (every point clearly in front and no mask wanted: what screen_depths returns, without
         # its pass over lambda)
         in_front = None
     else:
@@ -197,7 +197,7 @@ def _project(P, X, return_mask, stacklevel):
         if not (lmin > tol or lmax < -tol) and np.any(np.abs(lam) <= tol):
             # ... then, if some point is under it, the bound of each point's own terms.
             tol = ZERO_DEPTH_RTOL * (np.abs(X) @ np.abs(P[2, :3]) + abs(float(P[2, 3])))
-        in_front = _screen_depths(lam, tol, return_mask, stacklevel + 1)
+        in_front = screen_depths(lam, tol, return_mask, stacklevel + 1)
     if not finite:
         check_result(p, "X", "the projection")
     return (p, in_front) if return_mask else p
@@ -238,9 +238,9 @@ def project_homogeneous(P, X, return_mask=False):
     BehindCameraWarning
         If some ``lambda < 0`` and `return_mask` is False.
     """
-    P = _as_projection_matrix(P)
+    P = as_projection_matrix(P)
     _check_projection_rank(P)
-    X = as_points(X, "X", allow_empty=False, finite=False)  # _project checks finiteness
+    X = as_points(X, "X", finite=False)  # _project checks finiteness
     return _project(P, X, return_mask, stacklevel=2)
 
 
@@ -371,13 +371,13 @@ def decompose_projection_matrix(P):
         If P is not a finite (3, 4) array, or its left 3x3 is singular
         (``|det| <= RANK_RTOL`` times the product of its row norms).
     """
-    P = _as_projection_matrix(P)
+    P = as_projection_matrix(P)
     amax = float(np.abs(P[:, :3]).max())
     if amax == 0:
         raise ValueError("P must have an invertible left 3x3 block (rank 3), got a zero block")
     # P is defined up to scale: bring its left block to unit size (exactly, by a power of two) so
     # that neither det nor the products below overflow or underflow (P * 1e-200 is the same camera).
-    P = np.ldexp(P, -_exponent(amax))
+    P = np.ldexp(P, -exponent(amax))
     A = P[:, :3]
     rows = np.abs(A).max(axis=1)
     # |det| over the product of the row norms does not depend on the row scales: compute it on
@@ -553,7 +553,7 @@ class Camera:
 
     def depth(self, X):
         """Depths ``zc = r3 X + tz`` of object points, shape (N,)."""
-        X = as_points(X, "X", allow_empty=False)
+        X = as_points(X, "X")
         return check_result(X @ self._R[2] + self._T[2], "X", "the depth r3 X + tz")
 
     # -- models -------------------------------------------------------------
@@ -562,7 +562,7 @@ class Camera:
             return as_array(Xbar, "Xbar", (3,), allow_batch=False)
         if X is None:
             raise ValueError(f"X or a reference must be given for model {model!r}, which needs {need}; got neither")
-        return as_points(X, "X", allow_empty=False).mean(axis=0)
+        return as_points(X, "X").mean(axis=0)
 
     def _reference_depth(self, X, zbar, Xbar, model):
         if zbar is not None:
@@ -669,7 +669,7 @@ class Camera:
             as not in front).
         """
         _check_references(model, zbar, s, Xbar)
-        X = as_points(X, "X", allow_empty=False, finite=model != "perspective")  # _project checks it
+        X = as_points(X, "X", finite=model != "perspective")  # _project checks it
         if model == "perspective":
             return _project(self._P, X, return_mask, stacklevel=2)
         if model == "affine":
@@ -685,7 +685,7 @@ class Camera:
         check_result(p, "X", "the projection")
         # The mask and warning concern the real camera: the true depth of each point.
         in_front = (X @ self._R[2] + self._T[2]) > 0
-        in_front = _report_in_front(in_front, return_mask, stacklevel=2)
+        in_front = report_in_front(in_front, return_mask, stacklevel=2)
         return (p, in_front) if return_mask else p
 
     def affine_camera(self, model, X=None, *, zbar=None, s=None, Xbar=None):

@@ -12,25 +12,36 @@ A point travels through four frames on its way to a pixel:
 
 Chaining the four gives the collinearity equations. :func:`collinearity`
 writes them out entry by entry, independently of the matrix form ``P = W M``
-of :mod:`camtheory.camera`, so that each can check the other.
+of :mod:`camtheory.camera`, so that each can check the other (their symbolic
+derivation is :mod:`camtheory.symbolic.collinearity`). :func:`look_at` gives
+the pose ``(R, T)`` of a camera placed at a point and aimed at another.
 
 Depth conventions shared by every projection in the package: a point with
 ``zc = 0`` lies on the camera plane, its image is at infinity and a
 ValueError is raised; a point with ``zc < 0`` lies behind the camera, it is
 projected anyway (the formula is well defined) and announced by a
 :class:`BehindCameraWarning`, unless the caller asks for the ``in_front``
-mask with ``return_mask=True`` (which must be a bool).
+mask with ``return_mask=True`` (which must be a bool). Every projection
+applies these rules through one private module, ``camtheory._depth``.
 
 Point arrays must hold at least one point: an empty ``(0, 3)`` array raises
 ValueError, in every module of the numeric core, rather than returning an
 empty result that hides a mistake upstream.
 """
 
-import warnings
-
 import numpy as np
 
-from camtheory._validate import as_array, as_flag, as_points, as_rotation, as_scalar, check_result
+from camtheory import _depth
+from camtheory._depth import BehindCameraWarning, screen_depths
+from camtheory._numeric import LARGE, exponent
+from camtheory._validate import (
+    as_array,
+    as_points,
+    as_pose,
+    as_scalar,
+    check_result,
+    focal_products,
+)
 
 __all__ = [
     "BehindCameraWarning",
@@ -40,103 +51,13 @@ __all__ = [
     "image_to_pixel",
     "pixel_to_image",
     "collinearity",
+    "look_at",
 ]
 
 #: A depth counts as zero when ``|zc| <= ZERO_DEPTH_RTOL * scale``, where
 #: ``scale`` bounds the magnitudes that entered that point's ``zc`` (its own
-#: coordinates, never the rest of the batch, so a point's fate does not depend
-#: on the points projected with it). At that size the rounding error of ``zc``
-#: (about 1e-16 * scale) is no longer negligible and the image coordinate, of
-#: order ``f / ZERO_DEPTH_RTOL``, means nothing.
-ZERO_DEPTH_RTOL = 1e-12
-
-#: Inputs beyond this magnitude are rescaled (by a power of two, which is exact)
-#: before a projection, so that products of them cannot overflow float64.
-_LARGE = 2.0**500
-
-
-def _exponent(m):
-    """The e with ``m = mant * 2**e``, mant in [0.5, 1): ``np.ldexp(a, -e)`` rescales exactly.
-
-    (``np.ldexp`` applies the power of two in one step; forming ``2.0**-e`` first
-    would overflow for a subnormal m.)
-    """
-    return int(np.frexp(m)[1])
-
-
-class BehindCameraWarning(UserWarning):
-    """Some points lie behind the camera (``zc < 0``).
-
-    They were projected anyway: the central projection sends them through
-    the centre to the image plane, where they land point-reflected, and no
-    real camera would see them. Ask for ``return_mask=True`` to get the
-    ``in_front`` mask instead of this warning.
-    """
-
-
-def _screen_depths(zc, tol, return_mask, stacklevel, name="X"):
-    """Apply the package's depth rules to the denominators of a projection.
-
-    Parameters
-    ----------
-    zc : ndarray, shape (N,)
-        Depths (or any positive multiple of them, such as lambda).
-    tol : float or ndarray, shape (N,)
-        Depths with ``|zc| <= tol`` count as zero; per point
-        (``ZERO_DEPTH_RTOL`` times that point's scale), or one bound that
-        is known to lie below every depth.
-    return_mask : bool
-        If True return the ``in_front`` mask instead of warning.
-    stacklevel : int
-        1 points a warning at the function calling this one, 2 at its caller.
-    name : str
-        The points' argument name, for the error message.
-
-    Returns
-    -------
-    in_front : ndarray of bool, shape (N,), or None
-        ``zc > 0``; None when `return_mask` is False.
-
-    Raises
-    ------
-    ValueError
-        If any depth is zero to within `tol`.
-    """
-    # Common case, every point clearly in front of a single bound: one reduction and no
-    # full-size temporaries. (A NaN compares False and takes the full path.)
-    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not as_flag(return_mask, "return_mask"):
-        return None
-    n_zero = int(np.count_nonzero(np.abs(zc) <= tol))
-    if n_zero:
-        raise _on_camera_plane(name, n_zero, zc.size)
-    return _report_in_front(zc > 0, return_mask, stacklevel + 1)
-
-
-def _on_camera_plane(name, n_zero, n):
-    """The error for points with zc = 0, the same wherever it is raised."""
-    return ValueError(
-        f"{name} must not lie on the camera plane zc = 0 (the image is at infinity), got {n_zero} of {n} "
-        f"point(s) on it (|zc| <= {ZERO_DEPTH_RTOL:g} times the point's own scale)"
-    )
-
-
-def _report_in_front(in_front, return_mask, stacklevel):
-    """Return the mask if asked for, else warn when some points are not in front (see _screen_depths)."""
-    if as_flag(return_mask, "return_mask"):
-        return in_front
-    n_behind = int(in_front.size - np.count_nonzero(in_front))
-    if n_behind:
-        warnings.warn(
-            f"{n_behind} of {in_front.size} point(s) lie behind the camera (zc <= 0); they were projected "
-            "anyway. Pass return_mask=True to get the in_front mask instead of this warning.",
-            BehindCameraWarning,
-            stacklevel=stacklevel + 1,
-        )
-    return None
-
-
-def _as_translation(T, name="T"):
-    return as_array(T, name, (3,), allow_batch=False)
+#: coordinates, never the rest of the batch); see the module docstring.
+ZERO_DEPTH_RTOL = _depth.ZERO_DEPTH_RTOL
 
 
 def object_to_camera(X, R, T):
@@ -157,9 +78,8 @@ def object_to_camera(X, R, T):
     Xc : ndarray, shape (N, 3)
         Points ``(xc, yc, zc)`` in the camera frame.
     """
-    X = as_points(X, "X", allow_empty=False)
-    R = as_rotation(R, "R", allow_batch=False)
-    T = _as_translation(T)
+    X = as_points(X, "X")
+    R, T = as_pose(R, T)
     # Row-vector form of R X + T for a stack of points.
     return check_result(X @ R.T + T, "X", "R X + T")
 
@@ -199,28 +119,14 @@ def camera_to_image(Xc, f, return_mask=False):
     BehindCameraWarning
         If some ``zc < 0`` and `return_mask` is False.
     """
-    Xc = as_points(Xc, "Xc", allow_empty=False)
+    Xc = as_points(Xc, "Xc")
     f = as_scalar(f, "f", nonzero=True)
     zc = Xc[:, 2]
     scale = np.abs(Xc).max(axis=1)  # per point
-    in_front = _screen_depths(zc, ZERO_DEPTH_RTOL * scale, return_mask, stacklevel=2, name="Xc")
+    in_front = screen_depths(zc, ZERO_DEPTH_RTOL * scale, return_mask, stacklevel=2, name="Xc")
     # xc / zc first: it is bounded by 1 / ZERO_DEPTH_RTOL, whereas f / zc alone may overflow.
     U = check_result(f * (Xc[:, :2] / zc[:, None]), "f", "f xc / zc")
     return (U, in_front) if return_mask else U
-
-
-def _focal_products(f, sx, sy):
-    """``f sx`` and ``f sy`` (the diagonal of W), refused when they overflow or underflow to 0."""
-    products = []
-    for name, value in (("sx", sx), ("sy", sy)):
-        prod = f * value
-        if not np.isfinite(prod) or prod == 0:
-            raise ValueError(
-                f"f and {name} must have a product f {name} (an entry of W) that is finite and nonzero in "
-                f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {prod:g}"
-            )
-        products.append(prod)
-    return products
 
 
 def _pixel_parameters(sx, sy, c0, r0):
@@ -251,7 +157,7 @@ def image_to_pixel(U, sx, sy, c0, r0):
     p : ndarray, shape (N, 2)
         Pixel coordinates ``(c, r)``.
     """
-    U = as_points(U, "U", dim=2, allow_empty=False)
+    U = as_points(U, "U", dim=2)
     sx, sy, c0, r0 = _pixel_parameters(sx, sy, c0, r0)
     return check_result(U * np.array([sx, sy]) + np.array([c0, r0]), "U", "sx u + c0")
 
@@ -273,7 +179,7 @@ def pixel_to_image(p, sx, sy, c0, r0):
     U : ndarray, shape (N, 2)
         Image-plane points ``(u, v)``.
     """
-    p = as_points(p, "p", dim=2, allow_empty=False)
+    p = as_points(p, "p", dim=2)
     sx, sy, c0, r0 = _pixel_parameters(sx, sy, c0, r0)
     return check_result((p - np.array([c0, r0])) / np.array([sx, sy]), "p", "(c - c0) / sx")
 
@@ -323,17 +229,16 @@ def collinearity(X, f, sx, sy, c0, r0, R, T, return_mask=False):
     BehindCameraWarning
         If some ``zc < 0`` and `return_mask` is False.
     """
-    X = as_points(X, "X", allow_empty=False)
+    X = as_points(X, "X")
     f = as_scalar(f, "f", nonzero=True)
     sx, sy, c0, r0 = _pixel_parameters(sx, sy, c0, r0)
-    R = as_rotation(R, "R", allow_batch=False)
-    T = _as_translation(T)
-    fsx, fsy = _focal_products(f, sx, sy)
+    R, T = as_pose(R, T)
+    fsx, fsy = focal_products(f, sx, sy)
     big = max(float(np.abs(X).max()), float(np.abs(T).max()))
-    if big > _LARGE:
+    if big > LARGE:
         # Numerator and denominator are both linear in (X, T): scaling the two together (by a
         # power of two, exactly) leaves the ratio alone and keeps the sums from overflowing.
-        e = _exponent(big)
+        e = exponent(big)
         X, T = np.ldexp(X, -e), np.ldexp(T, -e)
     tx, ty, tz = T
     (r11, r12, r13), (r21, r22, r23), (r31, r32, r33) = R
@@ -342,9 +247,60 @@ def collinearity(X, f, sx, sy, c0, r0, R, T, return_mask=False):
     den = r31 * x + r32 * y + r33 * z + tz
     # Per point, the sum of the magnitudes of the terms in the denominator: its rounding-error scale.
     scale = np.abs(r31 * x) + np.abs(r32 * y) + np.abs(r33 * z) + abs(tz)
-    in_front = _screen_depths(den, ZERO_DEPTH_RTOL * scale, return_mask, stacklevel=2)
+    in_front = screen_depths(den, ZERO_DEPTH_RTOL * scale, return_mask, stacklevel=2)
 
     c = fsx * ((r11 * x + r12 * y + r13 * z + tx) / den) + c0
     r = fsy * ((r21 * x + r22 * y + r23 * z + ty) / den) + r0
     p = check_result(np.stack([c, r], axis=1), "X", "the projection")
     return (p, in_front) if return_mask else p
+
+
+def look_at(eye, target, up=(0.0, 0.0, 1.0), roll=0.0):
+    """Pose ``(R, T)`` of a camera at `eye` looking at `target`.
+
+    The optical axis z_c points from eye to target; x_c is horizontal
+    (perpendicular to `up`) and y_c points "down" in the picture, so that
+    rows grow downwards as in an image. A `roll` then turns the camera about
+    its optical axis.
+
+    Parameters
+    ----------
+    eye, target : array_like, shape (3,)
+        Camera centre and a point on the optical axis, object frame.
+    up : array_like, shape (3,)
+        A direction that should appear upwards in the image; not parallel to
+        the viewing direction.
+    roll : float
+        Turn about the optical axis, radians (positive turns the picture
+        clockwise on the screen).
+
+    Returns
+    -------
+    R : ndarray, shape (3, 3)
+        Rows are the camera axes x_c, y_c, z_c in object coordinates.
+    T : ndarray, shape (3,)
+        ``-R eye``: the object origin in the camera frame (eq. 1).
+
+    Raises
+    ------
+    ValueError
+        For bad input, ``eye == target``, or `up` parallel to the viewing
+        direction.
+    """
+    eye = as_array(eye, "eye", (3,), allow_batch=False)
+    target = as_array(target, "target", (3,), allow_batch=False)
+    up = as_array(up, "up", (3,), allow_batch=False)
+    roll = as_scalar(roll, "roll")
+    z = target - eye
+    if not np.linalg.norm(z) > 0:
+        raise ValueError(f"eye and target must differ, got both {eye.tolist()}")
+    z /= np.linalg.norm(z)
+    x = np.cross(z, up)
+    if np.linalg.norm(x) <= 1e-9 * np.linalg.norm(up):
+        raise ValueError(f"up must not be parallel to the viewing direction, got up = {up.tolist()}")
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    R = np.array([x, y, z])
+    c, s = np.cos(roll), np.sin(roll)
+    R = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) @ R
+    return R, -R @ eye

@@ -21,23 +21,26 @@ shows it approaches the focal length as the object recedes; the thin-lens
 helpers below quantify how close.
 """
 
-import warnings
-
 import numpy as np
 
+from camtheory._depth import ZERO_DEPTH_RTOL, screen_depths
+from camtheory._numeric import exponent, scalar_or_array
 from camtheory._validate import as_flag, as_float_array, as_points, as_scalar, check_finite, check_result
-from camtheory.frames import ZERO_DEPTH_RTOL, BehindCameraWarning, _exponent, _on_camera_plane
 
 __all__ = [
-    "MODELS",
+    "IMAGE_PLANE_MODELS",
     "image_plane_point",
     "thin_lens_image_distance",
     "thin_lens_object_distance",
     "image_distance_excess",
 ]
 
-#: The two image-plane models accepted by :func:`image_plane_point`.
-MODELS = ("virtual", "physical")
+#: The two image-plane models accepted by :func:`image_plane_point` (not to be confused with
+#: the projection models of :data:`camtheory.camera.MODELS`).
+IMAGE_PLANE_MODELS = ("virtual", "physical")
+
+#: The former name of :data:`IMAGE_PLANE_MODELS`, kept so that old code still imports.
+MODELS = IMAGE_PLANE_MODELS
 
 
 def image_plane_point(Xc, f, model="virtual", return_mask=False):
@@ -51,6 +54,7 @@ def image_plane_point(Xc, f, model="virtual", return_mask=False):
         Image distance, the distance from the centre of projection to the
         image plane. Must be positive.
     model : {"virtual", "physical"}
+        One of :data:`IMAGE_PLANE_MODELS`.
         ``"virtual"``: image plane in front of the centre, ``u = f xc / zc``.
         ``"physical"``: image plane behind the centre (inverted image),
         ``u = -f xc / zc``.
@@ -77,44 +81,28 @@ def image_plane_point(Xc, f, model="virtual", return_mask=False):
     Warns
     -----
     camtheory.frames.BehindCameraWarning
-        If some points have ``zc < 0`` and `return_mask` is False. They are
+        If some points have ``zc < 0`` and `return_mask` is False (the same
+        warning as every other projection of the package). They are
         still projected (through the centre, onto the same plane) so the
         caller can decide what to do with them.
     """
-    Xc = as_points(Xc, "Xc", dim=3, allow_empty=False)
+    Xc = as_points(Xc, "Xc", dim=3)
     f = as_scalar(f, "f", positive=True)
     return_mask = as_flag(return_mask, "return_mask")
-    if not isinstance(model, str) or model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    if not isinstance(model, str) or model not in IMAGE_PLANE_MODELS:
+        raise ValueError(f"model must be one of {IMAGE_PLANE_MODELS}, got {model!r}")
     zc = Xc[:, 2]
-    # Per-point relative test, shared with camtheory.frames: below it zc is rounding noise.
-    on_plane = int(np.count_nonzero(np.abs(zc) <= ZERO_DEPTH_RTOL * np.abs(Xc).max(axis=1)))
-    if on_plane:
-        raise _on_camera_plane("Xc", on_plane, len(zc))
-    in_front = zc > 0
-    behind = int(np.count_nonzero(~in_front))
-    if behind and not return_mask:
-        warnings.warn(
-            f"{behind} of {len(zc)} point(s) have zc < 0 (behind the camera); "
-            "they are projected anyway; pass return_mask=True to get the in_front mask",
-            BehindCameraWarning,
-            stacklevel=2,
-        )
+    # Per-point relative test, the same as in every projection: below it zc is rounding noise.
+    in_front = screen_depths(zc, ZERO_DEPTH_RTOL * np.abs(Xc).max(axis=1), return_mask, stacklevel=2, name="Xc")
     sign = 1.0 if model == "virtual" else -1.0
     # xc / zc first: it is bounded by 1 / ZERO_DEPTH_RTOL, whereas f * xc alone may overflow.
     U = check_result(sign * f * (Xc[:, :2] / zc[:, None]), "f", "f xc / zc")
-    if return_mask:
-        return U, in_front
-    return U
+    return (U, in_front) if return_mask else U
 
 
 def _as_distances(z, name):
     """Return `z` as a finite float array (any shape) for the vectorised lens formulas."""
     return check_finite(as_float_array(z, name), name)
-
-
-def _scalar_or_array(a):
-    return float(a) if a.ndim == 0 else a
 
 
 def _lens_map(f, z, name, what):
@@ -125,7 +113,7 @@ def _lens_map(f, z, name, what):
     plain formula, and stops ``f z`` overflowing (f = 1e200, z = 1e300) or
     underflowing to 0 (f = 1e-200, z = 2e-200).
     """
-    e = _exponent(f)
+    e = exponent(f)
     fk = np.ldexp(f, -e)
     with np.errstate(over="ignore", invalid="ignore"):
         zk = np.ldexp(z, -e)
@@ -179,7 +167,7 @@ def thin_lens_image_distance(f, zo):
     f = as_scalar(f, "f", positive=True)
     zo = _as_distances(zo, "zo")
     _check_object_distance(f, zo)
-    return _scalar_or_array(_lens_map(f, zo, "zo", "the image distance"))
+    return scalar_or_array(_lens_map(f, zo, "zo", "the image distance"))
 
 
 def thin_lens_object_distance(f, zi):
@@ -222,7 +210,7 @@ def thin_lens_object_distance(f, zi):
             f"zi must be > f = {f} (real image) or < 0 (virtual image), got "
             f"{int(np.count_nonzero(no_object))} value(s) in [0, f)"
         )
-    return _scalar_or_array(_lens_map(f, zi, "zi", "the object distance"))
+    return scalar_or_array(_lens_map(f, zi, "zi", "the object distance"))
 
 
 def image_distance_excess(f, zo):
@@ -255,4 +243,4 @@ def image_distance_excess(f, zo):
     zo = _as_distances(zo, "zo")
     _check_object_distance(f, zo)
     # f / (zo - f) rather than (zi - f) / f: no cancellation for large zo.
-    return _scalar_or_array(f / (zo - f))
+    return scalar_or_array(f / (zo - f))

@@ -34,7 +34,8 @@ import warnings
 
 import numpy as np
 
-from camtheory._validate import as_array, as_float_array, as_rotation, as_scalar, rotation_error
+from camtheory._numeric import norm, scalar_or_array
+from camtheory._validate import as_array, as_float_array, as_rotation, as_scalar, broadcast_shapes, rotation_error
 
 __all__ = [
     "GimbalLockWarning",
@@ -54,7 +55,9 @@ __all__ = [
     "quaternion_conjugate",
     "slerp",
     "euler_interpolate",
+    "euler_angular_velocity_jacobian",
     "is_rotation",
+    "rotation_difference",
 ]
 
 #: Gimbal lock is declared when ``|cos phi|`` (read from the matrix) is below this.
@@ -80,14 +83,6 @@ def _angle(x, name):
     return as_array(x, name, ())
 
 
-def _norm(v):
-    """Euclidean norm over the last axis without overflow or underflow (hypot chain)."""
-    n = np.abs(v[..., 0])
-    for k in range(1, v.shape[-1]):
-        n = np.hypot(n, v[..., k])
-    return n
-
-
 def _unit(v, name, length):
     """Return `v` (shape (..., length)) scaled to unit length; raise ValueError if any is zero."""
     v = as_array(v, name, (length,))
@@ -98,7 +93,7 @@ def _unit(v, name, length):
         where = "" if v.ndim == 1 else f" ({int(np.count_nonzero(zero))} of {zero.size} in the batch)"
         raise ValueError(f"{name} must be a nonzero vector of length {length}, got the zero vector{where}")
     u = v / big
-    return u / _norm(u)[..., None]
+    return u / norm(u)[..., None]
 
 
 def _canonical(q):
@@ -115,19 +110,8 @@ def _wrap_pi(a):
 
 
 def _broadcast(**shapes):
-    """Broadcast the given leading shapes, or raise ValueError naming the arguments."""
-    try:
-        return np.broadcast_shapes(*shapes.values())
-    except ValueError:
-        names = list(shapes)
-        joined = ", ".join(names[:-1]) + " and " + names[-1]
-        got = ", ".join(f"{k} {v}" for k, v in shapes.items())
-        raise ValueError(f"{joined} must have broadcastable leading shapes, got {got}") from None
-
-
-def _out(x):
-    """Return a Python float for a 0-d result, the array otherwise."""
-    return float(x) if np.ndim(x) == 0 else x
+    """Broadcast the leading (batch) shapes of the named arguments, or raise ValueError naming them."""
+    return broadcast_shapes(shapes, "leading shapes")
 
 
 def _frame_rotation(angle, name, i, j):
@@ -281,7 +265,7 @@ def matrix_to_euler(R, gimbal_tol=GIMBAL_TOL):
             GimbalLockWarning,
             stacklevel=2,
         )
-    return _out(_wrap_pi(omega)), _out(phi + 0.0), _out(_wrap_pi(kappa))
+    return scalar_or_array(_wrap_pi(omega)), scalar_or_array(phi + 0.0), scalar_or_array(_wrap_pi(kappa))
 
 
 # ----------------------------------------------------------------------------
@@ -528,15 +512,15 @@ def _quaternion_to_axis_angle(q):
     """Axis/angle of unit quaternions (no input checks)."""
     q = _canonical(q)
     v = q[..., 1:]
-    n = _norm(v)
+    n = norm(v)
     # atan2 of the vector norm and q0 >= 0 is accurate at both ends, unlike acos(q0).
     theta = 2.0 * np.arctan2(n, q[..., 0])
     # Divide by the largest component first: v may be subnormal (theta ~ 1e-310).
     big = np.max(np.abs(v), axis=-1, keepdims=True)
     u = v / np.where(big > 0, big, 1.0)
-    un = np.where(n > 0, _norm(u), 1.0)[..., None]
+    un = np.where(n > 0, norm(u), 1.0)[..., None]
     axis = np.where(n[..., None] > 0, u / un, np.array([1.0, 0.0, 0.0]))
-    return axis, _out(theta)
+    return axis, scalar_or_array(theta)
 
 
 def quaternion_to_axis_angle(q):
@@ -632,13 +616,13 @@ def slerp(q0, q1, t):
     _broadcast(q0=a.shape[:-1], q1=b.shape[:-1], t=t.shape)
     t = t[..., None]
     b = np.where(np.sum(a * b, axis=-1, keepdims=True) < 0, -b, b)
-    angle = 2.0 * np.arctan2(_norm(a - b), _norm(a + b))[..., None]
+    angle = 2.0 * np.arctan2(norm(a - b), norm(a + b))[..., None]
     near = angle < _SLERP_NLERP_ANGLE
     sin_angle = np.where(near, 1.0, np.sin(angle))
     wa = np.where(near, 1.0 - t, np.sin((1.0 - t) * angle) / sin_angle)
     wb = np.where(near, t, np.sin(t * angle) / sin_angle)
     out = wa * a + wb * b
-    return out / _norm(out)[..., None]
+    return out / norm(out)[..., None]
 
 
 def euler_interpolate(e0, e1, t):
@@ -669,6 +653,39 @@ def euler_interpolate(e0, e1, t):
     # (1 - t) e0 + t e1 hits both end points exactly, unlike e0 + t (e1 - e0).
     e = (1.0 - t) * e0 + t * e1
     return euler_to_matrix(e[..., 0], e[..., 1], e[..., 2])
+
+
+def euler_angular_velocity_jacobian(omega, phi, kappa, h=1e-6):
+    """Angular velocity of the camera per unit change of each Euler angle.
+
+    Column j is the axis (times rate) about which the camera frame turns when
+    the j-th of (omega, phi, kappa) grows, in object coordinates. It is read
+    from ``dQ Q^T`` with ``Q = R^T`` the camera axes
+    (``R = euler_to_matrix(omega, phi, kappa)``), by central differences.
+
+    Parameters
+    ----------
+    omega, phi, kappa : float
+        Angles in radians.
+    h : float
+        Finite-difference step in radians.
+
+    Returns
+    -------
+    J : ndarray, shape (3, 3)
+        ``|det J| = |cos phi|``: J is singular exactly at gimbal lock.
+    """
+    angles = np.array([as_scalar(a, n) for a, n in ((omega, "omega"), (phi, "phi"), (kappa, "kappa"))])
+    h = as_scalar(h, "h", positive=True)
+    Q = euler_to_matrix(*angles).T
+    J = np.empty((3, 3))
+    for j in range(3):
+        step = np.zeros(3)
+        step[j] = h
+        dQ = (euler_to_matrix(*(angles + step)).T - euler_to_matrix(*(angles - step)).T) / (2 * h)
+        S = dQ @ Q.T  # skew-symmetric: [w]_x
+        J[:, j] = (S[2, 1], S[0, 2], S[1, 0])
+    return J
 
 
 # ----------------------------------------------------------------------------
@@ -709,3 +726,21 @@ def is_rotation(R, atol=1e-9):
         err, det = rotation_error(np.where(finite[..., None, None], R, 0.0))
         ok = finite & (err <= atol) & (det > 0)
     return bool(ok) if ok.ndim == 0 else ok
+
+
+def rotation_difference(Ra, Rb):
+    """Angle, radians, of the rotation ``Ra Rb^T`` that turns Rb into Ra.
+
+    Parameters
+    ----------
+    Ra, Rb : array_like, shape (3, 3)
+        Two rotation matrices (``Ra Rb^T`` is checked as a rotation).
+
+    Returns
+    -------
+    float
+        In [0, pi]: how far apart two estimates of one orientation are.
+    """
+    Ra = as_array(Ra, "Ra", (3, 3), allow_batch=False)
+    Rb = as_array(Rb, "Rb", (3, 3), allow_batch=False)
+    return float(matrix_to_axis_angle(Ra @ Rb.T)[1])

@@ -211,8 +211,17 @@ def test_coinciding_points_are_named(pair, effect):
     msg = f"points {names[pair[0]]} and {names[pair[1]]} must be distinct, got .*cross ratio {effect}"
     with pytest.raises(ValueError, match=msg):
         cross_ratio(*pts)
-    with pytest.raises(ValueError, match=f"points {names[pair[0]].lower()} and {names[pair[1]].lower()} must be distinct"):
+    with pytest.raises(ValueError, match=f"values {names[pair[0]].lower()} and {names[pair[1]].lower()} must be distinct"):
         cross_ratio_1d(*t)
+
+
+def test_cross_ratio_1d_talks_about_values_not_points():
+    # _check_four_distinct took `what` but did not pass it on: four coordinates were called "points".
+    with pytest.raises(ValueError) as info:
+        cross_ratio_1d(0, 0, 2, 3)
+    message = str(info.value)
+    assert message.startswith("values a and b must be distinct, got a == b")
+    assert "four distinct values are needed" in message and "points" not in message
 
 
 def test_nearly_coinciding_points_use_a_relative_tolerance():
