@@ -14,6 +14,7 @@ from camtheory.approximations import (
     orthographic_matrix,
     paraperspective_matrix,
     project_affine_matrix,
+    relative_depth_spread,
     scaled_orthographic_matrix,
     weak_perspective_matrix,
 )
@@ -337,3 +338,12 @@ def test_bad_pose_and_reference_point():
 def test_project_affine_matrix_rejects_a_perspective_matrix():
     with pytest.raises(ValueError, match=r"last row \(0, 0, 0, p34\)"):
         project_affine_matrix(CAM.P, X0)
+
+
+# -- the depth spread the rules are stated in ----------------------------------------------
+
+
+def test_relative_depth_spread_of_a_box_on_the_axis():
+    cam = Camera(1.0, 100, 100, 0, 0, np.eye(3), [0, 0, 10])
+    X = np.array([[0, 0, -1.0], [0, 0, 1.0], [1, 1, 0.5], [-1, -1, -0.5]])  # centroid at depth 10
+    assert relative_depth_spread(cam, X) == pytest.approx(0.1)

@@ -1,4 +1,5 @@
-"""Figures of chapter 8 (camtheory.figures.images): experiments return the right data, figures the right artists.
+"""Chapter 8: the experiments (camtheory.images.experiments) return the right data, their figures
+(camtheory.figures.images) the right artists.
 
 The numbers are checked against oracles written here (Camera.project, the
 inscribed-angle theorem, the true camera), not against the figure code.
@@ -16,7 +17,7 @@ from matplotlib.image import AxesImage  # noqa: E402
 from matplotlib.quiver import Quiver  # noqa: E402
 
 from camtheory.figures import images as F  # noqa: E402
-from camtheory.invariants import conic_cross_ratio  # noqa: E402
+from camtheory.images import experiments as E  # noqa: E402
 
 
 def _images(ax):
@@ -25,21 +26,21 @@ def _images(ax):
 
 @pytest.fixture(scope="module")
 def cal_exp():
-    return F.calibration_experiment()
+    return E.calibration_experiment()
 
 
 def test_gallery_camera_puts_the_plane_centre_off_axis_by_the_requested_pixels():
     for d in (1.6, 12.0):
-        cam = F.gallery_camera(d, offset_px=(-90.0, -50.0))
+        cam = E.gallery_camera(d, offset_px=(-90.0, -50.0))
         np.testing.assert_allclose(cam.project([0.0, 0.0, 0.0])[0], [cam.c0 - 90, cam.r0 - 50], atol=0.05)
         # Dolly zoom: f grows with the distance, so the image keeps its size.
         assert cam.f == pytest.approx(0.55 * d)
 
 
 def test_model_images_outlines_are_the_models_projections():
-    data = F.model_images(3.0, output_width=60)
+    data = E.model_images(3.0, output_width=60)
     corners = data.face.point([[0, 0], [1, 0], [1, 1], [0, 1]])
-    for model, _ in F.GALLERY_MODELS:
+    for model, _ in E.GALLERY_MODELS:
         np.testing.assert_allclose(data.outlines[model], data.camera.project(corners, model), atol=1e-8)
         img = data.images[model]
         assert img.shape[1] == 60 and img.std() > 0.05  # a real picture, not a flat panel
@@ -52,12 +53,12 @@ def test_model_images_figure_structure():
     axes = fig.axes
     assert len(axes) == 4
     assert all(len(_images(ax)) == 1 for ax in axes)
-    assert [ax.get_title().split("\n")[0] for ax in axes] == [name for _, name in F.GALLERY_MODELS]
+    assert [ax.get_title().split("\n")[0] for ax in axes] == [name for _, name in E.GALLERY_MODELS]
 
 
 def test_calibration_experiment_and_summary(cal_exp):
     cam, cal = cal_exp.camera, cal_exp.calibration
-    rows = dict((r[0], r) for r in F.calibration_summary(cal_exp))
+    rows = dict((r[0], r) for r in E.calibration_summary(cal_exp))
     assert rows["f sx (px)"][1] == cam.W[0, 0]
     assert abs(rows["f sx (px)"][2] / cam.W[0, 0] - 1) < 0.01
     assert float(rows["rotation"][3].split()[0]) < 0.5
@@ -75,7 +76,7 @@ def test_calibration_figure_structure(cal_exp):
 
 
 def test_single_plane_experiment_and_figure(cal_exp):
-    plane = F.single_plane_experiment(cal_exp, output_side=64)
+    plane = E.single_plane_experiment(cal_exp, output_side=64)
     cam = cal_exp.camera
     assert plane.fsx_fsy[0] == pytest.approx(cam.W[0, 0], rel=0.03)
     np.testing.assert_allclose(plane.T, plane.T_true, atol=0.01 * np.linalg.norm(cam.T))
@@ -92,7 +93,7 @@ def test_single_plane_experiment_and_figure(cal_exp):
 
 
 def test_dolly_experiment_and_affine_residual_figure():
-    data = F.dolly_experiment(dollies=(1.0, 4.0))
+    data = E.dolly_experiment(dollies=(1.0, 4.0))
     assert data.spread[0] == pytest.approx(4.0 * data.spread[1], rel=0.1)
     assert data.affine_rms[0] > data.affine_rms[1] > data.dlt_rms[1]
     fig = F.affine_residual_figure(data)
@@ -101,16 +102,8 @@ def test_dolly_experiment_and_affine_residual_figure():
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
 
 
-def test_inscribed_cross_ratio_equals_the_pencil_on_a_circle():
-    theta = np.array([0.2, 1.1, 2.9, 4.0])
-    A = np.column_stack([np.cos(theta), np.sin(theta)])
-    for t in (5.0, 5.8):
-        P = np.array([np.cos(t), np.sin(t)])
-        assert F.inscribed_cross_ratio(theta) == pytest.approx(conic_cross_ratio(P, *A), rel=1e-12)
-
-
 def test_ellipse_experiment_and_figure():
-    exp = F.ellipse_experiment()
+    exp = E.ellipse_experiment()
     assert np.median(exp.cr_edges) == pytest.approx(exp.cr_true, rel=0.01)
     assert np.ptp(exp.cr_fit) < 1e-9 * abs(exp.cr_true)
     fig = F.ellipse_figure(exp)
@@ -119,10 +112,10 @@ def test_ellipse_experiment_and_figure():
 
 
 def test_ground_experiment_and_figure():
-    views, truth, spacing = F.ground_experiment()
+    views, truth, spacing = E.ground_experiment()
     assert truth == pytest.approx(1.25) and spacing == pytest.approx(0.5)
     assert all(v.cross_ratio == pytest.approx(truth, rel=0.005) for v in views)
-    fig = F.ground_plane_figure((views, truth, spacing))
+    fig = F.ground_line_figure((views, truth, spacing))
     assert len(fig.axes) == 2
     for ax, v in zip(fig.axes, views):
         assert f"{v.cross_ratio:.4f}" in ax.get_title()

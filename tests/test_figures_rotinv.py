@@ -144,23 +144,6 @@ class TestAxisAngleScene:
 
 
 class TestGimbalLock:
-    @pytest.mark.parametrize("phi", [-1.2, -0.3, 0.0, 0.8, 1.5])
-    def test_jacobian_columns_are_the_turn_axes(self, phi):
-        omega, kappa = 0.35, -0.8
-        J = fr.euler_angular_velocity_jacobian(omega, phi, kappa)
-        # Oracle: the camera axes Q = R^T are scipy's extrinsic xyz rotation, Rz(k) Ry(p) Rx(w) (active):
-        # kappa turns about z, phi about Rz(k) y, omega about Rz(k) Ry(p) x.
-        Rz = Rotation.from_euler("z", kappa)
-        Rzy = Rz * Rotation.from_euler("y", phi)
-        np.testing.assert_allclose(J[:, 2], [0, 0, 1], atol=1e-8)
-        np.testing.assert_allclose(J[:, 1], Rz.apply([0, 1, 0]), atol=1e-8)
-        np.testing.assert_allclose(J[:, 0], Rzy.apply([1, 0, 0]), atol=1e-8)
-        assert abs(np.linalg.det(J)) == pytest.approx(abs(np.cos(phi)), abs=1e-8)
-
-    def test_rank_drops_at_gimbal_lock(self):
-        sv = np.linalg.svd(fr.euler_angular_velocity_jacobian(0.2, np.pi / 2, 0.5), compute_uv=False)
-        assert sv[-1] < 1e-8 and sv[-2] > 0.5
-
     def test_omega_and_kappa_trace_the_same_circle_at_lock(self):
         # The claim drawn in the figure, checked on the matrices: at phi = pi/2 only omega - kappa matters.
         s = np.linspace(-1, 1, 9)

@@ -9,15 +9,18 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import camtheory
+from camtheory.camera import Camera
 from camtheory.frames import (
     ZERO_DEPTH_RTOL,
     BehindCameraWarning,
     camera_to_image,
     collinearity,
     image_to_pixel,
+    look_at,
     object_to_camera,
     pixel_to_image,
 )
+from camtheory.rotations import rotation_difference
 
 RNG = np.random.default_rng(20240601)
 R0 = Rotation.from_rotvec([0.4, -0.3, 0.2]).as_matrix()
@@ -269,3 +272,29 @@ def test_rejects_bad_image_and_pixel_points():
         pixel_to_image(np.zeros(3), SX, SY, C0, ROW0)
     with pytest.raises(ValueError, match=r"Xc must have shape \(N, 3\)"):
         camera_to_image(np.zeros((3, 2)), F)
+
+
+# -- look_at: the pose of a camera aimed at a point ----------------------------------------
+
+
+def test_look_at_points_the_optical_axis_at_the_target():
+    eye, target = np.array([3.0, -2.0, 1.5]), np.array([0.5, 0.4, 0.2])
+    R, T = look_at(eye, target)
+    cam = Camera(1.0, 500, 500, 100, 80, R, T)
+    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(R) == pytest.approx(1.0)
+    np.testing.assert_allclose(cam.center, eye, atol=1e-12)
+    np.testing.assert_allclose(cam.project(target)[0], [100, 80], atol=1e-9)
+    # "Up" in the world is up in the picture: smaller row.
+    assert cam.project(target + [0, 0, 0.5])[0, 1] < 80
+    # A roll turns the picture about the principal point and keeps the target on the axis.
+    R2, T2 = look_at(eye, target, roll=0.3)
+    np.testing.assert_allclose(Camera(1.0, 500, 500, 100, 80, R2, T2).project(target)[0], [100, 80], atol=1e-9)
+    assert np.degrees(rotation_difference(R2, R)) == pytest.approx(np.degrees(0.3))
+
+
+def test_look_at_rejects_degenerate_input():
+    with pytest.raises(ValueError, match="eye and target must differ"):
+        look_at([1, 2, 3], [1, 2, 3])
+    with pytest.raises(ValueError, match="up must not be parallel"):
+        look_at([0, 0, 5], [0, 0, 0], up=[0, 0, 1])

@@ -90,29 +90,6 @@ def test_import_camtheory_does_not_load_images():
 # ----------------------------------------------------------------- scene helpers
 
 
-def test_look_at_points_the_optical_axis_at_the_target():
-    eye, target = np.array([3.0, -2.0, 1.5]), np.array([0.5, 0.4, 0.2])
-    R, T = im.look_at(eye, target)
-    cam = Camera(1.0, 500, 500, 100, 80, R, T)
-    np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
-    assert np.linalg.det(R) == pytest.approx(1.0)
-    np.testing.assert_allclose(cam.center, eye, atol=1e-12)
-    np.testing.assert_allclose(cam.project(target)[0], [100, 80], atol=1e-9)
-    # "Up" in the world is up in the picture: smaller row.
-    assert cam.project(target + [0, 0, 0.5])[0, 1] < 80
-    # A roll turns the picture about the principal point and keeps the target on the axis.
-    R2, T2 = im.look_at(eye, target, roll=0.3)
-    np.testing.assert_allclose(Camera(1.0, 500, 500, 100, 80, R2, T2).project(target)[0], [100, 80], atol=1e-9)
-    assert np.degrees(im.rotation_difference(R2, R)) == pytest.approx(np.degrees(0.3))
-
-
-def test_look_at_rejects_degenerate_input():
-    with pytest.raises(ValueError, match="eye and target must differ"):
-        im.look_at([1, 2, 3], [1, 2, 3])
-    with pytest.raises(ValueError, match="up must not be parallel"):
-        im.look_at([0, 0, 5], [0, 0, 0], up=[0, 0, 1])
-
-
 def test_checkerboard_and_disk_textures():
     tex = im.checkerboard(3, 2, texels=4, dark=0.1, light=0.9)
     assert tex.shape == (8, 12)
@@ -133,12 +110,6 @@ def test_face_validation():
         im.Face.make(np.ones((2, 2)), (0, 0, 0), (1, 0, 0), (2, 0, 0), (1, 1))
     with pytest.raises(ValueError, match="extent must be a positive"):
         im.Face.make(np.ones((2, 2)), (0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 0))
-
-
-def test_relative_depth_spread_of_a_box_on_the_axis():
-    cam = Camera(1.0, 100, 100, 0, 0, np.eye(3), [0, 0, 10])
-    X = np.array([[0, 0, -1.0], [0, 0, 1.0], [1, 1, 0.5], [-1, -1, -0.5]])  # centroid at depth 10
-    assert im.relative_depth_spread(cam, X) == pytest.approx(0.1)
 
 
 # ----------------------------------------------------------------- image formation
@@ -614,9 +585,3 @@ def test_ground_plane_cross_ratio_is_kept_in_two_views_while_spacing_changes():
         spacings.append(np.linalg.norm(B - A) / np.linalg.norm(C - B))
     assert abs(spacings[0] - spacings[1]) > 0.2
     assert all(abs(s - 0.5) > 0.05 for s in spacings)
-
-
-def test_rotation_difference():
-    R = Rotation.from_rotvec([0.1, -0.2, 0.3]).as_matrix()
-    assert im.rotation_difference(R, np.eye(3)) == pytest.approx(np.linalg.norm([0.1, -0.2, 0.3]))
-    assert im.rotation_difference(R, R) == pytest.approx(0.0, abs=1e-7)

@@ -25,6 +25,7 @@ from camtheory.invariants import (
     cross_ratio_1d,
     ellipse_points,
     fit_conic,
+    inscribed_cross_ratio,
     is_on_conic,
     line_intersection,
     pencil_cross_ratio,
@@ -595,3 +596,11 @@ def test_circle_is_not_a_circle_after_a_projective_map():
     assert np.all(is_on_conic(C2, pts))
     with pytest.raises(ValueError, match="H must be non-singular"):
         transform_conic(np.zeros((3, 3)), C)
+
+
+def test_inscribed_cross_ratio_equals_the_pencil_on_a_circle():
+    theta = np.array([0.2, 1.1, 2.9, 4.0])
+    A = np.column_stack([np.cos(theta), np.sin(theta)])
+    for t in (5.0, 5.8):
+        P = np.array([np.cos(t), np.sin(t)])
+        assert inscribed_cross_ratio(theta) == pytest.approx(conic_cross_ratio(P, *A), rel=1e-12)

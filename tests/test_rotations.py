@@ -767,3 +767,30 @@ def test_matrix_to_quaternion_across_blocks_with_half_turns():
         assert not np.signbit(q[i][q[i] == 0]).any()  # zeros are +0.0, never -0.0
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=4e-16)
     assert (q[:, 0] >= 0).all() and not np.signbit(q[:, 0]).any()
+
+
+# -- rates of the Euler angles and the distance between two rotations ----------------------
+
+
+@pytest.mark.parametrize("phi", [-1.2, -0.3, 0.0, 0.8, 1.5])
+def test_jacobian_columns_are_the_turn_axes(phi):
+    omega, kappa = 0.35, -0.8
+    J = rot.euler_angular_velocity_jacobian(omega, phi, kappa)
+    # Oracle: the camera axes Q = R^T are scipy's extrinsic xyz rotation, Rz(k) Ry(p) Rx(w) (active):
+    # kappa turns about z, phi about Rz(k) y, omega about Rz(k) Ry(p) x.
+    Rz = Rotation.from_euler("z", kappa)
+    Rzy = Rz * Rotation.from_euler("y", phi)
+    np.testing.assert_allclose(J[:, 2], [0, 0, 1], atol=1e-8)
+    np.testing.assert_allclose(J[:, 1], Rz.apply([0, 1, 0]), atol=1e-8)
+    np.testing.assert_allclose(J[:, 0], Rzy.apply([1, 0, 0]), atol=1e-8)
+    assert abs(np.linalg.det(J)) == pytest.approx(abs(np.cos(phi)), abs=1e-8)
+
+def test_rank_drops_at_gimbal_lock():
+    sv = np.linalg.svd(rot.euler_angular_velocity_jacobian(0.2, np.pi / 2, 0.5), compute_uv=False)
+    assert sv[-1] < 1e-8 and sv[-2] > 0.5
+
+
+def test_rotation_difference():
+    R = Rotation.from_rotvec([0.1, -0.2, 0.3]).as_matrix()
+    assert rot.rotation_difference(R, np.eye(3)) == pytest.approx(np.linalg.norm([0.1, -0.2, 0.3]))
+    assert rot.rotation_difference(R, R) == pytest.approx(0.0, abs=1e-7)

@@ -92,7 +92,7 @@ def draw_wireframe(ax, p, edges, color, lw=1.8, ls="-", label=None, alpha=1.0, z
     list of matplotlib.lines.Line2D
         One line per edge (the first carries `label`).
     """
-    p = as_points(p, "p", dim=2)
+    p = as_points(p, "p", dim=2, allow_empty=True)
     lines = []
     for k, (a, b) in enumerate(np.asarray(edges, dtype=int)):
         lines += ax.plot(p[[a, b], 0], p[[a, b], 1], color=color, lw=lw, ls=ls, alpha=alpha, zorder=zorder,

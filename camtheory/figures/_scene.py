@@ -276,8 +276,8 @@ def add_segments(pl, starts, ends, color, radius, opacity=1.0):
     pyvista.Actor or None
         None when there is no segment to draw.
     """
-    starts = as_points(starts, "starts")
-    ends = as_points(ends, "ends")
+    starts = as_points(starts, "starts", allow_empty=True)
+    ends = as_points(ends, "ends", allow_empty=True)
     starts, ends = np.broadcast_arrays(starts, ends)
     radius = as_scalar(radius, "radius", positive=True)
     keep = np.linalg.norm(ends - starts, axis=1) > 0
@@ -293,7 +293,7 @@ def add_segments(pl, starts, ends, color, radius, opacity=1.0):
 
 def add_points(pl, points, color, radius):
     """Add points as small spheres of the given radius (scene units)."""
-    points = as_points(points, "points")
+    points = as_points(points, "points", allow_empty=True)
     radius = as_scalar(radius, "radius", positive=True)
     glyphs = pv.PolyData(points).glyph(geom=pv.Sphere(radius=radius, theta_resolution=16, phi_resolution=12),
                                        scale=False, orient=False)

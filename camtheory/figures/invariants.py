@@ -25,6 +25,8 @@ import numpy as np
 
 from camtheory import invariants as inv
 from camtheory._validate import as_array, as_points, as_scalar
+from camtheory.camera import Camera
+from camtheory.frames import look_at
 
 from ._objects import IMAGE_SIZE
 from ._style import COLORS, CYCLE, image_axes, label, new_figure, style
@@ -70,26 +72,12 @@ def look_at_camera(eye, target=(0.0, 0.0, 0.0), up=(0.0, 0.0, 1.0), f=1.0):
     Returns
     -------
     camtheory.camera.Camera
-        With ``R`` whose rows are the camera axes in the object frame and
-        ``T = -R eye``, so that ``camera.center == eye``.
+        With the pose of :func:`camtheory.frames.look_at`: ``R`` whose rows
+        are the camera axes in the object frame and ``T = -R eye``, so that
+        ``camera.center == eye``.
     """
-    from camtheory.camera import Camera
-
-    eye = as_array(eye, "eye", (3,), allow_batch=False)
-    target = as_array(target, "target", (3,), allow_batch=False)
-    up = as_array(up, "up", (3,), allow_batch=False)
-    zc = target - eye
-    if np.linalg.norm(zc) == 0:
-        raise ValueError(f"target must differ from eye, got both {eye.tolist()}")
-    zc /= np.linalg.norm(zc)
-    xc = np.cross(-up, zc)  # y_c x z_c = x_c with y_c ~ -up
-    if np.linalg.norm(xc) <= 1e-9 * np.linalg.norm(up):
-        raise ValueError(f"up must not be parallel to the viewing direction, got up = {up.tolist()}")
-    xc /= np.linalg.norm(xc)
-    yc = np.cross(zc, xc)
-    R = np.array([xc, yc, zc])
     cols, rows = IMAGE_SIZE
-    return Camera(f, cols, cols, cols / 2, rows / 2, R, -R @ eye)
+    return Camera(f, cols, cols, cols / 2, rows / 2, *look_at(eye, target, up))
 
 
 def circle_points(center=(0.0, 0.0, 0.0), radius=0.6, n=120, normal=(0.0, 0.0, 1.0)):

@@ -23,6 +23,7 @@ import numpy as np
 
 from camtheory import rotations as rot
 from camtheory._validate import as_array, as_scalar
+from camtheory.rotations import euler_angular_velocity_jacobian  # noqa: F401 (moved to chapter 6)
 
 from ._style import COLORS, label, new_figure, style
 
@@ -33,7 +34,6 @@ __all__ = [
     "axis_angle_scene",
     "axis_angle_figure",
     "gimbal_lock_figure",
-    "euler_angular_velocity_jacobian",
     "interpolation_paths",
     "interpolation_figure",
 ]
@@ -423,39 +423,6 @@ def axis_angle_figure(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0
 # ----------------------------------------------------------------------------- gimbal lock
 
 
-def euler_angular_velocity_jacobian(omega, phi, kappa, h=1e-6):
-    """Angular velocity of the camera per unit change of each Euler angle.
-
-    Column j is the axis (times rate) about which the camera frame turns when
-    the j-th of (omega, phi, kappa) grows, in object coordinates. It is read
-    from ``dQ Q^T`` with ``Q = R^T`` the camera axes
-    (``R = euler_to_matrix(omega, phi, kappa)``), by central differences.
-
-    Parameters
-    ----------
-    omega, phi, kappa : float
-        Angles in radians.
-    h : float
-        Finite-difference step in radians.
-
-    Returns
-    -------
-    J : ndarray, shape (3, 3)
-        ``|det J| = |cos phi|``: J is singular exactly at gimbal lock.
-    """
-    angles = np.array(_angles(omega, phi, kappa))
-    h = as_scalar(h, "h", positive=True)
-    Q = rot.euler_to_matrix(*angles).T
-    J = np.empty((3, 3))
-    for j in range(3):
-        step = np.zeros(3)
-        step[j] = h
-        dQ = (rot.euler_to_matrix(*(angles + step)).T - rot.euler_to_matrix(*(angles - step)).T) / (2 * h)
-        S = dQ @ Q.T  # skew-symmetric: [w]_x
-        J[:, j] = (S[2, 1], S[0, 2], S[1, 0])
-    return J
-
-
 def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.radians(35.0), np.pi / 2),
                        sweep=np.radians(80.0)):
     """Gimbal lock: at phi = 90 deg, changing omega or kappa turns the camera about the same axis.
@@ -465,7 +432,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
     kappa alone sweeps (orange), at two values of phi. At a generic phi the
     paths cross at an angle (two independent directions); at phi = 90 deg they
     lie on the same circle. Right: the singular values of the angular
-    velocity Jacobian (:func:`euler_angular_velocity_jacobian`) against phi;
+    velocity Jacobian (:func:`camtheory.rotations.euler_angular_velocity_jacobian`) against phi;
     the smallest falls to zero at +-90 deg, where one direction of turning
     cannot be reached by any small change of the angles.
 
@@ -489,7 +456,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
     phis = as_array(phis, "phis", (2,), allow_batch=False)
     s = np.linspace(-sweep, sweep, 61)
     phi_grid = np.linspace(-np.pi / 2, np.pi / 2, 181)
-    sv = np.array([np.linalg.svd(euler_angular_velocity_jacobian(omega, p, kappa), compute_uv=False)
+    sv = np.array([np.linalg.svd(rot.euler_angular_velocity_jacobian(omega, p, kappa), compute_uv=False)
                    for p in phi_grid])
     with style():
         fig, axes = new_figure(1, 3, width=9.0, height=3.6, width_ratios=[1, 1, 1.15])
@@ -507,7 +474,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
         for k, ls in zip(range(3), ("-", "--", ":")):
             ax.plot(np.degrees(phi_grid), sv[:, k], color="black" if k < 2 else COLORS["error"], ls=ls,
                     lw=1.6 if k < 2 else 2.4, label=f"singular value {k + 1}")
-        det = [abs(np.linalg.det(euler_angular_velocity_jacobian(omega, p, kappa))) for p in phi_grid]
+        det = [abs(np.linalg.det(rot.euler_angular_velocity_jacobian(omega, p, kappa))) for p in phi_grid]
         ax.plot(np.degrees(phi_grid), det, color=COLORS["guide"], lw=6, alpha=0.3,
                 label="$|\\det J| = |\\cos\\phi|$")
         ax.set_xticks([-90, -45, 0, 45, 90])
