@@ -6,21 +6,28 @@ objects the book displays (a dict of ``Eq`` objects and matrices, in the
 order of the derivation), and a ``check_*`` function proves it, returning
 True or raising AssertionError with the identity that failed:
 
-==========================  =============================================  ==========================
-module                      derivation                                     check
-==========================  =============================================  ==========================
-:mod:`.collinearity`        eqs. 1-4, the collinearity equations           ``check_collinearity``
-:mod:`.homogeneous`         eqs. 5-10, P = W M, det(W R)                   ``check_homogeneous``
-:mod:`.approximations`      weak perspective, orthographic, scaled         ``check_weak_perspective``
-                            orthographic, para-perspective, their errors   and four more
-:mod:`.affine`              Taylor expansion, eq. 17, non-perspective      ``check_taylor`` and three
-                            camera, parameter count                        more
-:mod:`.rotations`           Euler, Rodrigues, quaternion                   ``check_rotations``
-:mod:`.invariants`          cross ratio, pencils, Chasles                  ``check_invariants``
-:mod:`.pinhole`             pinhole sign, thin lens                        ``check_pinhole``,
-                                                                           ``check_thin_lens``
-:mod:`.errata`              the notes' mistakes, each with a proof         ``check_errata``
-==========================  =============================================  ==========================
+======================  =========================================  ============================  ==========================
+module                  derivation                                 numeric module (chapter)      check
+======================  =========================================  ============================  ==========================
+:mod:`.pinhole`         pinhole sign, thin lens                    ``camtheory.pinhole`` (1)     ``check_pinhole``,
+                                                                                                 ``check_thin_lens``
+:mod:`.collinearity`    eqs. 1-4, the collinearity equations       ``camtheory.frames`` (2)      ``check_collinearity``
+:mod:`.homogeneous`     eqs. 5-10, P = W M, det(W R)               ``camtheory.camera`` (3)      ``check_homogeneous``
+:mod:`.approximations`  weak perspective, orthographic, scaled     ``camtheory.approximations``  ``check_weak_perspective``
+                        orthographic, para-perspective, their      (4)                           and four more
+                        errors
+:mod:`.affine`          Taylor expansion, eq. 17, non-perspective  ``camtheory.affine`` (5)      ``check_taylor`` and three
+                        camera, parameter count                                                  more
+:mod:`.rotations`       Euler, Rodrigues, quaternion               ``camtheory.rotations`` (6)   ``check_rotations``
+:mod:`.invariants`      cross ratio, pencils, Chasles              ``camtheory.invariants`` (7)  ``check_invariants``
+:mod:`.errata`          the notes' mistakes, each with a proof     (all)                         ``check_errata``
+======================  =========================================  ============================  ==========================
+
+Two modules are named after the derivation rather than after their numeric
+twin: ``collinearity`` derives what :mod:`camtheory.frames` computes (the
+chain of frames that ends in the collinearity equations), and ``homogeneous``
+derives what :mod:`camtheory.camera` computes (the homogeneous form
+``P = W M``).
 
 :func:`derivations` and :func:`checks` list them by name; :func:`check_all`
 runs every check. The book calls ``init_printing(use_latex='mathjax')``

@@ -17,7 +17,7 @@ from ._core import (
     R, T, X, Xbar, assert_equal, assert_true, assert_zero, c, c0, eq, exact_rank, f, homogeneous, r, r0, r1,
     r2, r3, sx, sy, tx, ty, tz, xbar, xbar_c, ybar, ybar_c, zbar, zbar_c,
 )
-from .approximations import _weak, eq10_in_zc, paraperspective_pixels
+from .approximations import eq10_in_zc, paraperspective_pixels, weak_perspective_matrix
 from .homogeneous import intrinsic_matrix
 from .rotations import PYTHAGOREAN_ANGLES, euler_matrix, kappa, omega, phi
 
@@ -160,7 +160,7 @@ def check_eq17():
     assert_equal(P17, P17_notes.subs(dict(zip((xbar_c, ybar_c, zbar_c), R * Xbar + T)), simultaneous=True),
                  "eq17_matrix is eq. 17 with (xbar_c, ybar_c, zbar_c) = R Xbar + T")
     zbar_expr = (r3 * Xbar)[0] + tz
-    P_weak = _weak().subs(zbar_c, zbar_expr)
+    P_weak = weak_perspective_matrix().subs(zbar_c, zbar_expr)
     weak = _apply(P_weak, X)
     assert_equal(_apply(P17, X - Xbar), weak, "eq. 17 on X - Xbar = weak perspective with zbar_c = r3 Xbar + tz")
     # On X itself the image is shifted by (sx f r1 Xbar, sy f r2 Xbar) / zbar_c ...
@@ -224,7 +224,7 @@ def non_perspective():
 
 @lru_cache(maxsize=None)
 def _weak_M():
-    P = _weak()
+    P = weak_perspective_matrix()
     return P, sp.ImmutableMatrix(P[:2, :3] / P[2, 3])
 
 

@@ -21,6 +21,7 @@ from .homogeneous import eq10_matrices
 
 __all__ = [
     "eq10_in_zc",
+    "weak_perspective_matrix",
     "weak_perspective",
     "check_weak_perspective",
     "orthographic",
@@ -29,6 +30,7 @@ __all__ = [
     "check_scaled_orthographic",
     "paraperspective",
     "check_paraperspective",
+    "paraperspective_image",
     "paraperspective_pixels",
     "approximation_error",
     "check_approximation_error",
@@ -64,7 +66,11 @@ def _dehomogenise(P, V):
 
 
 @lru_cache(maxsize=None)
-def _weak():
+def weak_perspective_matrix():
+    """The weak-perspective matrix P_weak: eq. 10 with every depth z_c replaced by zbar_c.
+
+    The symbolic counterpart of :func:`camtheory.approximations.weak_perspective_matrix`.
+    """
     return sp.ImmutableMatrix(eq10_in_zc(zc).subs(zc, zbar_c))
 
 
@@ -85,7 +91,7 @@ def weak_perspective():
         ``"P_weak"``: Eq(P_weak, matrix of eqs. 12-13); ``"c"``, ``"r"``:
         Eq(c, ...), Eq(r, ...), the weak-perspective pixel coordinates.
     """
-    P = _weak()
+    P = weak_perspective_matrix()
     cw, rw = _dehomogenise(P, X)
     return {
         "eq10": eq(sp.MatrixSymbol("A", 3, 4), eq10_in_zc(zc)),
@@ -110,7 +116,7 @@ def check_weak_perspective():
          [f * sy * r2[0], f * sy * r2[1], f * sy * r2[2], f * sy * ty + r0 * zbar_c],
          [0, 0, 0, zbar_c]]
     )
-    P = _weak()
+    P = weak_perspective_matrix()
     assert_equal(P, P_notes, "eq. 13 from eq. 10 with z_c -> zbar_c")
     cw, rw = _dehomogenise(P, X)
     for name, e in (("c", cw), ("r", rw)):
@@ -170,7 +176,7 @@ def check_orthographic():
     Xc = R * X + T
     assert_equal((co - c0) / sx, Xc[0], "orthographic u = x_c")
     assert_equal((ro - r0) / sy, Xc[1], "orthographic v = y_c")
-    assert_equal(P, (_weak() / zbar_c).subs(f, zbar_c), "P_orth = P_weak / zbar_c with f = zbar_c")
+    assert_equal(P, (weak_perspective_matrix() / zbar_c).subs(f, zbar_c), "P_orth = P_weak / zbar_c with f = zbar_c")
     return True
 
 
@@ -208,13 +214,13 @@ def check_scaled_orthographic():
     cs, rs = _dehomogenise(_scaled_orth(), X)
     assert_equal(cs, sx * s * Xc[0] + c0, "scaled orthographic c = sx s x_c + c0")
     assert_equal(rs, sy * s * Xc[1] + r0, "scaled orthographic r = sy s y_c + r0")
-    assert_equal(_scaled_orth(f / zbar_c), _weak() / zbar_c, "P_so(f/zbar_c) = P_weak / zbar_c")
+    assert_equal(_scaled_orth(f / zbar_c), weak_perspective_matrix() / zbar_c, "P_so(f/zbar_c) = P_weak / zbar_c")
     assert_equal(_scaled_orth(1), _orth(), "P_so(1) = P_orth")
     return True
 
 
 @lru_cache(maxsize=None)
-def _para_camera():
+def paraperspective_image():
     """Para-perspective image (u, v) of the camera-frame point (x_c, y_c, z_c) for centroid (xbar_c, ybar_c, zbar_c)."""
     Xc = sp.Matrix([xc, yc, zc])
     Xbc = sp.Matrix([xbar_c, ybar_c, zbar_c])
@@ -237,7 +243,7 @@ def paraperspective_pixels():
 
 @lru_cache(maxsize=None)
 def _para_pixels():
-    (up, vp), _ = _para_camera()
+    (up, vp), _ = paraperspective_image()
     Xc = R * X + T
     Xbc = R * Xbar + T
     sub = {xc: Xc[0], yc: Xc[1], zc: Xc[2], xbar_c: Xbc[0], ybar_c: Xbc[1], zbar_c: Xbc[2]}
@@ -263,7 +269,7 @@ def paraperspective():
         ``"u"``, ``"v"``: Eq(u, ...), Eq(v, ...) in camera coordinates;
         ``"c"``: Eq(c, ...) in terms of X, Xbar, R, T.
     """
-    (up, vp), Xp = _para_camera()
+    (up, vp), Xp = paraperspective_image()
     return {
         "X_plane": eq(sp.MatrixSymbol("X_p", 3, 1), sp.ImmutableMatrix(Xp)),
         "u": eq(u, sp.factor_terms(sp.expand(up))),
@@ -278,7 +284,7 @@ def check_paraperspective():
 
     Returns True; raises AssertionError naming the failed identity.
     """
-    (up, vp), Xp = _para_camera()
+    (up, vp), Xp = paraperspective_image()
     assert_equal(Xp[2], zbar_c, "the slid point lies on the plane z_c = zbar_c")
     for name, e in (("u", up), ("v", vp)):
         assert_zero(sp.hessian(e, [xc, yc, zc]), f"para-perspective {name} is affine in X_c")
@@ -312,7 +318,7 @@ def _errors():
     zs = zbar_c + t * dzc
     c_pers = sx * f * xs / zs + c0
     c_w = sx * f * xs / zbar_c + c0
-    (up, _), _ = _para_camera()
+    (up, _), _ = paraperspective_image()
     c_para = sx * up.subs({xc: xs, zc: zs}) + c0
     weak_t = sp.expand(sp.series(c_pers - c_w, t, 0, 3).removeO())
     para_t = sp.expand(sp.series(c_pers - c_para, t, 0, 3).removeO())

@@ -1,4 +1,4 @@
-"""Derivation 1: the collinearity equations from eqs. 1-4.
+"""Derivation 1: the collinearity equations from eqs. 1-4 (the symbolic side of :mod:`camtheory.frames`).
 
 The chain object frame -> camera frame -> image plane -> pixels is composed
 symbolically, with a generic 3x3 matrix standing for R (no entry of it is

@@ -1,4 +1,4 @@
-"""Derivation 2: homogeneous coordinates, eqs. 5-10, P = W M.
+"""Derivation 2: homogeneous coordinates, eqs. 5-10, P = W M (the symbolic side of :mod:`camtheory.camera`).
 
 The perspective division of eq. 3 and the pixel map of eq. 4 become matrix
 products once a 1 is appended to the image and object coordinates; the

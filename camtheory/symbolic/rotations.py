@@ -21,6 +21,7 @@ __all__ = [
     "rotations", "check_rotations", "check_euler_orthonormal", "check_rodrigues", "check_quaternion",
     "check_quaternion_equals_rodrigues", "check_euler_factors_are_frame_rotations",
     "successive_frame_rotations", "check_euler_order", "euler_jacobian_rank", "PYTHAGOREAN_ANGLES",
+    "pythagorean_factors",
 ]
 
 omega, phi, kappa, theta = sp.symbols("omega phi kappa theta", real=True)
@@ -52,7 +53,7 @@ def _rz(ck, sk):
     return sp.ImmutableMatrix([[ck, sk, 0], [-sk, ck, 0], [0, 0, 1]])
 
 
-def _pythagorean_factors():
+def pythagorean_factors():
     """The notes' R_x, R_y, R_z at :data:`PYTHAGOREAN_ANGLES`: exact rational matrices for omega, phi, kappa."""
     (cw, sw), (cp, sp_), (ck, sk) = PYTHAGOREAN_ANGLES
     return _rx(cw, sw), _ry(cp, sp_), _rz(ck, sk)
@@ -272,7 +273,7 @@ def check_euler_order():
     R_x(omega) R_y(phi) R_z(kappa) is the sequence about the fixed axes x, y, z.
     Exact rational arithmetic (Pythagorean angles).
     """
-    Rx, Ry, Rz = _pythagorean_factors()
+    Rx, Ry, Rz = pythagorean_factors()
     notes = Rx * Ry * Rz
     reverse = Rz * Ry * Rx
     moving = successive_frame_rotations(PYTHAGOREAN_ANGLES, axes_moving=True)

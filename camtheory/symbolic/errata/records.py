@@ -1,30 +1,33 @@
-r"""Errata of the source notes, as data, each with a proof.
-
-Every :class:`Erratum` names the place in the notes (section and equation),
-paraphrases what the notes say, states the correct version and why, and
-carries a ``check``: a function that proves the correction with sympy (or
-exact numbers) and returns True. :func:`errata_markdown` renders the list as
-MyST markdown, math in ``$...$``, for the book's errata page;
-:func:`check_errata` runs every proof.
-
-Statements of the notes that were checked and found correct (the
-collinearity equations, eqs. 5-10 and 12-16, the quaternion and Rodrigues
-matrices, the closed form of the Taylor Jacobian, the sign of the physical
-pinhole, the cross-ratio invariances) are not errata; their proofs are the
-derivation checks of the other submodules.
-"""
+"""The errata of the source notes, as data: one :class:`Erratum` record each, in the order of the notes."""
 
 from dataclasses import dataclass
 from typing import Callable
 
-import sympy as sp
+from .. import affine, invariants, rotations
+from .proofs import (
+    check_affine_is_not_taylor,
+    check_camera_position,
+    check_conic_type_changes,
+    check_det_wr,
+    check_eq10_depends_on_point,
+    check_eq13_zbar,
+    check_eq17_zero_row,
+    check_focal_length,
+    check_ground_plane_needs_five_points,
+    check_interior_parameters,
+    check_lines_through_centre,
+    check_orthographic_f_over_zc,
+    check_orthonormal_needs_det,
+    check_pan_tilt_swing,
+    check_paraperspective_direction,
+    check_quaternion_sign,
+    check_signed_cross_ratio,
+    check_telephoto,
+    check_two_lambdas,
+    check_weak_rule,
+)
 
-from . import affine, approximations, homogeneous, invariants, pinhole, rotations
-from ._core import R as R_generic
-from ._core import Xbar, assert_equal, assert_true, assert_zero, exact_rank, f, homogeneous as hom, r3, sx, sy, tz
-from ._core import c0, r0, xbar_c, xc, ybar_c, yc, zbar_c, zc
-
-__all__ = ["Erratum", "ERRATA", "errata", "errata_markdown", "check_errata"]
+__all__ = ["KINDS", "Erratum", "ERRATA"]
 
 KINDS = ("error", "inconsistency", "ambiguity")
 
@@ -71,283 +74,6 @@ class Erratum:
         if not callable(self.check):
             raise ValueError(f"check must be callable, got {self.check!r}")
 
-
-# --- proofs that are not already a derivation check ------------------------------------
-
-
-def _exact_rotation():
-    """The notes' R = R_x R_y R_z at the Pythagorean angles: a rotation with rational entries."""
-    Rx, Ry, Rz = rotations._pythagorean_factors()
-    return sp.Matrix(Rx * Ry * Rz)
-
-
-def check_focal_length():
-    """Prove z_i = f_L z_o / (z_o - f_L) exceeds the focal length for every finite object distance."""
-    pinhole.check_thin_lens()
-    zi = pinhole.image_distance()
-    # z_i equals the focal length only for an object at infinity: z_i - f = f^2/(z_o - f) > 0.
-    assert_equal(zi - f, f**2 / (pinhole.zo - f), "z_i - f = f^2 / (z_o - f)")
-    assert_true(sp.solve(sp.Eq(zi, f), pinhole.zo) == [], "z_i = f has no finite solution z_o")
-    return True
-
-
-def check_weak_rule():
-    """Prove the weak-perspective error -(c - c0) eps and its pixel values for typical cameras."""
-    approximations.check_approximation_error()
-    # A concrete camera: f sx = 800 px, zbar_c = 1000, eps = 1/20, true offset 320 px (edge of a 640-px image).
-    fs, zb, e = 800, 1000, sp.Rational(1, 20)
-    z_pt = zb * (1 + e)
-    x_pt = sp.Rational(320) * z_pt / fs  # so that f sx x_c / z_c = 320
-    c_true = fs * x_pt / z_pt
-    c_weak = fs * x_pt / zb
-    assert_equal(c_true - c_weak, -16, "640-px camera, eps = 1/20: 16 px error at the image edge")
-    assert_equal(approximations.weak_perspective_pixel_error(960, e), -48, "1920-px camera: 48 px at the edge")
-    # Sub-pixel accuracy at a 320 px offset needs eps < 1/320.
-    assert_equal(approximations.weak_perspective_pixel_error(320, sp.Rational(1, 320)), -1,
-                 "eps = 1/320 gives 1 px at 320 px offset")
-    return True
-
-
-def check_telephoto():
-    """Prove the receding-camera limit is scaled orthographic and that f alone does not change the distortion."""
-    # Camera backed off by d while f grows as m (zbar + d): the image tends to m x_c, scaled orthographic.
-    d, m = sp.symbols("d m", positive=True)
-    u_d = m * (zbar_c + d) * xc / (zc + d)
-    assert_equal(sp.limit(u_d, d, sp.oo), m * xc, "receding camera with f / depth fixed tends to u = m x_c")
-    # At a fixed distance, perspective / weak perspective = zbar_c / z_c whatever f: a longer f alone changes nothing.
-    ratio = (f * xc / zc) / (f * xc / zbar_c)
-    assert_equal(ratio, zbar_c / zc, "perspective / weak perspective = zbar_c / z_c")
-    assert_true(f not in sp.cancel(ratio).free_symbols, "the ratio does not depend on f")
-    return True
-
-
-def check_orthographic_f_over_zc():
-    """Prove eq. 14 is P_weak / zbar_c at f = zbar_c, and that f / z_c = 1 would mean z_c = f."""
-    approximations.check_orthographic()
-    assert_true(sp.solve(sp.Eq(f / zc, 1), zc) == [f], "f / z_c = 1 means z_c = f")
-    return True
-
-
-def check_paraperspective_direction():
-    """Prove the para-perspective projection direction is the centroid ray (null vector of its linear part)."""
-    approximations.check_paraperspective()
-    (up, vp), _ = approximations._para_camera()
-    J = sp.Matrix([up, vp]).jacobian([xc, yc, zc])
-    null = J.nullspace()
-    assert_true(len(null) == 1, f"para-perspective has one projection direction, got {len(null)}")
-    n = null[0]
-    assert_equal(sp.Matrix([n[0] / n[2], n[1] / n[2]]), sp.Matrix([xbar_c / zbar_c, ybar_c / zbar_c]),
-                 "para-perspective projection direction is the centroid ray")
-    return True
-
-
-def check_two_lambdas():
-    """Prove eq. 3 holds with lambda = z_c / f and eq. 5 with lambda = z_c."""
-    homogeneous.check_homogeneous()
-    lam3, lam5 = zc / f, zc
-    Xc = sp.Matrix([xc, yc, zc])
-    uvf = sp.Matrix([f * Xc[0] / zc, f * Xc[1] / zc, f])
-    assert_equal(Xc, lam3 * uvf, "eq. 3 holds with lambda = z_c / f")
-    assert_equal(sp.diag(f, f, 1) * Xc, lam5 * sp.Matrix([uvf[0], uvf[1], 1]), "eq. 5 holds with lambda = z_c")
-    assert_true(sp.cancel(lam5 / lam3) == f, "the two scales differ by the factor f")
-    return True
-
-
-def check_det_wr():
-    """Prove det(W R) = f^2 sx sy det(R), and that P_weak has a singular left block yet rank 3."""
-    homogeneous.check_homogeneous()
-    # The weak-perspective matrix has det(left block) = 0 but rank 3: a projection matrix nonetheless.
-    Pw = approximations._weak()
-    assert_equal(Pw[:, :3].det(), 0, "det of the left 3x3 block of P_weak is 0")
-    Rn = _exact_rotation()
-    values = dict(zip(list(R_generic), list(Rn)))
-    values.update({f: 2, sx: 3, sy: 5, c0: 7, r0: 11, zbar_c: 13, sp.Symbol("t_x", real=True): 1,
-                   sp.Symbol("t_y", real=True): 2})
-    assert_true(exact_rank(Pw.xreplace(values)) == 3, "P_weak has rank 3")
-    return True
-
-
-def check_eq13_zbar():
-    """Prove P_weak with the point depth is perspective, and mean depth = r3 Xbar + tz."""
-    approximations.check_weak_perspective()
-    # Mean depth of three points = depth of their centroid.
-    pts = [sp.Matrix(sp.symbols(f"x_{i} y_{i} z_{i}", real=True)) for i in range(3)]
-    depth = lambda q: (r3 * q)[0] + tz  # noqa: E731
-    centroid = sum(pts, sp.zeros(3, 1)) / 3
-    assert_equal(sum(depth(q) for q in pts) / 3, depth(centroid), "mean depth = r3 Xbar + tz")
-    return True
-
-
-def check_eq17_zero_row():
-    """Prove eq. 17 on X - Xbar is weak perspective, on X only if Xbar = 0, and its third row is (0, 0, 0, zbar_c)."""
-    affine.check_eq17()
-    P17 = affine.eq17_matrix()
-    assert_true(P17.shape == (3, 4), "P_affine is 3x4")
-    assert_equal(P17[2, :3], sp.zeros(1, 3), "third row of P_affine starts with the 1x3 zero row")
-    return True
-
-
-def check_affine_is_not_taylor():
-    """Prove the Taylor Jacobian differs from eq. 17 by -(pbar - p0) r3 / zbar_c, zero only on the axis."""
-    affine.check_taylor()
-    e = affine.taylor_expressions()
-    p0 = sp.Matrix([c0, r0])
-    # pbar - p0 = (sx f xbar_c, sy f ybar_c) / zbar_c: zero only for a centroid on the optical axis.
-    Xbc = R_generic * Xbar + sp.Matrix(sp.symbols("t_x t_y t_z", real=True))
-    expected = sp.Matrix([sx * f * Xbc[0], sy * f * Xbc[1]]) / Xbc[2]
-    assert_equal(e["pbar"] - p0, expected, "pbar - p0 = (sx f xbar_c, sy f ybar_c) / zbar_c")
-    return True
-
-
-def check_interior_parameters():
-    """Prove W depends on 4 independent combinations of (f, sx, sy, c0, r0)."""
-    W = homogeneous.intrinsic_matrix()
-    params = [f, sx, sy, c0, r0]
-    J = sp.Matrix(W).reshape(9, 1).jacobian(params)
-    assert_zero(J * sp.Matrix([f, -sx, -sy, 0, 0]), "W is unchanged when f grows and sx, sy shrink by the same factor",
-                sp.expand)
-    assert_true(exact_rank(J.xreplace({f: 2, sx: 3, sy: 5, c0: 7, r0: 11})) == 4, "W depends on 4 independent parameters")
-    return True
-
-
-def check_camera_position():
-    """Prove the camera centre is -R^T T (P (C, 1) = 0), not T, in exact arithmetic."""
-    Rn = _exact_rotation()
-    Tn = sp.Matrix([1, -2, 10])
-    C = -Rn.T * Tn
-    assert_equal(Rn * C + Tn, sp.zeros(3, 1), "the camera centre -R^T T has camera coordinates 0")
-    W = homogeneous.intrinsic_matrix()
-    P = W * Rn.row_join(Tn)
-    assert_equal(P * hom(C), sp.zeros(3, 1), "P (C, 1) = 0: C is the centre of projection")
-    assert_true(C != Tn and C != -Tn, "the camera position is not T (nor -T)")
-    return True
-
-
-def check_lines_through_centre():
-    """Prove a line through the centre of projection has a constant image."""
-    t = sp.Symbol("t", real=True)
-    dx, dy, dz = sp.symbols("d_x d_y d_z", real=True)
-    u_t = f * (t * dx) / (t * dz)
-    assert_equal(sp.diff(u_t, t), 0, "a line through the centre projects to one point")
-    # A line missing the centre projects to a non-constant image.
-    u_off = f * (1 + t * dx) / (5 + t * dz)
-    assert_true(sp.cancel(sp.diff(u_off, t)) != 0, "a line missing the centre has a non-constant image")
-    return True
-
-
-def check_signed_cross_ratio():
-    """Prove the unsigned cross ratio cannot tell (0, 1, 2, 3) from (0, 1, 2, 3/5), the signed one can."""
-    invariants.check_projective_invariance()
-    cr = invariants.cross_ratio
-    t1, t2 = cr(0, 1, 2, 3), cr(0, 1, 2, sp.Rational(3, 5))
-    assert_equal(t1, sp.Rational(4, 3), "tau(0, 1, 2, 3) = 4/3")
-    assert_equal(t2, -sp.Rational(4, 3), "tau(0, 1, 2, 3/5) = -4/3")
-    # Unsigned lengths give 4/3 for both, yet the signed values differ, so no projective map links them.
-    unsigned = lambda a, b, c, d: (abs(c - a) / abs(c - b)) / (abs(d - a) / abs(d - b))  # noqa: E731
-    assert_equal(unsigned(0, 1, 2, 3), unsigned(0, 1, 2, sp.Rational(3, 5)), "unsigned values coincide")
-    # tau < 0 exactly when {A, B} separates {C, D}: here D = 3/5 lies between A = 0 and B = 1.
-    assert_true(t2 < 0 < t1, "the sign records separation")
-    return True
-
-
-def check_pan_tilt_swing():
-    """Prove rotations about x, y, z move the optical axis vertically, horizontally, not at all."""
-    # With X_c = R X the optical axis (z_c) in object coordinates is the third row of R.
-    ax = rotations.frame_rotation_x()[2, :]
-    ay = rotations.frame_rotation_y()[2, :]
-    az = rotations.frame_rotation_z()[2, :]
-    assert_equal(ax[0], 0, "about x the optical axis stays in the vertical (y, z) plane: tilt")
-    assert_equal(ay[1], 0, "about y the optical axis stays in the horizontal (x, z) plane: pan")
-    assert_equal(az, sp.Matrix([[0, 0, 1]]), "about z the optical axis does not move: swing")
-    assert_true(ax[1] != 0 and ay[0] != 0, "both x and y rotations do move the optical axis")
-    return True
-
-
-def check_orthonormal_needs_det():
-    """Prove an orthonormal matrix may be a reflection, while every quaternion matrix has det (q.q)^3 > 0."""
-    D = sp.diag(1, 1, -1)
-    assert_equal(D.T * D, sp.eye(3), "diag(1, 1, -1) is orthonormal")
-    assert_true(D.det() == -1, "yet its determinant is -1: a reflection, not a rotation")
-    q = sp.symbols("q_0:4", real=True)
-    Rq = rotations.quaternion_matrix(q)
-    norm2 = sum(qi**2 for qi in q)
-    assert_zero(Rq.det() - norm2**3, "det of the quaternion matrix is (q.q)^3", sp.expand)
-    return True
-
-
-def check_quaternion_sign():
-    """Prove q and -q give the same matrix, so the axis/angle formula has two quaternions per rotation."""
-    q = sp.symbols("q_0:4", real=True)
-    Rq = rotations.quaternion_matrix(q)
-    Rm = rotations.quaternion_matrix(tuple(-qi for qi in q))
-    assert_equal(Rq, Rm, "R(-q) = R(q)")
-    # (theta, w) and (2 pi - theta, -w) give -q.
-    th = sp.Symbol("theta", real=True)
-    w = sp.symbols("w_x w_y w_z", real=True)
-    qa = sp.Matrix([sp.cos(th / 2)] + [wi * sp.sin(th / 2) for wi in w])
-    qb = sp.Matrix([sp.cos((2 * sp.pi - th) / 2)] + [-wi * sp.sin((2 * sp.pi - th) / 2) for wi in w])
-    assert_zero(qa + qb, "(2 pi - theta, -w) gives -q", lambda e: sp.expand(sp.expand_trig(e)))
-    return True
-
-
-def check_conic_type_changes():
-    """Prove a homography can map the unit circle to a hyperbola (an exact example)."""
-    C = sp.diag(1, 1, -1)
-    # Sends the line x = -1/2, which cuts the circle, to infinity.
-    H = sp.Matrix([[1, 0, 0], [0, 1, 0], [1, 0, sp.Rational(1, 2)]])
-    Hi = H.inv()
-    C2 = Hi.T * C * Hi
-    assert_true(C[:2, :2].det() > 0, "the circle is an ellipse: det of its 2x2 block > 0")
-    assert_true(C2[:2, :2].det() < 0, "its image is a hyperbola: det of the 2x2 block < 0")
-    assert_true(C2.det() != 0, "and still a non-degenerate conic")
-    return True
-
-
-def check_ground_plane_needs_five_points():
-    """Show numerically that four collinear points keep their cross ratio on or off the ground, five coplanar do not."""
-    import numpy as np
-
-    from camtheory import Camera, invariants
-    from camtheory.rotations import euler_to_matrix
-
-    views = [Camera(800, 1, 1, 320, 240, euler_to_matrix(w, p, k), np.array(T))
-             for w, p, k, T in [(0.3, 0.1, 0.05, (0.1, -0.2, 6.0)), (-0.2, 0.35, -0.1, (-0.4, 0.1, 7.0))]]
-
-    def five_point_invariants(q):
-        return np.array([invariants.pencil_cross_ratio(q[0], q[1], q[2], q[3], q[4]),
-                         invariants.pencil_cross_ratio(q[1], q[0], q[2], q[3], q[4])])
-
-    floor = np.array([[0, 0, 0], [1, 0.2, 0], [0.3, 1, 0], [1.2, 1.1, 0], [0.6, -0.7, 0.0]])
-    raised = floor.copy()
-    raised[4, 2] = 0.4
-    on, off = ([five_point_invariants(c.project(X)) for c in views] for X in (floor, raised))
-    assert_true(np.allclose(on[0], on[1], rtol=1e-9), "five floor points: both invariants equal in two views")
-    assert_true(np.abs(off[0] - off[1]).max() > 0.05, "one point off the floor: the invariants change")
-    # Four collinear points off the floor keep their cross ratio too, so four points cannot test the plane.
-    t = np.array([0.0, 1.0, 1.7, 3.2])[:, None]
-    line = np.array([0.0, 0.0, 0.2]) + t * np.array([0.3, 0.2, 0.5])
-    taus = [invariants.cross_ratio(*c.project(line)) for c in views]
-    assert_true(abs(taus[0] - taus[1]) < 1e-9, "four collinear points in space: same cross ratio in both views")
-    return True
-
-
-def check_eq10_depends_on_point():
-    """Prove eq. 10's matrix reproduces P (X, 1) at its own X but is not constant: it changes with X."""
-    from ._core import X as X_point
-
-    _, A2 = homogeneous.eq10_matrices()
-    P = homogeneous.projection_matrix()
-    assert_equal(A2 * hom(X_point), P * hom(X_point), "eq. 10 times (X, 1) equals P (X, 1)")
-    assert_true(set(X_point).issubset(A2.free_symbols), "the entries of eq. 10 contain x, y and z")
-    # Used as a fixed matrix (frozen at a point X0), it projects another point wrongly.
-    X0 = sp.Matrix([0, 0, 0])
-    A_frozen = A2.xreplace(dict(zip(X_point, X0)))
-    diff = (A_frozen - P) * hom(X_point)
-    assert_true(any(sp.expand(d) != 0 for d in diff), "eq. 10 frozen at one point misprojects the others")
-    return True
-
-
-# --- the records -----------------------------------------------------------------------
 
 ERRATA = (
     Erratum(
@@ -736,62 +462,3 @@ ERRATA = (
         kind="ambiguity",
     ),
 )
-
-
-def errata():
-    """Return the errata records, in the order of the notes."""
-    return ERRATA
-
-
-def check_errata():
-    """Run every erratum's proof. Returns True; raises AssertionError naming the erratum whose check failed."""
-    for e in ERRATA:
-        try:
-            ok = e.check()
-        except AssertionError as exc:
-            raise AssertionError(f"erratum {e.id!r}: {exc}") from exc
-        if ok is not True:
-            raise AssertionError(f"erratum {e.id!r}: check returned {ok!r} instead of True")
-    return True
-
-
-def errata_markdown(heading_level=2, labels=True):
-    """Render the errata as MyST markdown, one section per erratum, math in $...$.
-
-    Parameters
-    ----------
-    heading_level : int
-        Markdown heading level of each erratum (2 gives ``## ...``).
-    labels : bool
-        If True, each section is preceded by a MyST target ``(erratum-<id>)=``
-        so that other pages can link to it.
-
-    Returns
-    -------
-    str
-        The markdown text; it does not include a page title.
-    """
-    if not (isinstance(heading_level, int) and 1 <= heading_level <= 6):
-        raise ValueError(f"heading_level must be an integer from 1 to 6, got {heading_level!r}")
-    hashes = "#" * heading_level
-    parts = []
-    for i, e in enumerate(ERRATA, start=1):
-        where = e.section + (f", {e.equation}" if e.equation else "")
-        block = []
-        if labels:
-            block.append(f"(erratum-{e.id})=")
-        block += [
-            f"{hashes} E{i}. {e.title}",
-            "",
-            f"**Where:** {where} ({e.kind})",
-            "",
-            f"**The notes:** {e.notes}",
-            "",
-            f"**Correct:** {e.correct}",
-            "",
-            f"**Why:** {e.explanation}",
-            "",
-            f"**Proof:** `{e.check.__module__}.{e.check.__name__}()` returns True.",
-        ]
-        parts.append("\n".join(block))
-    return "\n\n".join(parts) + "\n"
