@@ -33,6 +33,7 @@ html:
 sphinx:
   local_extensions:
     camtheory_sphinx: book/_ext
+    interactive_views: book/_ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc
@@ -44,7 +45,9 @@ sphinx:
     # No network at build or read time: no intersphinx, MathJax served from _static/mathjax.
     intersphinx_mapping: {}
     html_show_copyright: false
-    # Interactive 3-D views (self-contained vtk.js pages) are written here while the chapters execute.
+    # Interactive 3-D views (self-contained vtk.js pages) are written to book/_generated/interactive while
+    # the chapters execute (book/_ext/interactive_views.py names that folder to the kernels, and fails the
+    # build when a page's iframe has no view).
     html_extra_path: [book/_generated]
     suppress_warnings: ["mystnb.unknown_mime_type"]
     nb_execution_show_tb: true

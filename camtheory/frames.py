@@ -13,7 +13,7 @@ A point travels through four frames on its way to a pixel:
 Chaining the four gives the collinearity equations. :func:`collinearity`
 writes them out entry by entry, independently of the matrix form ``P = W M``
 of :mod:`camtheory.camera`, so that each can check the other (their symbolic
-derivation is :mod:`camtheory.symbolic.collinearity`). :func:`look_at` gives
+derivation is ``camtheory.symbolic.collinearity``). :func:`look_at` gives
 the pose ``(R, T)`` of a camera placed at a point and aimed at another.
 
 Depth conventions shared by every projection in the package: a point with

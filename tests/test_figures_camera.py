@@ -96,7 +96,7 @@ def test_box_rejects_nonpositive_sides():
 
 def test_default_camera_centres_the_principal_point():
     cam = _objects.default_camera(T=(0.0, 0.0, 5.0), omega=0.0, phi=0.0, kappa=0.0)
-    cols, rows = _objects.IMAGE_SIZE
+    rows, cols = _objects.IMAGE_SHAPE
     # A point on the optical axis images at the centre of the sensor.
     assert np.allclose(cam.project([0.0, 0.0, 0.0]), [[cols / 2, rows / 2]])
 

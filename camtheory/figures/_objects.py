@@ -8,8 +8,9 @@ import numpy as np
 
 from camtheory._validate import as_points, as_scalar
 
-#: Image size of the default camera, (columns, rows) in pixels.
-IMAGE_SIZE = (640, 480)
+#: Image shape ``(rows, cols)`` of the default camera, in pixels: a 640 x 480 sensor (rows first,
+#: as :data:`camtheory.images.IMAGE_SHAPE` and numpy's ``image.shape``).
+IMAGE_SHAPE = (480, 640)
 
 
 def box(width=1.0, height=1.0, depth=1.0, center=(0.0, 0.0, 0.0)):
@@ -71,7 +72,7 @@ def default_camera(T=(0.4, 0.25, 5.0), omega=0.35, phi=-0.5, kappa=0.15, f=1.0):
     """
     from camtheory.camera import Camera
 
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     sx = sy = cols / 1.0  # 640 pixels per unit: the sensor is 1.0 x 0.75 units
     return Camera.from_euler(f, sx, sy, cols / 2, rows / 2, omega, phi, kappa, T)
 

@@ -37,7 +37,7 @@ if not os.environ.get("DISPLAY"):
 import pyvista as pv  # noqa: E402
 
 from .._validate import as_array, as_points, as_scalar  # noqa: E402
-from ._style import COLORS, DPI, FIG_WIDTH, interactive_iframe, new_figure, style  # noqa: E402,F401
+from ._style import COLORS, DPI, FIG_WIDTH, interactive_dir, interactive_iframe, new_figure, style  # noqa: E402,F401
 
 pv.OFF_SCREEN = True
 
@@ -46,9 +46,10 @@ WINDOW_SIZE = (int(FIG_WIDTH * DPI), int(FIG_WIDTH * DPI * 0.62))
 #: Supersampling factor: windows are this many times the requested size (drawn larger, shown smaller).
 RENDER_SCALE = 2
 
-#: Where chapters write interactive views: copied to ``_build/html/interactive/``
-#: by ``html_extra_path: [book/_generated]`` in ``_config.yml``.
-INTERACTIVE_DIR = Path(__file__).resolve().parents[2] / "book" / "_generated" / "interactive"
+#: Folder that :func:`export_html` writes to when none is given; None (the default) leaves it to
+#: :func:`~camtheory.figures._style.interactive_dir`: the book being built (``book/_generated/interactive``,
+#: copied to ``_build/html/interactive/`` by ``html_extra_path``), never the place camtheory is installed.
+INTERACTIVE_DIR = None
 
 #: Colours of the axes of a frame drawn with :func:`add_frame` when no colour is given.
 AXIS_COLORS = ("#D62728", "#2CA02C", "#1F77B4")
@@ -237,15 +238,15 @@ def add_frame(pl, origin, axes=None, length=1.0, labels=("x", "y", "z"), color=N
         add_arrow(pl, origin, lengths[i] * direction, c, radius=radius)
         if labels and labels[i]:
             tip = origin + (lengths[i] + 0.6 * label_height) * direction
-            add_label(pl, labels[i], tip - 0.5 * label_height * _screen_up(pl), label_height, color=c)
+            add_label(pl, labels[i], tip - 0.5 * label_height * screen_up(pl), label_height, color=c)
     if name:
         # Just above the origin, clear of the arrows' tails.
         add_label(pl, name, origin, label_height, color=color or "black",
-                  offset=0.6 * label_height * _screen_up(pl))
+                  offset=0.6 * label_height * screen_up(pl))
     return pl
 
 
-def _screen_up(pl):
+def screen_up(pl):
     cam = pl.camera
     d = _unit(np.subtract(cam.focal_point, cam.position), "view direction")
     right = np.cross(d, cam.up)
@@ -253,7 +254,7 @@ def _screen_up(pl):
     return np.cross(right, d)
 
 
-def _screen_right(pl):
+def screen_right(pl):
     cam = pl.camera
     d = _unit(np.subtract(cam.focal_point, cam.position), "view direction")
     right = np.cross(d, cam.up)
@@ -514,7 +515,9 @@ def export_html(pl, name, directory=None):
     name : str
         File stem: letters, digits, ``-`` and ``_`` only.
     directory : path-like, optional
-        Default :data:`INTERACTIVE_DIR` (``book/_generated/interactive``).
+        Default :data:`INTERACTIVE_DIR` if set, else
+        :func:`~camtheory.figures._style.interactive_dir` (while the book is
+        built: its ``book/_generated/interactive``).
 
     Returns
     -------
@@ -525,7 +528,9 @@ def export_html(pl, name, directory=None):
 
     if not name or not all(ch.isalnum() or ch in "-_" for ch in name):
         raise ValueError(f"name must be a non-empty file stem of letters, digits, '-' or '_', got {name!r}")
-    directory = INTERACTIVE_DIR if directory is None else Path(directory)
+    if directory is None:
+        directory = interactive_dir() if INTERACTIVE_DIR is None else INTERACTIVE_DIR
+    directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{name}.html"
     data = vtkjs_scene(pl)

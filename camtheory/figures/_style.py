@@ -19,6 +19,8 @@ image always blue, and so on).
 
 import contextlib
 import io
+import os
+from pathlib import Path
 
 import matplotlib
 from matplotlib.figure import Figure
@@ -245,3 +247,24 @@ class RawHTML:
 
     def __repr__(self):
         return f"RawHTML({self.html!r})"
+
+
+#: Environment variable through which a book build names the folder for its interactive views.
+#: The book's Sphinx extension (book/_ext/interactive_views.py) sets it to the ``interactive``
+#: folder of the book's ``html_extra_path``; the kernels that execute the chapters inherit it.
+INTERACTIVE_DIR_ENV = "CAMTHEORY_INTERACTIVE_DIR"
+
+
+def interactive_dir():
+    """The folder that interactive views are written to when no folder is given.
+
+    ``$CAMTHEORY_INTERACTIVE_DIR`` while a book is built (the folder of the
+    book being built, whatever checkout or installation camtheory itself
+    comes from); otherwise ``interactive`` in the current directory.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    named = os.environ.get(INTERACTIVE_DIR_ENV)
+    return Path(named) if named else Path.cwd() / "interactive"

@@ -20,7 +20,7 @@ import numpy as np
 
 from camtheory._validate import as_scalar
 
-from ._objects import IMAGE_SIZE, box, default_camera, draw_wireframe, lattice
+from ._objects import IMAGE_SHAPE, box, default_camera, draw_wireframe, lattice
 from ._style import COLORS, image_axes, label, new_figure, style
 
 #: Reference depth of the chapter's experiments (object centroid depth), scene units.
@@ -94,7 +94,7 @@ def depth_spread_figure(spreads=(0.02, 0.1, 0.3), offset=(0.12, 0.08), size=1.5)
         One axes per spread, each with 12 perspective and 12 weak edges.
     """
     cam = aligned_camera(offset)
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     with style():
         fig, axes = new_figure(1, len(spreads), width=9.0, height=3.3)
         for ax, rel in zip(np.atleast_1d(axes), spreads):
@@ -210,7 +210,7 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
     cam = Camera(base.f, base.sx, base.sy, base.c0, base.r0, euler_to_matrix(*angles), base.T)
     X, edges = box(size, size, 2 * rel_spread * ZBAR)
     p_full = cam.project(X)
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     models = ["perspective", "weak_perspective", "scaled_orthographic", "affine", "paraperspective", "orthographic"]
     with style():
         fig, axes = new_figure(2, 3, width=9.0, height=6.4)
@@ -410,7 +410,7 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     focus = np.array([0.45 * centroid[0], 0.0, 0.5 * zbar])
     _scene.set_view(pl, position=focus + np.array([0.3 * zbar, -1.9 * zbar, -1.5 * zbar]), focal_point=focus,
                     up=(0.0, 0.0, 1.0), view_angle=20)
-    up, right = _scene._screen_up(pl), _scene._screen_right(pl)
+    up, right = _scene.screen_up(pl), _scene.screen_right(pl)
     r = 0.006 * zbar
     h = 0.055 * zbar
     # y_c points away from the viewer (down): only x_c and z_c are drawn.

@@ -14,7 +14,7 @@ import numpy as np
 
 from camtheory._validate import as_scalar
 
-from ._objects import IMAGE_SIZE, box, default_camera, draw_wireframe
+from ._objects import IMAGE_SHAPE, box, default_camera, draw_wireframe
 from ._style import COLORS, image_axes, label, new_figure, style
 
 
@@ -109,7 +109,7 @@ def parameter_effects_figure(camera=None, size=1.0):
     cam = default_camera() if camera is None else camera
     X, edges = box(size, size, size)
     base = cam.project(X)
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     with style():
         fig, axes = new_figure(2, 3, width=9.0, height=5.6)
         for ax, (title, variant) in zip(axes.ravel(), _variants(cam)):
@@ -134,7 +134,7 @@ def camera_image_figure(camera=None, size=1.0, title=None):
     cam = default_camera() if camera is None else camera
     X, edges = box(size, size, size)
     p = cam.project(X)
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     with style():
         fig, ax = new_figure(width=6.0, height=4.8)
         draw_wireframe(ax, p, edges, COLORS["object"], lw=2)

@@ -85,7 +85,7 @@ def four_frames_scene(camera=None, size=0.6, point_index=7, window_size=None):
     pl = _scene.new_plotter(window_size=window_size or (880, 520))
     depth = float(cam.T[2])
     _scene.set_view(pl, position=VIEW_POSITION * depth, focal_point=(0.15, 0.0, 0.55 * depth), view_angle=18)
-    right, up = _scene._screen_right(pl), _scene._screen_up(pl)
+    right, up = _scene.screen_right(pl), _scene.screen_up(pl)
     r = 0.005 * depth       # tube radius
     h = 0.05 * depth       # letter height
     # Camera frame at the centre of projection, and the viewing pyramid up to the image plane.

@@ -28,7 +28,7 @@ from camtheory._validate import as_array, as_points, as_scalar
 from camtheory.camera import Camera
 from camtheory.frames import look_at
 
-from ._objects import IMAGE_SIZE
+from ._objects import IMAGE_SHAPE
 from ._style import COLORS, CYCLE, image_axes, label, new_figure, style
 
 __all__ = [
@@ -76,7 +76,7 @@ def look_at_camera(eye, target=(0.0, 0.0, 0.0), up=(0.0, 0.0, 1.0), f=1.0):
         are the camera axes in the object frame and ``T = -R eye``, so that
         ``camera.center == eye``.
     """
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     return Camera(f, cols, cols, cols / 2, rows / 2, *look_at(eye, target, up))
 
 
@@ -201,7 +201,7 @@ def what_survives_figure(eye=(0.4, -2.7, 1.8), n_tiles=4):
         ax1.set_ylim(-1.25, 1.8)
         _text_box(ax1, f"tile edges: {tile:g} and {tile:g}\ncorner angles (dots): 90$^\\circ$ and 90$^\\circ$")
         label(ax1, "x", "y", "the floor (z = 0)")
-        cols, rows = IMAGE_SIZE
+        rows, cols = IMAGE_SHAPE
         image_axes(ax2, cols, rows)
         for L in lines:
             p = P(L)
@@ -255,7 +255,7 @@ def projected_circle_scene(eye=CIRCLE_VIEWS[0], radius=0.8, n_rays=12, window_si
     U = camera_to_image(Xc, cam.f)
     image_curve = np.column_stack([U, np.full(len(U), cam.f)])
     rays = cam.to_camera(circle_points(radius=radius, n=int(n_rays)))
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     half_w, half_h = cols / 2 / cam.sx * cam.f, rows / 2 / cam.sy * cam.f
 
     pl = _scene.new_plotter(**({"window_size": window_size} if window_size else {}))
@@ -309,7 +309,7 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
     if int(n) < 5:
         raise ValueError(f"n must be at least 5 (a conic has 5 degrees of freedom), got {n!r}")
     X = circle_points(radius=radius, n=int(n))
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     with style():
         fig, axes = new_figure(1, len(views), width=9.0, height=3.3)
         axes = np.atleast_1d(axes)
@@ -607,7 +607,7 @@ def ground_plane_figure(n_frames=30, height=0.4):
     """
     d = ground_plane_data(n_frames, height)
     p = d["p"]
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     frames = np.arange(len(p))
     with style():
         fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=4.2, width_ratios=[1.45, 1])

@@ -112,7 +112,7 @@ def image_planes_scene(f=1.5, zo=3.5, scale=1.0, window_size=None):
     _scene.add_points(pl, [[0.0, 0.0, 0.0]], "black", 1.6 * r)
     h = 0.06 * zo
     down = 1.5 * h * np.array([0.0, 1.0, 0.0])  # y_c points down the screen
-    left = -1.5 * h * _scene._screen_right(pl)
+    left = -1.5 * h * _scene.screen_right(pl)
     # Straight above the pinhole the rays leave a gap (they come from the upper left and leave to the lower right).
     _scene.add_label(pl, "pinhole", (0, 0, 0), 0.8 * h, offset=-1.0 * down)
     # Plane names above the planes: below them the rays from the foot of the F cross.

@@ -4,24 +4,20 @@ This optional layer uses scikit-image (``import camtheory`` does not load it).
 It closes the loop between the equations of chapters 3-7 and pixels, one
 submodule per job; every public name is importable from here:
 
-======================================  ====================================================
-:mod:`camtheory.images.render`          forming images: :class:`Face`, :func:`render_faces`
-                                        (inverse warping with ``skimage.transform.warp``),
-                                        :func:`degrade`, :func:`rectify`
-:mod:`camtheory.images.rig`             the calibration object: :func:`calibration_rig`,
-                                        :func:`rig_camera`
-:mod:`camtheory.images.calibration`     reading cameras back: :func:`detect_corners`,
-                                        :func:`match_corners`, the normalised DLT
-                                        (:func:`dlt_projection_matrix`,
-                                        :func:`dlt_homography`), :func:`calibrate`, and what
-                                        one plane fixes (:func:`homography_intrinsics`,
-                                        :func:`homography_pose`)
-:mod:`camtheory.images.ellipses`        conics: :func:`detect_ellipse` (Canny edges and
-                                        ``skimage.measure.EllipseModel``) and
-                                        :func:`ellipse_from_conic`
-:mod:`camtheory.images.experiments`     the experiments of chapter 8, chaining the above;
-                                        ``camtheory.figures.images`` draws their results
-======================================  ====================================================
+* ``camtheory.images.render``: forming images -- :class:`Face`,
+  :func:`render_faces` (inverse warping with ``skimage.transform.warp``),
+  :func:`degrade`, :func:`rectify`;
+* ``camtheory.images.rig``: the calibration object -- :func:`calibration_rig`,
+  :func:`rig_camera`;
+* ``camtheory.images.calibration``: reading cameras back --
+  :func:`detect_corners`, :func:`match_corners`, the normalised DLT
+  (:func:`dlt_projection_matrix`, :func:`dlt_homography`), :func:`calibrate`,
+  and what one plane fixes (:func:`homography_intrinsics`,
+  :func:`homography_pose`);
+* ``camtheory.images.ellipses``: conics -- :func:`detect_ellipse` (Canny edges
+  and ``skimage.measure.EllipseModel``) and :func:`ellipse_from_conic`;
+* :mod:`camtheory.images.experiments`: the experiments of chapter 8, chaining
+  the above; ``camtheory.figures.images`` draws their results.
 
 Notes
 -----

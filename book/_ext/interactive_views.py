@@ -1,0 +1,95 @@
+"""The book's interactive 3-D views: written into the book being built, and none missing from the build.
+
+- At ``config-inited`` the folder for the views, the ``interactive`` folder of the first
+  ``html_extra_path`` entry (``book/_generated/interactive``), is put in
+  ``$CAMTHEORY_INTERACTIVE_DIR``. The kernels that execute the chapters inherit it, and
+  ``camtheory.figures`` writes every view there: into this book, wherever camtheory itself is
+  installed from.
+- At ``build-finished`` every ``<iframe src=...>`` of the HTML output that points into the build
+  must name a file that exists. A missing one is a warning, so that ``-W`` fails the build instead
+  of publishing a page whose view answers 404.
+"""
+
+import os
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+
+from sphinx.util import logging
+
+from camtheory.figures import INTERACTIVE_DIR_ENV
+
+logger = logging.getLogger(__name__)
+
+#: Sub-folder of the html_extra_path entry (and so of the built site) that holds the views.
+VIEWS = "interactive"
+
+
+def views_dir(confdir, html_extra_path):
+    """The folder the chapters write their views to, or None when nothing is copied into the build."""
+    if not html_extra_path:
+        return None
+    return (Path(confdir) / html_extra_path[0] / VIEWS).resolve()
+
+
+class _IframeSources(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.sources = []
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "iframe":
+            src = dict(attrs).get("src")
+            if src:
+                self.sources.append(src)
+
+
+def iframe_sources(html):
+    """The ``src`` of every iframe of an HTML text, in order."""
+    parser = _IframeSources()
+    parser.feed(html)
+    return parser.sources
+
+
+def missing_iframe_targets(outdir):
+    """``(page, src)`` for every iframe of the HTML files under `outdir` whose target file is missing.
+
+    Only targets inside the build are checked: a ``src`` with a scheme or a host
+    (``https://...``, ``//host/...``) is not the build's to serve.
+    """
+    outdir = Path(outdir)
+    missing = []
+    for page in sorted(outdir.rglob("*.html")):
+        for src in iframe_sources(page.read_text(encoding="utf-8", errors="replace")):
+            parts = urlsplit(src)
+            if parts.scheme or parts.netloc or not parts.path:
+                continue
+            path = unquote(parts.path)
+            target = outdir / path.lstrip("/") if path.startswith("/") else page.parent / path
+            if not target.is_file():
+                missing.append((page.relative_to(outdir).as_posix(), src))
+    return missing
+
+
+def _name_views_dir(app, config):
+    folder = views_dir(app.confdir, config.html_extra_path)
+    if folder is None:
+        logger.warning("html_extra_path is empty: the interactive views would not be copied into the build",
+                       type="camtheory", subtype="interactive")
+        return
+    folder.mkdir(parents=True, exist_ok=True)
+    os.environ[INTERACTIVE_DIR_ENV] = str(folder)
+
+
+def _check_iframes(app, exception):
+    if exception is not None or app.builder.format != "html":
+        return
+    for page, src in missing_iframe_targets(app.outdir):
+        logger.warning(f"{page}: the iframe's target {src!r} is not in the build (the interactive view was not "
+                       f"written to ${INTERACTIVE_DIR_ENV})", type="camtheory", subtype="iframe")
+
+
+def setup(app):
+    app.connect("config-inited", _name_views_dir)
+    app.connect("build-finished", _check_iframes)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -1,0 +1,122 @@
+"""Build the book from a clean clone with camtheory installed non-editable from another checkout.
+
+The book must not depend on where camtheory is installed: its interactive 3-D views must land in
+the book being built, and every page must build with -W. This script proves it the slow way:
+
+1. clones the repository twice into a temporary folder, at the same commit: ``installed/``, the
+   checkout camtheory is installed from, and ``book/``, the clean clone whose book is built;
+2. makes a virtual environment, installs the pinned requirements (without ``-e .``), then
+   camtheory itself from ``installed/`` as a normal, non-editable package, and deletes
+   ``installed/`` so that nothing can point back at it;
+3. builds ``book/`` with ``jupyter-book build --path-output OUT -W -n --keep-going``;
+4. checks that the build succeeded, that camtheory was imported from site-packages, that every
+   iframe of the HTML has its target, and that every interactive view the chapters embed is there.
+
+Usage (from the repository; takes a few minutes, most of it the pip install and the build)::
+
+    python scripts/check_installed_build.py                 # the committed HEAD
+    python scripts/check_installed_build.py --ref BRANCH --keep /tmp/installed-build
+
+Exit status 0 when every check passes. Only committed work is checked (the clones are of `--ref`).
+"""
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(cmd, **kwargs):
+    print("+", " ".join(str(c) for c in cmd), flush=True)
+    return subprocess.run([str(c) for c in cmd], check=True, **kwargs)
+
+
+#: Run in the new environment: the book extension's own iframe check on the built HTML, as JSON.
+CHECK = """
+import json, sys
+from pathlib import Path
+sys.path.insert(0, sys.argv[2])
+from interactive_views import iframe_sources, missing_iframe_targets
+html = Path(sys.argv[1])
+embedded = sorted({src for page in html.rglob("*.html") for src in iframe_sources(page.read_text(errors="replace"))})
+print(json.dumps({"missing": missing_iframe_targets(html), "embedded": embedded,
+                  "views": sorted(p.name for p in (html / "interactive").glob("*.html"))}))
+"""
+
+
+def requirements_without_self(path, out):
+    lines = [line for line in Path(path).read_text().splitlines() if not line.strip().startswith("-e")]
+    Path(out).write_text("\n".join(lines) + "\n")
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--ref", default="HEAD", help="commit or branch to check (default HEAD)")
+    parser.add_argument("--python", default="python3.11", help="interpreter for the virtual environment")
+    parser.add_argument("--keep", type=Path, help="work in this folder and keep it (default: a temporary one)")
+    args = parser.parse_args(argv)
+
+    work = args.keep or Path(tempfile.mkdtemp(prefix="camtheory-installed-build-"))
+    if work.exists() and any(work.iterdir()):
+        sys.exit(f"{work} is not empty")
+    work.mkdir(parents=True, exist_ok=True)
+    commit = subprocess.run(["git", "-C", ROOT, "rev-parse", args.ref], check=True, capture_output=True,
+                            text=True).stdout.strip()
+    installed, book, venv, out = work / "installed", work / "book", work / "venv", work / "out"
+    failures = []
+    try:
+        for clone in (installed, book):
+            run(["git", "clone", "--quiet", "--no-hardlinks", ROOT, clone])
+            run(["git", "-C", clone, "checkout", "--quiet", commit])
+        run([args.python, "-m", "venv", venv])
+        pip = [venv / "bin" / "python", "-m", "pip", "install", "--quiet"]
+        run(pip + ["-r", requirements_without_self(book / "requirements.txt", work / "requirements.txt")])
+        run(pip + ["--no-deps", installed])  # a normal install: a copy in site-packages
+        shutil.rmtree(installed)
+
+        env = dict(os.environ, PYVISTA_OFF_SCREEN="true", MPLBACKEND="Agg",
+                   VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+        env.pop("CAMTHEORY_INTERACTIVE_DIR", None)
+        env.pop("PYTHONPATH", None)
+        where = subprocess.run([venv / "bin" / "python", "-c", "import camtheory; print(camtheory.__file__)"],
+                               cwd=work, env=env, check=True, capture_output=True, text=True).stdout.strip()
+        print(f"camtheory is imported from {where}")
+        if "site-packages" not in where:
+            failures.append(f"camtheory is imported from {where}, not from site-packages")
+
+        build = subprocess.run([venv / "bin" / "jupyter-book", "build", book, "--path-output", out,
+                                "-W", "-n", "--keep-going"], cwd=work, env=env)
+        if build.returncode:
+            failures.append(f"jupyter-book build -W -n exited with status {build.returncode}")
+
+        html = out / "_build" / "html"
+        found = json.loads(subprocess.run([venv / "bin" / "python", "-c", CHECK, html, book / "book" / "_ext"],
+                                          cwd=work, env=env, check=True, capture_output=True, text=True).stdout)
+        failures += [f"{page}: iframe target {src} is missing" for page, src in found["missing"]]
+        views = found["views"]
+        print(f"iframes in the book: {found['embedded']}; views in _build/html/interactive: {views}")
+        if not found["embedded"]:
+            failures.append("no page embeds an interactive view: nothing was checked")
+        written = sorted(p.name for p in (book / "book" / "_generated" / "interactive").glob("*.html"))
+        if written != views:
+            failures.append(f"views written into the clone {written} differ from the views in the build {views}")
+    finally:
+        if args.keep is None and not failures:
+            shutil.rmtree(work, ignore_errors=True)
+    if failures:
+        print(f"\nFAILED ({commit[:12]}, work folder kept: {work}):", *failures, sep="\n  ")
+        return 1
+    print(f"\nOK: {commit[:12]} builds with -W -n from a clean clone, camtheory installed non-editable, "
+          "and every interactive view is in the build")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
