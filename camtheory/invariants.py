@@ -27,7 +27,7 @@ Notes
 * A conic is a symmetric 3x3 matrix C with ``x^T C x = 0`` for the
   homogeneous points ``x = (x, y, 1)`` on it (see :mod:`camtheory.conics`).
 * Tolerances are relative (dimensionless); `rtol` defaults to
-  :data:`DEFAULT_RTOL`.
+  :data:`camtheory.conics.DEFAULT_RTOL`.
 """
 
 import numpy as np
@@ -372,7 +372,7 @@ def conic_cross_ratio(P, A, B, C, D, conic=None, rtol=DEFAULT_RTOL):
         The four points. Leading axes broadcast.
     conic : array_like, shape (3, 3), optional
         If given, the function first checks that the conic is non-degenerate
-        and that P, A, B, C, D all lie on it (:func:`is_on_conic` with
+        and that P, A, B, C, D all lie on it (:func:`camtheory.conics.is_on_conic` with
         `rtol`). Without it the cross ratio is just computed.
     rtol : float
         Relative tolerance for coincidence, collinearity, conic membership and

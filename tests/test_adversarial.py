@@ -1,11 +1,15 @@
-"""Adversarial QA of the numeric core: what a hostile or careless caller can throw at it.
+"""Adversarial QA of the numeric core, across its modules: what a hostile or careless caller can throw at it.
 
 The first part is a matrix: every public function of the numeric core is called once with good
 arguments, and then once per numeric argument with that argument corrupted (None, text, complex,
 booleans, NaN, infinity, a wrong shape). Each corrupted call must raise a ValueError whose message
-names the argument and says what was expected and what was received.
+names the argument and says what was expected and what was received. A test checks that the matrix
+calls every public function, class and method of the numeric core.
 
-The later parts pin the bugs that this QA found, one regression test each, named after what they pin.
+The later parts hold the regression tests that concern several modules at once (one depth rule, one
+rotation tolerance, one error format, memory layouts, every projection path to the same pixels).
+Regression tests of one module's hostile input live in that module's test file, in a section of
+their own.
 """
 
 import inspect
@@ -18,20 +22,15 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import camtheory
-from camtheory import affine, approximations, camera, frames, invariants, pinhole, rotations
+from camtheory import affine, approximations, camera, conics, frames, homographies, invariants, pinhole, rotations
 from camtheory.affine import AffineCamera
 from camtheory.camera import Camera
+from reference import (
+    C0, ELLIPSE, F, FAN, H0, MATRIX_CAMERA, MATRIX_R, MATRIX_T, MATRIX_X, ON_ELLIPSE, P_AFFINE, Q0, ROW0, SX, SY,
+)
 
-R0 = rotations.euler_to_matrix(0.3, -0.2, 0.1)
-T0 = np.array([0.2, -0.1, 6.0])
-F, SX, SY, C0, ROW0 = 8.0, 110.0, 105.0, 320.0, 240.0
-CAM = Camera(F, SX, SY, C0, ROW0, R0, T0)
-X0 = np.array([[0.1, 0.2, 0.3], [-0.4, 0.5, -0.6], [0.7, -0.8, 0.9], [0.3, 0.3, -0.2], [-0.5, -0.1, 0.4]])
-P_AFFINE = CAM.projection_matrix("weak_perspective", X0)
-Q0 = np.array([0.9, 0.1, -0.3, 0.2])
-ELLIPSE = invariants.conic_from_ellipse([0.5, -0.2], [2.0, 1.0], 0.3)
-ON_ELLIPSE = invariants.ellipse_points([0.5, -0.2], [2.0, 1.0], 0.3, [0.1, 1.3, 2.2, 3.9, 5.1])
-H0 = np.array([[1.0, 0.2, 0.1], [0.1, 0.9, -0.2], [0.05, 0.02, 1.0]])
+# The matrix scene (reference.py): one camera, five points, a conic, a quaternion, a homography.
+R0, T0, CAM, X0 = MATRIX_R, MATRIX_T, MATRIX_CAMERA, MATRIX_X
 
 
 def _call(fn, **kwargs):
@@ -52,6 +51,8 @@ CALLS = [
      ["p", "sx", "sy", "c0", "r0"]),
     ("frames.collinearity", frames.collinearity, dict(X=X0, f=F, sx=SX, sy=SY, c0=C0, r0=ROW0, R=R0, T=T0),
      ["X", "f", "sx", "sy", "c0", "r0", "R", "T"]),
+    ("frames.look_at", frames.look_at, dict(eye=[3.0, -2.0, 1.5], target=[0.5, 0.4, 0.2], up=[0.0, 0.1, 1.0], roll=0.3),
+     ["eye", "target", "up", "roll"]),
     ("camera.intrinsic_matrix", camera.intrinsic_matrix, dict(f=F, sx=SX, sy=SY, c0=C0, r0=ROW0),
      ["f", "sx", "sy", "c0", "r0"]),
     ("camera.exterior_matrix", camera.exterior_matrix, dict(R=R0, T=T0), ["R", "T"]),
@@ -79,6 +80,7 @@ CALLS = [
     ("approximations.paraperspective_matrix", approximations.paraperspective_matrix,
      dict(W=CAM.W, R=R0, T=T0, Xbar=[0.1, 0, 0]), ["W", "R", "T", "Xbar"]),
     ("approximations.project_affine_matrix", approximations.project_affine_matrix, dict(P=P_AFFINE, X=X0), ["P", "X"]),
+    ("approximations.relative_depth_spread", approximations.relative_depth_spread, dict(camera=CAM, X=X0), ["X"]),
     ("affine.affine_matrix", affine.affine_matrix, dict(W=CAM.W, R=R0, T=T0, Xbar=[0.1, 0, 0]), ["W", "R", "T", "Xbar"]),
     ("AffineCamera", AffineCamera, dict(M=np.ones((2, 3)), v=[1.0, 2.0]), ["M", "v"]),
     ("AffineCamera.project", AffineCamera(np.ones((2, 3)), [1.0, 2.0]).project, dict(X=X0), ["X"]),
@@ -104,7 +106,11 @@ CALLS = [
     ("rotations.slerp", rotations.slerp, dict(q0=Q0, q1=Q0[::-1], t=0.3), ["q0", "q1", "t"]),
     ("rotations.euler_interpolate", rotations.euler_interpolate, dict(e0=[0.1, 0.2, 0.3], e1=[0.3, 0.2, 0.1], t=0.3),
      ["e0", "e1", "t"]),
+    ("rotations.euler_angular_velocity_jacobian", rotations.euler_angular_velocity_jacobian,
+     dict(omega=0.1, phi=0.2, kappa=0.3, h=1e-6), ["omega", "phi", "kappa", "h"]),
     ("rotations.is_rotation", rotations.is_rotation, dict(R=R0, atol=1e-9), ["atol"]),
+    ("rotations.rotation_difference", rotations.rotation_difference,
+     dict(Ra=R0, Rb=rotations.euler_to_matrix(0.1, 0.2, 0.3)), ["Ra", "Rb"]),
     ("invariants.cross_ratio", invariants.cross_ratio, dict(A=[0.0, 0], B=[1.0, 2], C=[2.0, 4], D=[3.0, 6], rtol=1e-8),
      ["A", "B", "C", "D", "rtol"]),
     ("invariants.cross_ratio_1d", invariants.cross_ratio_1d, dict(a=0.0, b=1.0, c=2.0, d=3.0, rtol=1e-8),
@@ -118,18 +124,54 @@ CALLS = [
     ("invariants.conic_cross_ratio", invariants.conic_cross_ratio,
      dict(P=ON_ELLIPSE[0], A=ON_ELLIPSE[1], B=ON_ELLIPSE[2], C=ON_ELLIPSE[3], D=ON_ELLIPSE[4], conic=ELLIPSE),
      ["P", "A", "B", "C", "D", "conic"]),
-    ("invariants.fit_conic", invariants.fit_conic, dict(points=ON_ELLIPSE), ["points"]),
-    ("invariants.conic_from_ellipse", invariants.conic_from_ellipse, dict(center=[0.0, 1], axes=[2.0, 1], angle=0.3),
+    ("invariants.inscribed_cross_ratio", invariants.inscribed_cross_ratio, dict(theta=[0.2, 1.1, 2.9, 4.0]), ["theta"]),
+    ("conics.fit_conic", conics.fit_conic, dict(points=ON_ELLIPSE), ["points"]),
+    ("conics.conic_from_ellipse", conics.conic_from_ellipse, dict(center=[0.0, 1], axes=[2.0, 1], angle=0.3),
      ["center", "axes", "angle"]),
-    ("invariants.ellipse_points", invariants.ellipse_points, dict(center=[0.0, 1], axes=[2.0, 1], angle=0.3, t=[0.0, 1]),
+    ("conics.ellipse_points", conics.ellipse_points, dict(center=[0.0, 1], axes=[2.0, 1], angle=0.3, t=[0.0, 1]),
      ["center", "axes", "angle", "t"]),
-    ("invariants.is_on_conic", invariants.is_on_conic, dict(C=ELLIPSE, points=ON_ELLIPSE, rtol=1e-8, atol=0.0),
+    ("conics.is_on_conic", conics.is_on_conic, dict(C=ELLIPSE, points=ON_ELLIPSE, rtol=1e-8, atol=0.0),
      ["C", "points", "rtol", "atol"]),
-    ("invariants.conic_residual", invariants.conic_residual, dict(C=ELLIPSE, points=ON_ELLIPSE), ["C", "points"]),
-    ("invariants.conic_length_scale", invariants.conic_length_scale, dict(C=ELLIPSE), ["C"]),
-    ("invariants.apply_homography", invariants.apply_homography, dict(H=H0, pts=ON_ELLIPSE), ["H", "pts"]),
-    ("invariants.transform_conic", invariants.transform_conic, dict(H=H0, C=ELLIPSE), ["H", "C"]),
+    ("conics.conic_residual", conics.conic_residual, dict(C=ELLIPSE, points=ON_ELLIPSE), ["C", "points"]),
+    ("conics.conic_length_scale", conics.conic_length_scale, dict(C=ELLIPSE), ["C"]),
+    ("homographies.apply_homography", homographies.apply_homography, dict(H=H0, pts=ON_ELLIPSE), ["H", "pts"]),
+    ("homographies.transform_conic", homographies.transform_conic, dict(H=H0, C=ELLIPSE), ["H", "C"]),
 ]
+
+#: The modules of the numeric core, whose public functions the matrix must call.
+NUMERIC_CORE = (pinhole, frames, camera, approximations, affine, rotations, invariants, conics, homographies)
+
+#: Public callables of the numeric core that the matrix does not call, each with the reason.
+NOT_IN_THE_MATRIX = {
+    "camera.ProjectionDecomposition": "a result type: built by decompose_projection_matrix, which the matrix calls",
+    "frames.BehindCameraWarning": "a warning class",
+    "camera.BehindCameraWarning": "a warning class (frames' own, re-exported)",
+    "rotations.GimbalLockWarning": "a warning class",
+}
+
+
+def public_callables():
+    """``(id, object)`` of every public function, class and public method of the numeric core."""
+    for module in NUMERIC_CORE:
+        short = module.__name__.rpartition(".")[2]
+        for name in module.__all__:
+            obj = getattr(module, name)
+            if inspect.isfunction(obj):
+                yield f"{short}.{name}", obj
+            elif inspect.isclass(obj):
+                yield f"{short}.{name}", obj
+                for attr, member in vars(obj).items():
+                    if attr.startswith("_") or isinstance(member, property):
+                        continue
+                    member = getattr(member, "__func__", member)  # classmethod, staticmethod
+                    if inspect.isfunction(member):
+                        yield f"{name}.{attr}", member
+
+
+def uncovered(calls):
+    """The ids of the public callables that no entry of `calls` calls (and that have no reason not to)."""
+    called = {getattr(fn, "__func__", fn) for _, fn, _, _ in calls}
+    return sorted({name for name, obj in public_callables() if obj not in called and name not in NOT_IN_THE_MATRIX})
 
 CORRUPTIONS = {
     "None": lambda a: None,
@@ -167,10 +209,10 @@ BATCHED = {
     "invariants.pencil_cross_ratio_angles": {"t1", "t2", "t3", "t4"},
     "invariants.line_intersection": {"P1", "d1", "P2", "d2"},
     "invariants.conic_cross_ratio": {"P", "A", "B", "C", "D"},
-    "invariants.ellipse_points": {"t"},
-    "invariants.is_on_conic": {"points"},
-    "invariants.conic_residual": {"points"},
-    "invariants.apply_homography": {"pts"},
+    "conics.ellipse_points": {"t"},
+    "conics.is_on_conic": {"points"},
+    "conics.conic_residual": {"points"},
+    "homographies.apply_homography": {"pts"},
 }
 
 
@@ -189,6 +231,18 @@ def _cases():
                 if how == "None" and _defaults_to_none(fn, name):
                     continue
                 yield pytest.param(fn, good, name, how, id=f"{cid}-{name}-{how}")
+
+
+def test_the_matrix_calls_every_public_function_of_the_numeric_core():
+    # A public function added without an entry in CALLS would escape the corrupted-input checks.
+    assert uncovered(CALLS) == []
+    names = {name for name, _ in public_callables()}
+    assert set(NOT_IN_THE_MATRIX) <= names, f"stale exemptions: {sorted(set(NOT_IN_THE_MATRIX) - names)}"
+
+
+def test_the_coverage_check_can_fail():
+    without = [c for c in CALLS if c[1] not in (frames.look_at, AffineCamera.fit)]
+    assert uncovered(without) == ["AffineCamera.fit", "frames.look_at"]
 
 
 @pytest.mark.parametrize("cid, fn, good, names", [pytest.param(*c, id=c[0]) for c in CALLS])
@@ -300,12 +354,6 @@ def test_huge_scene_projects_like_the_same_scene_at_unit_scale():
         np.testing.assert_allclose(camera.project_homogeneous(CAM.P / 2.0**1000, X0), expected, rtol=1e-13)
 
 
-def test_camera_whose_P_overflows_is_refused():
-    # W T overflowed silently: P held inf and every projection was NaN.
-    with pytest.raises(ValueError, match="T must be small enough for P = W M to fit in float64"):
-        Camera(F, SX, SY, C0, ROW0, R0, T0 * 2.0**1015)
-
-
 def test_image_coordinates_do_not_overflow_when_f_over_zc_would():
     # f / zc = 1e310 used to overflow before the multiplication by xc = 1e-10 brought it back.
     Xc = [[1e-10, -1e-10, 1e-10]]
@@ -338,233 +386,6 @@ def test_f_sx_product_must_be_finite_and_nonzero(f, sx):
                  lambda: frames.collinearity(X0, f, sx, SY, C0, ROW0, R0, T0)):
         with pytest.raises(ValueError, match="f and sx must have a product f sx .* finite and nonzero"):
             call()
-
-
-# -- projection matrices that are not cameras ----------------------------------------------------------------
-
-@pytest.mark.parametrize("P, match", [
-    (np.vstack([CAM.P[:2], np.zeros(4)]), r"P must have a nonzero last row .*got \[0.0, 0.0, 0.0, 0.0\]"),
-    (np.vstack([CAM.P[:2], CAM.P[0] + 2 * CAM.P[1]]), r"P must have rank 3 .*minors all vanish"),
-    (np.outer([1.0, 2.0, 3.0], CAM.P[2]), r"P must have rank 3 .*minors all vanish"),
-    (np.outer([1.0, 2.0, 3.0], CAM.P[2]) * 1e-200, r"P must have rank 3 .*minors all vanish"),
-    (np.vstack([np.zeros(4), CAM.P[1:]]), r"P must have rank 3 .*got a zero row 0"),
-    (np.column_stack([np.zeros((3, 3)), [1.0, 2.0, 3.0]]), r"P must have rank 3 .*got a zero left 3x3 block"),
-], ids=["zero_last_row", "rank_2", "rank_1", "rank_1_tiny", "zero_first_row", "zero_left_block"])
-def test_project_homogeneous_rejects_P_that_is_not_a_camera(P, match):
-    # A zero last row used to be blamed on X ("points on the camera plane"); rank 1 or 2 P were
-    # applied silently, sending every point onto one pixel or one line.
-    with pytest.raises(ValueError, match=match):
-        camera.project_homogeneous(P, X0)
-
-
-def test_project_homogeneous_accepts_affine_P_of_rank_3():
-    # The left 3x3 of an affine P is singular, but P itself has rank 3: it is a camera (at infinity).
-    np.testing.assert_allclose(camera.project_homogeneous(P_AFFINE, X0),
-                               approximations.project_affine_matrix(P_AFFINE, X0), rtol=1e-14)
-
-
-# -- decomposition of P at any scale ------------------------------------------------------------------------
-
-@pytest.mark.parametrize("scale", [1e-200, 1e-150, 1e150, 1e200, -1e-300, -1e300, 2.0**-1000])
-def test_decomposition_round_trip_at_extreme_scales(scale):
-    # P is defined up to scale, but det(P * 1e-200) underflowed to 0 ("not invertible") and
-    # det(P * 1e200) overflowed: valid cameras were refused.
-    d = camera.decompose_projection_matrix(CAM.P * scale)
-    np.testing.assert_allclose(d.W, CAM.W, rtol=1e-12, atol=1e-9)
-    np.testing.assert_allclose(d.R, R0, atol=1e-13)
-    np.testing.assert_allclose(d.T, T0, rtol=1e-12, atol=1e-13)
-    cam = Camera.from_P(CAM.P * scale, f=F)
-    np.testing.assert_allclose(cam.project(X0), CAM.project(X0), rtol=1e-12)
-
-
-
-# -- thin lens at extreme magnitudes --------------------------------------------------------------------------
-
-@pytest.mark.parametrize("f", [1e-200, 1e-100, 1.0, 1e100, 1e200])
-def test_thin_lens_formulas_scale_with_f(f):
-    # zi / f depends only on zo / f. The product f zo used to underflow to 0 (zi = 0 for f = 1e-200)
-    # or overflow to inf (f = 1e200, zo = 1e300).
-    ratios = np.array([2.0, 3.0, 1e3, 0.5, 1e-6])
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        zi = pinhole.thin_lens_image_distance(f, ratios * f)
-        zo = pinhole.thin_lens_object_distance(f, zi)
-    np.testing.assert_allclose(zi / f, ratios / (ratios - 1), rtol=1e-14)
-    np.testing.assert_allclose(zo / f, ratios, rtol=1e-12)  # the inverse loses digits as zo / f grows
-
-
-def test_thin_lens_image_distance_beyond_float64_raises():
-    # An object a hair off the focal plane of a 1e300 lens images beyond float64.
-    with pytest.raises(ValueError, match="zo must be small enough for the image distance to fit in float64"):
-        pinhole.thin_lens_image_distance(1e300, 1e300 * (1 + 2**-52))
-
-
-# -- linear models: structural checks, overflow, fit at any scale --------------------------------------------
-
-@pytest.mark.parametrize("W", [
-    np.array([[1e13, 0, 0], [0, 1e13, 0], [0, 0, 1.5]]),
-    np.array([[1e13, 0, 0], [0, 1e13, 0], [1e-3, 0, 1.0]]),
-    np.array([[1e13, 0, 0], [1e3, 1e13, 0], [0, 0, 1.0]]),
-], ids=["W22_not_1", "W20_not_0", "W10_not_0"])
-def test_intrinsic_matrix_structure_is_checked_whatever_the_pixel_scale(W):
-    # The tolerance was relative to max|W|, so with f sx = 1e13 a last row (0, 0, 1.5) passed and the
-    # approximation matrices silently used a wrong W.
-    for call in (lambda: approximations.weak_perspective_matrix(W, R0, T0, 6.0),
-                 lambda: approximations.paraperspective_matrix(W, R0, T0, [0, 0, 0]),
-                 lambda: affine.affine_matrix(W, R0, T0, [0, 0, 0])):
-        with pytest.raises(ValueError, match="W must be an intrinsic matrix"):
-            call()
-    W_ok = W.copy()
-    W_ok[1, 0] = W_ok[2, 0] = 0.0
-    W_ok[2, 2] = 1.0
-    approximations.weak_perspective_matrix(W_ok, R0, T0, 6.0)
-
-
-def test_affine_P_depth_row_is_checked_against_p34_not_the_pixel_scale():
-    # Last row (1e-3, 0, 0, 10) under pixel rows of size 1e10 used to count as (0, 0, 0, 10): the
-    # depth's dependence on x was dropped without a word.
-    P = np.array([[1e10, 0, 0, 5.0], [0, 1e10, 0, 7.0], [1e-3, 0, 0, 10.0]])
-    for call in (lambda: AffineCamera.from_P(P), lambda: approximations.project_affine_matrix(P, X0)):
-        with pytest.raises(ValueError, match=r"last row \(0, 0, 0, p34\)"):
-            call()
-    P[2, 0] = 1e-15  # rounding-level entries are still accepted
-    np.testing.assert_allclose(AffineCamera.from_P(P).M, P[:2, :3] / 10.0)
-
-
-@pytest.mark.parametrize("call, name", [
-    (lambda: AffineCamera(np.full((2, 3), 1e300), [0, 0]).project([[1e10, 0, 0]]), "X"),
-    (lambda: AffineCamera(np.full((2, 3), 1e300), [0, 0]).project_relative([[1e10, 0, 0]]), "Xrel"),
-    (lambda: AffineCamera.from_P([[1e300, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 1e-300]]), "P"),
-    (lambda: approximations.project_affine_matrix(P_AFFINE, X0 * 1e307), "X"),
-    (lambda: approximations.weak_perspective_matrix(CAM.W, R0, T0 * 1e307, 6.0), "W, T and zbar"),
-    (lambda: approximations.scaled_orthographic_matrix(SX, SY, C0, ROW0, R0, T0, 1e307), "sx, sy, T and s"),
-    (lambda: affine.affine_matrix(CAM.W, R0, T0 * 1e306, [0, 0, 0]), "W, T and Xbar"),
-], ids=["project", "project_relative", "from_P", "project_affine_matrix", "weak_perspective_matrix",
-        "scaled_orthographic_matrix", "affine_matrix"])
-def test_linear_model_overflow_raises_instead_of_returning_inf(call, name):
-    with pytest.raises(ValueError, match=rf"{re.escape(name)} must be small enough for .* to fit in float64"):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            call()
-
-
-@pytest.mark.parametrize("scale", [1e-200, 1e200])
-def test_affine_fit_reports_rms_at_any_scale(scale):
-    # The residuals were squared directly: rms came back 0.0 at 1e-200 and inf (with an overflow
-    # warning) at 1e200, although the fit itself was fine.
-    rng = np.random.default_rng(5)
-    X = rng.normal(size=(9, 3))
-    p = X @ np.array([[1.0, 2, 3], [-1, 0.5, 2]]).T + rng.normal(scale=1e-3, size=(9, 2))
-    unit = AffineCamera.fit(X, p)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        scaled = AffineCamera.fit(X * scale, p * scale)
-    np.testing.assert_allclose(scaled.M, unit.M, rtol=1e-10)
-    np.testing.assert_allclose(scaled.rms / scale, unit.rms, rtol=1e-10)
-
-
-# -- invariants at any scale ---------------------------------------------------------------------------------
-
-SCALES = [1e-300, 1e-200, 1e200, 1e300]
-LINE = [np.array([t, 2.0 * t]) + [0.5, -0.25] for t in (0.0, 1.0, 2.0, 3.0)]  # cross ratio 4/3 (0, 1, 2, 3)
-FAN = [np.array(v) for v in ([0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [-1.0, 1.0])]  # pencil: 2
-
-
-@pytest.mark.parametrize("scale", SCALES)
-def test_cross_ratios_do_not_depend_on_the_scale(scale):
-    # Squared distances underflowed ("A, B, C and D all coincide" at 1e-200) or overflowed (NaN at 1e200).
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert invariants.cross_ratio(*(p * scale for p in LINE)) == pytest.approx(4 / 3, rel=1e-12)
-        assert invariants.cross_ratio_1d(*(t * scale for t in (0.0, 1.0, 2.0, 3.0))) == pytest.approx(4 / 3, rel=1e-14)
-        assert invariants.pencil_cross_ratio(*(p * scale for p in FAN)) == pytest.approx(2.0, rel=1e-14)
-        np.testing.assert_allclose(invariants.line_intersection([0.0, 0], [scale, 0], [0.0, 1], [scale, scale]),
-                                   [-1.0, 0.0], atol=1e-15)
-
-
-def test_cross_ratio_1d_of_coordinates_near_the_float64_limit():
-    # c - b = -2e308 overflowed to -inf before: the result was 0 or NaN instead of -1/2.
-    assert invariants.cross_ratio_1d(0.0, 1e308, -1e308, 5e307) == pytest.approx(-0.5, rel=1e-14)
-
-
-@pytest.mark.parametrize("scale", SCALES)
-def test_conic_tests_do_not_depend_on_the_scale_of_C(scale):
-    # C is defined up to scale, but conic_length_scale(C * 1e-200) was 0 (so is_on_conic fell back to
-    # its rounding allowance), conic_residual came back inf, and C * 1e200 overflowed.
-    C = ELLIPSE * scale
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert invariants.conic_length_scale(C) == pytest.approx(invariants.conic_length_scale(ELLIPSE), rel=1e-14)
-        np.testing.assert_allclose(invariants.conic_residual(C, [[3.0, 2.0], [0.1, 0.3]]),
-                                   invariants.conic_residual(ELLIPSE, [[3.0, 2.0], [0.1, 0.3]]), rtol=1e-13)
-        assert invariants.is_on_conic(C, ON_ELLIPSE).all()
-        assert not invariants.is_on_conic(C, ON_ELLIPSE + [0.0, 1e-3]).any()
-        value = invariants.conic_cross_ratio(*ON_ELLIPSE, conic=C)
-    assert value == pytest.approx(invariants.conic_cross_ratio(*ON_ELLIPSE), rel=1e-14)
-
-
-@pytest.mark.parametrize("scale", [1e-200, 1e-100, 1e100, 1e200])
-def test_chasles_points_at_any_scale_are_told_apart(scale):
-    # The distinctness check used unscaled norms: five points 1e-200 apart "coincided".
-    value = invariants.conic_cross_ratio(*(ON_ELLIPSE * scale))
-    assert value == pytest.approx(invariants.conic_cross_ratio(*ON_ELLIPSE), rel=1e-13)
-
-
-@pytest.mark.parametrize("scale", SCALES)
-def test_apply_homography_does_not_depend_on_the_scale_of_H(scale):
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        np.testing.assert_allclose(invariants.apply_homography(H0 * scale, ON_ELLIPSE),
-                                   invariants.apply_homography(H0, ON_ELLIPSE), rtol=1e-14)
-
-
-def test_apply_homography_of_far_points():
-    # H (x, y, 1) overflowed for points near 1e308 although the image is well inside float64, and
-    # the vanishing-line test was relative to |H x|: under H = I a point at x = 1e13 "mapped to infinity".
-    np.testing.assert_array_equal(invariants.apply_homography(np.eye(3), [[1e13, -1e14]]), [[1e13, -1e14]])
-    H = np.array([[1.0, 0, 0], [0, 1, 0], [1e-300, 0, 1]])
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        np.testing.assert_allclose(invariants.apply_homography(H, [[1e300, 1e299]]), [[1e300 / 2, 1e299 / 2]],
-                                   rtol=1e-14)
-
-
-@pytest.mark.parametrize("h, c", [(1e-100, 1e-100), (1e100, 1e100), (1e-100, 1.0), (2.0**-200, 2.0**300)])
-def test_transform_conic_keeps_its_documented_scale_without_overflow(h, c):
-    # C' = H^-T C H^-1 scales exactly as c / h^2: the unit-size computation must restore that scale.
-    expected = invariants.transform_conic(H0, ELLIPSE) * (c / h**2)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        np.testing.assert_allclose(invariants.transform_conic(H0 * h, ELLIPSE * c), expected, rtol=1e-13)
-
-
-def test_transform_conic_beyond_float64_raises():
-    # It used to return inf (with a RuntimeWarning) or the zero matrix, which is no conic at all.
-    with pytest.raises(ValueError, match="H and C must be small enough for the transformed conic to fit"):
-        invariants.transform_conic(H0 * 1e-200, ELLIPSE)
-    with pytest.raises(ValueError, match="H and C must be large enough .* underflows to the zero matrix"):
-        invariants.transform_conic(H0 * 1e200, ELLIPSE)
-
-
-def test_conics_that_float64_cannot_hold_are_refused():
-    # a = 1e200 made 1/a^2 underflow to 0: an "ellipse" that was really a pair of lines. fit_conic of
-    # points 1e-200 apart overflowed T^T Cn T to inf/NaN, and of points 1e200 apart underflowed it.
-    for axes in ([1e200, 1.0], [1e-200, 1.0]):
-        with pytest.raises(ValueError, match="axes must be between about 1e-154 and 1e154"):
-            invariants.conic_from_ellipse([0.0, 0.0], axes, 0.3)
-    for scale in (1e-200, 1e200):
-        with pytest.raises(ValueError, match="points must have a size and an offset .* fit in float64"):
-            invariants.fit_conic(ON_ELLIPSE * scale)
-
-
-@pytest.mark.parametrize("scale", [1e-100, 1e100])
-def test_fit_conic_at_representable_extreme_scales(scale):
-    # Within float64's reach the fit is scale-covariant: C(s x) is diag(1/s, 1/s, 1) C diag(1/s, 1/s, 1).
-    C = invariants.fit_conic(ON_ELLIPSE * scale)
-    D = np.diag([scale, scale, 1.0])
-    back = D @ C @ D
-    ref = invariants.fit_conic(ON_ELLIPSE)
-    np.testing.assert_allclose(back / np.abs(back).max(), ref / np.abs(ref).max(), atol=1e-12)
 
 
 # -- every message: the argument, what was expected, what was received ---------------------------------------
@@ -685,23 +506,6 @@ def test_perspective_pixels_do_not_depend_on_the_unit_of_length_or_the_scale_of_
         np.testing.assert_allclose(Camera.from_P(CAM.P * m, f=F).project(X0), expected, rtol=1e-11)
 
 
-@FAST
-@given(e=exponents, offset=st.floats(-1e3, 1e3), t=st.lists(st.floats(-10, 10), min_size=4, max_size=4, unique=True))
-def test_cross_ratio_is_the_same_at_every_scale(e, offset, t):
-    t = np.array(t)
-    sep = np.abs(t[:, None] - t[None, :])[np.triu_indices(4, 1)]
-    if sep.min() < 1e-3 * sep.max():
-        return  # nearly coinciding points: the ratio is ill-conditioned, not the scale
-    k = 2.0**e
-    expected = invariants.cross_ratio_1d(*t)
-    direction = np.array([0.6, -0.8])
-    pts = [(offset + ti) * k * direction + [k, 2 * k] for ti in t]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert invariants.cross_ratio_1d(*((t + offset) * k)) == pytest.approx(expected, rel=1e-9)
-        assert invariants.cross_ratio(*pts) == pytest.approx(expected, rel=1e-9)
-
-
 # -- memory layouts, read-only and integer inputs -----------------------------------------------------------
 
 def _values(result):
@@ -768,30 +572,6 @@ def test_integer_scene_projects_like_its_float_copy():
     np.testing.assert_array_equal(rotations.quaternion_to_matrix([0, 0, 0, 2]), np.diag([-1.0, -1, 1]))
 
 
-def test_far_points_are_not_on_a_unit_conic():
-    # x^T C x and its gradient overflowed to inf for points near 1e200, and inf <= inf declared them on
-    # the ellipse; conic_residual returned NaN.
-    far = [[1e200, 1e200], [1e160, 0.0], [-1e300, 2.0]]
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert not invariants.is_on_conic(ELLIPSE, far).any()
-        d = invariants.conic_residual(ELLIPSE, far)
-    assert np.all(np.isfinite(d)) and np.all(d > 1e150)
-    # The scaling changes nothing for ordinary points: |F| / |grad F| written out.
-    x = np.array([3.0, 2.0, 1.0])
-    direct = abs(x @ ELLIPSE @ x) / (2 * np.linalg.norm((ELLIPSE @ x)[:2]))
-    np.testing.assert_allclose(invariants.conic_residual(ELLIPSE, [x[:2]]), [direct], rtol=1e-14)
-
-
-@pytest.mark.parametrize("scale", [1e150, 1e200, 1e300])
-def test_huge_R_is_refused_before_R_transpose_R_overflows(scale):
-    # R^T R and det R overflowed first (RuntimeWarnings, and inf or NaN in the comparison).
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        with pytest.raises(ValueError, match=r"R must be orthonormal .*got an entry of size .* \(> 1\)"):
-            rotations.matrix_to_quaternion(R0 * scale)
-
-
 # -- every path to the same pixels ---------------------------------------------------------------------------
 
 @FAST
@@ -827,15 +607,6 @@ def test_every_projection_path_agrees(seed, f_sign, sx_sign, log_zbar, log_sprea
     scale = 10.0 ** rng.uniform(-200, 200) * rng.choice([-1.0, 1.0])
     again, _ = Camera.from_P(cam.P * scale, f=abs(f)).project(X, return_mask=True)  # a mirrored W flips depths
     np.testing.assert_allclose(again, p, rtol=1e-10, atol=1e-10 * float(np.abs(p).max()))
-
-
-def test_depth_overflow_raises():
-    # r3 X + tz overflowed to inf without a word.
-    cam = Camera(F, SX, SY, C0, ROW0, rotations.rotation_x(-np.pi / 4), T0)
-    with pytest.raises(ValueError, match="X must be small enough for the depth r3 X"):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            cam.depth([[0.0, 1.7e308, 1.7e308]])
 
 
 def test_subnormal_inputs_are_rescaled_not_flushed():

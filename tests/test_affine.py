@@ -1,5 +1,6 @@
 """Tests for camtheory.affine: the affine camera matrix (eqs. 16-17) and AffineCamera."""
 
+import warnings
 import numpy as np
 import pytest
 import scipy.linalg
@@ -9,18 +10,17 @@ from scipy.spatial.transform import Rotation
 
 from camtheory.affine import AffineCamera, affine_matrix
 from camtheory.approximations import project_affine_matrix, weak_perspective_matrix
-from camtheory.camera import Camera
+
+from reference import C0, F, LINEAR_MODELS, R0, ROW0, SX, SY, T_FAR, quaternions, reference_camera
+from camtheory import approximations
+from reference import MATRIX_X
 
 RNG = np.random.default_rng(5)
-R0 = Rotation.from_rotvec([0.4, -0.3, 0.2]).as_matrix()
-T0 = np.array([0.7, -0.4, 20.0])
-F, SX, SY, C0, ROW0 = 8.0, 110.0, 105.0, 320.0, 240.0
-CAM = Camera(F, SX, SY, C0, ROW0, R0, T0)
+T0 = T_FAR
+CAM = reference_camera(T0)
 X0 = RNG.uniform(-1, 1, size=(30, 3)) + [2.0, -1.0, 0.5]
 XBAR = X0.mean(axis=0)
-NON_PERSPECTIVE = ("weak_perspective", "orthographic", "scaled_orthographic", "paraperspective", "affine")
-
-quaternions = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 0.1)
+NON_PERSPECTIVE = LINEAR_MODELS
 
 
 # -- eqs. 16-17 ---------------------------------------------------------------------------
@@ -228,3 +228,32 @@ def test_read_only_and_repr():
     back = eval(repr(cam), {"AffineCamera": AffineCamera})
     np.testing.assert_array_equal(back.M, cam.M)
     np.testing.assert_array_equal(back.v, cam.v)
+
+# -- hostile input: the adversarial QA's regression tests for this module (the cross-module input
+# -- matrix is test_adversarial.py; the scene is reference.py's matrix scene) ------------------------
+
+
+def test_affine_P_depth_row_is_checked_against_p34_not_the_pixel_scale():
+    # Last row (1e-3, 0, 0, 10) under pixel rows of size 1e10 used to count as (0, 0, 0, 10): the
+    # depth's dependence on x was dropped without a word.
+    P = np.array([[1e10, 0, 0, 5.0], [0, 1e10, 0, 7.0], [1e-3, 0, 0, 10.0]])
+    for call in (lambda: AffineCamera.from_P(P), lambda: approximations.project_affine_matrix(P, MATRIX_X)):
+        with pytest.raises(ValueError, match=r"last row \(0, 0, 0, p34\)"):
+            call()
+    P[2, 0] = 1e-15  # rounding-level entries are still accepted
+    np.testing.assert_allclose(AffineCamera.from_P(P).M, P[:2, :3] / 10.0)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e200])
+def test_affine_fit_reports_rms_at_any_scale(scale):
+    # The residuals were squared directly: rms came back 0.0 at 1e-200 and inf (with an overflow
+    # warning) at 1e200, although the fit itself was fine.
+    rng = np.random.default_rng(5)
+    X = rng.normal(size=(9, 3))
+    p = X @ np.array([[1.0, 2, 3], [-1, 0.5, 2]]).T + rng.normal(scale=1e-3, size=(9, 2))
+    unit = AffineCamera.fit(X, p)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        scaled = AffineCamera.fit(X * scale, p * scale)
+    np.testing.assert_allclose(scaled.M, unit.M, rtol=1e-10)
+    np.testing.assert_allclose(scaled.rms / scale, unit.rms, rtol=1e-10)

@@ -1,6 +1,7 @@
 """Tests for camtheory.approximations: weak perspective, orthographic, scaled orthographic,
 paraperspective (eqs. 11-15 and Szeliski 2.1.4), and how each approaches perspective."""
 
+import re
 import itertools
 import warnings
 
@@ -21,16 +22,16 @@ from camtheory.approximations import (
 from camtheory.camera import Camera
 from camtheory.frames import BehindCameraWarning
 
-RNG = np.random.default_rng(11)
-R0 = Rotation.from_rotvec([0.4, -0.3, 0.2]).as_matrix()
-T0 = np.array([0.7, -0.4, 20.0])
-F, SX, SY, C0, ROW0 = 8.0, 110.0, 105.0, 320.0, 240.0
-CAM = Camera(F, SX, SY, C0, ROW0, R0, T0)
-X0 = RNG.uniform(-1, 1, size=(30, 3))
-LINEAR_MODELS = ("weak_perspective", "orthographic", "scaled_orthographic", "paraperspective", "affine")
-CUBE = np.array(list(itertools.product([-1.0, 1.0], repeat=3)))  # centroid at the origin
+from reference import C0, F, LINEAR_MODELS, R0, ROW0, SX, SY, T_FAR, quaternions, reference_camera
+from camtheory import affine, approximations
+from camtheory.affine import AffineCamera
+from reference import MATRIX_CAMERA, MATRIX_R, MATRIX_T, MATRIX_X, P_AFFINE
 
-quaternions = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 0.1)
+RNG = np.random.default_rng(11)
+T0 = T_FAR
+CAM = reference_camera(T0)
+X0 = RNG.uniform(-1, 1, size=(30, 3))
+CUBE = np.array(list(itertools.product([-1.0, 1.0], repeat=3)))  # centroid at the origin
 
 
 def camera_coordinates(X):
@@ -347,3 +348,42 @@ def test_relative_depth_spread_of_a_box_on_the_axis():
     cam = Camera(1.0, 100, 100, 0, 0, np.eye(3), [0, 0, 10])
     X = np.array([[0, 0, -1.0], [0, 0, 1.0], [1, 1, 0.5], [-1, -1, -0.5]])  # centroid at depth 10
     assert relative_depth_spread(cam, X) == pytest.approx(0.1)
+
+# -- hostile input: the adversarial QA's regression tests for this module (the cross-module input
+# -- matrix is test_adversarial.py; the scene is reference.py's matrix scene) ------------------------
+
+
+@pytest.mark.parametrize("W", [
+    np.array([[1e13, 0, 0], [0, 1e13, 0], [0, 0, 1.5]]),
+    np.array([[1e13, 0, 0], [0, 1e13, 0], [1e-3, 0, 1.0]]),
+    np.array([[1e13, 0, 0], [1e3, 1e13, 0], [0, 0, 1.0]]),
+], ids=["W22_not_1", "W20_not_0", "W10_not_0"])
+def test_intrinsic_matrix_structure_is_checked_whatever_the_pixel_scale(W):
+    # The tolerance was relative to max|W|, so with f sx = 1e13 a last row (0, 0, 1.5) passed and the
+    # approximation matrices silently used a wrong W.
+    for call in (lambda: approximations.weak_perspective_matrix(W, MATRIX_R, MATRIX_T, 6.0),
+                 lambda: approximations.paraperspective_matrix(W, MATRIX_R, MATRIX_T, [0, 0, 0]),
+                 lambda: affine.affine_matrix(W, MATRIX_R, MATRIX_T, [0, 0, 0])):
+        with pytest.raises(ValueError, match="W must be an intrinsic matrix"):
+            call()
+    W_ok = W.copy()
+    W_ok[1, 0] = W_ok[2, 0] = 0.0
+    W_ok[2, 2] = 1.0
+    approximations.weak_perspective_matrix(W_ok, MATRIX_R, MATRIX_T, 6.0)
+
+
+@pytest.mark.parametrize("call, name", [
+    (lambda: AffineCamera(np.full((2, 3), 1e300), [0, 0]).project([[1e10, 0, 0]]), "X"),
+    (lambda: AffineCamera(np.full((2, 3), 1e300), [0, 0]).project_relative([[1e10, 0, 0]]), "Xrel"),
+    (lambda: AffineCamera.from_P([[1e300, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 1e-300]]), "P"),
+    (lambda: approximations.project_affine_matrix(P_AFFINE, MATRIX_X * 1e307), "X"),
+    (lambda: approximations.weak_perspective_matrix(MATRIX_CAMERA.W, MATRIX_R, MATRIX_T * 1e307, 6.0), "W, T and zbar"),
+    (lambda: approximations.scaled_orthographic_matrix(SX, SY, C0, ROW0, MATRIX_R, MATRIX_T, 1e307), "sx, sy, T and s"),
+    (lambda: affine.affine_matrix(MATRIX_CAMERA.W, MATRIX_R, MATRIX_T * 1e306, [0, 0, 0]), "W, T and Xbar"),
+], ids=["project", "project_relative", "from_P", "project_affine_matrix", "weak_perspective_matrix",
+        "scaled_orthographic_matrix", "affine_matrix"])
+def test_linear_model_overflow_raises_instead_of_returning_inf(call, name):
+    with pytest.raises(ValueError, match=rf"{re.escape(name)} must be small enough for .* to fit in float64"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            call()

@@ -19,13 +19,15 @@ from camtheory.camera import (
 )
 from camtheory.frames import BehindCameraWarning, camera_to_image, collinearity, image_to_pixel, object_to_camera
 
-RNG = np.random.default_rng(7)
-R0 = Rotation.from_rotvec([0.4, -0.3, 0.2]).as_matrix()
-T0 = np.array([0.2, -0.1, 6.0])
-F, SX, SY, C0, ROW0 = 8.0, 110.0, 105.0, 320.0, 240.0
-CAM = Camera(F, SX, SY, C0, ROW0, R0, T0)
+import reference
+from reference import C0, F, R0, ROW0, SX, SY, T_NEAR, quaternions, reference_camera
+from camtheory import approximations, camera, rotations
+from reference import MATRIX_CAMERA, MATRIX_R, MATRIX_T, MATRIX_X, P_AFFINE
 
-quaternions = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 0.1)
+RNG = np.random.default_rng(7)
+T0 = T_NEAR
+CAM = reference_camera(T0)
+
 interior = st.tuples(
     st.floats(0.5, 50),  # f
     st.floats(10, 1e3),  # sx
@@ -36,9 +38,7 @@ interior = st.tuples(
 
 
 def points_in_front(n=20):
-    X = RNG.uniform(-1, 1, size=(n, 3))
-    assert np.all(CAM.depth(X) > 0)
-    return X
+    return reference.points_in_front(RNG, n, R0, T0)
 
 
 def homogeneous(X):
@@ -483,3 +483,54 @@ def test_project_rescales_when_a_later_block_is_huge():
     assert np.isfinite(p).all() and in_front.all()
     np.testing.assert_allclose(p[-1], [F * SX * 0.3 + C0, ROW0], rtol=1e-12)
     np.testing.assert_array_equal(p[:-1], CAM.project(X[:-1]))  # power-of-two rescaling is exact
+
+# -- hostile input: the adversarial QA's regression tests for this module (the cross-module input
+# -- matrix is test_adversarial.py; the scene is reference.py's matrix scene) ------------------------
+
+
+def test_camera_whose_P_overflows_is_refused():
+    # W T overflowed silently: P held inf and every projection was NaN.
+    with pytest.raises(ValueError, match="T must be small enough for P = W M to fit in float64"):
+        Camera(F, SX, SY, C0, ROW0, MATRIX_R, MATRIX_T * 2.0**1015)
+
+
+@pytest.mark.parametrize("P, match", [
+    (np.vstack([MATRIX_CAMERA.P[:2], np.zeros(4)]), r"P must have a nonzero last row .*got \[0.0, 0.0, 0.0, 0.0\]"),
+    (np.vstack([MATRIX_CAMERA.P[:2], MATRIX_CAMERA.P[0] + 2 * MATRIX_CAMERA.P[1]]), r"P must have rank 3 .*minors all vanish"),
+    (np.outer([1.0, 2.0, 3.0], MATRIX_CAMERA.P[2]), r"P must have rank 3 .*minors all vanish"),
+    (np.outer([1.0, 2.0, 3.0], MATRIX_CAMERA.P[2]) * 1e-200, r"P must have rank 3 .*minors all vanish"),
+    (np.vstack([np.zeros(4), MATRIX_CAMERA.P[1:]]), r"P must have rank 3 .*got a zero row 0"),
+    (np.column_stack([np.zeros((3, 3)), [1.0, 2.0, 3.0]]), r"P must have rank 3 .*got a zero left 3x3 block"),
+], ids=["zero_last_row", "rank_2", "rank_1", "rank_1_tiny", "zero_first_row", "zero_left_block"])
+def test_project_homogeneous_rejects_P_that_is_not_a_camera(P, match):
+    # A zero last row used to be blamed on X ("points on the camera plane"); rank 1 or 2 P were
+    # applied silently, sending every point onto one pixel or one line.
+    with pytest.raises(ValueError, match=match):
+        camera.project_homogeneous(P, MATRIX_X)
+
+
+def test_project_homogeneous_accepts_affine_P_of_rank_3():
+    # The left 3x3 of an affine P is singular, but P itself has rank 3: it is a camera (at infinity).
+    np.testing.assert_allclose(camera.project_homogeneous(P_AFFINE, MATRIX_X),
+                               approximations.project_affine_matrix(P_AFFINE, MATRIX_X), rtol=1e-14)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-150, 1e150, 1e200, -1e-300, -1e300, 2.0**-1000])
+def test_decomposition_round_trip_at_extreme_scales(scale):
+    # P is defined up to scale, but det(P * 1e-200) underflowed to 0 ("not invertible") and
+    # det(P * 1e200) overflowed: valid cameras were refused.
+    d = camera.decompose_projection_matrix(MATRIX_CAMERA.P * scale)
+    np.testing.assert_allclose(d.W, MATRIX_CAMERA.W, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(d.R, MATRIX_R, atol=1e-13)
+    np.testing.assert_allclose(d.T, MATRIX_T, rtol=1e-12, atol=1e-13)
+    cam = Camera.from_P(MATRIX_CAMERA.P * scale, f=F)
+    np.testing.assert_allclose(cam.project(MATRIX_X), MATRIX_CAMERA.project(MATRIX_X), rtol=1e-12)
+
+
+def test_depth_overflow_raises():
+    # r3 X + tz overflowed to inf without a word.
+    cam = Camera(F, SX, SY, C0, ROW0, rotations.rotation_x(-np.pi / 4), MATRIX_T)
+    with pytest.raises(ValueError, match="X must be small enough for the depth r3 X"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            cam.depth([[0.0, 1.7e308, 1.7e308]])

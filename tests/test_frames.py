@@ -22,20 +22,17 @@ from camtheory.frames import (
 )
 from camtheory.rotations import rotation_difference
 
+import reference
+from reference import C0, F, R0, ROW0, SX, SY, T_NEAR, quaternions
+
 RNG = np.random.default_rng(20240601)
-R0 = Rotation.from_rotvec([0.4, -0.3, 0.2]).as_matrix()
-T0 = np.array([0.2, -0.1, 6.0])
-# Interior parameters: f in mm, sx and sy in pixels/mm, principal point in pixels.
-F, SX, SY, C0, ROW0 = 8.0, 110.0, 105.0, 320.0, 240.0
+T0 = T_NEAR
 
 finite = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
-quaternions = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 0.1)
 
 
 def points_in_front(n=20):
-    X = RNG.uniform(-1, 1, size=(n, 3))
-    assert np.all(object_to_camera(X, R0, T0)[:, 2] > 0)
-    return X
+    return reference.points_in_front(RNG, n, R0, T0)
 
 
 # -- eq. 1 and eq. 2 ----------------------------------------------------------------------

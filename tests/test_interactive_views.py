@@ -104,3 +104,21 @@ def test_a_view_is_exported_to_the_named_folder(monkeypatch, tmp_path):
     fig = fpinhole.image_planes_figure(interactive="planes_test")
     assert fig.axes and (tmp_path / "built" / "planes_test.html").is_file()
     assert _style.interactive_dir() == tmp_path / "built"
+
+
+def test_a_missing_view_fails_a_sphinx_build_with_W(monkeypatch, tmp_path):
+    # The extension in a real (tiny) Sphinx build: a page embeds interactive/view.html.
+    from sphinx.cmd.build import build_main
+
+    monkeypatch.setenv(figures.INTERACTIVE_DIR_ENV, "restored after the test")
+    src = tmp_path / "src"
+    src.mkdir()
+    (src / "conf.py").write_text(f"import sys\nsys.path.insert(0, {str(ROOT / 'book' / '_ext')!r})\n"
+                                 "extensions = ['interactive_views']\nhtml_extra_path = ['_generated']\n")
+    (src / "index.rst").write_text('A page\n======\n\n.. raw:: html\n\n   <iframe src="interactive/view.html"></iframe>\n')
+    assert build_main([str(src), str(tmp_path / "out1"), "-W", "-q", "-b", "html"]) != 0
+    named = Path(os.environ[figures.INTERACTIVE_DIR_ENV])
+    assert named == (src / "_generated" / "interactive").resolve()
+    (named / "view.html").write_text("<html></html>")  # what a chapter's figure would have written
+    assert build_main([str(src), str(tmp_path / "out2"), "-W", "-q", "-b", "html"]) == 0
+    assert (tmp_path / "out2" / "interactive" / "view.html").is_file()

@@ -6,6 +6,7 @@ change under those maps -- otherwise an "invariant" test could pass for a map
 that preserves everything.
 """
 
+import warnings
 import itertools
 
 import cv2
@@ -32,6 +33,9 @@ from camtheory.invariants import (
     pencil_cross_ratio_angles,
     transform_conic,
 )
+
+from camtheory import invariants
+from reference import ELLIPSE, FAN, H0, ON_ELLIPSE
 
 FAST = settings(max_examples=50, deadline=None)
 
@@ -604,3 +608,140 @@ def test_inscribed_cross_ratio_equals_the_pencil_on_a_circle():
     for t in (5.0, 5.8):
         P = np.array([np.cos(t), np.sin(t)])
         assert inscribed_cross_ratio(theta) == pytest.approx(conic_cross_ratio(P, *A), rel=1e-12)
+
+# -- hostile input: the adversarial QA's regression tests for this module (the cross-module input
+# -- matrix is test_adversarial.py; the scene is reference.py's matrix scene) ------------------------
+
+
+SCALES = [1e-300, 1e-200, 1e200, 1e300]
+LINE = [np.array([t, 2.0 * t]) + [0.5, -0.25] for t in (0.0, 1.0, 2.0, 3.0)]  # cross ratio 4/3 (0, 1, 2, 3)
+
+
+@pytest.mark.parametrize("scale", SCALES)
+def test_cross_ratios_do_not_depend_on_the_scale(scale):
+    # Squared distances underflowed ("A, B, C and D all coincide" at 1e-200) or overflowed (NaN at 1e200).
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert invariants.cross_ratio(*(p * scale for p in LINE)) == pytest.approx(4 / 3, rel=1e-12)
+        assert invariants.cross_ratio_1d(*(t * scale for t in (0.0, 1.0, 2.0, 3.0))) == pytest.approx(4 / 3, rel=1e-14)
+        assert invariants.pencil_cross_ratio(*(p * scale for p in FAN)) == pytest.approx(2.0, rel=1e-14)
+        np.testing.assert_allclose(invariants.line_intersection([0.0, 0], [scale, 0], [0.0, 1], [scale, scale]),
+                                   [-1.0, 0.0], atol=1e-15)
+
+
+def test_cross_ratio_1d_of_coordinates_near_the_float64_limit():
+    # c - b = -2e308 overflowed to -inf before: the result was 0 or NaN instead of -1/2.
+    assert invariants.cross_ratio_1d(0.0, 1e308, -1e308, 5e307) == pytest.approx(-0.5, rel=1e-14)
+
+
+@pytest.mark.parametrize("scale", SCALES)
+def test_conic_tests_do_not_depend_on_the_scale_of_C(scale):
+    # C is defined up to scale, but conic_length_scale(C * 1e-200) was 0 (so is_on_conic fell back to
+    # its rounding allowance), conic_residual came back inf, and C * 1e200 overflowed.
+    C = ELLIPSE * scale
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert invariants.conic_length_scale(C) == pytest.approx(invariants.conic_length_scale(ELLIPSE), rel=1e-14)
+        np.testing.assert_allclose(invariants.conic_residual(C, [[3.0, 2.0], [0.1, 0.3]]),
+                                   invariants.conic_residual(ELLIPSE, [[3.0, 2.0], [0.1, 0.3]]), rtol=1e-13)
+        assert invariants.is_on_conic(C, ON_ELLIPSE).all()
+        assert not invariants.is_on_conic(C, ON_ELLIPSE + [0.0, 1e-3]).any()
+        value = invariants.conic_cross_ratio(*ON_ELLIPSE, conic=C)
+    assert value == pytest.approx(invariants.conic_cross_ratio(*ON_ELLIPSE), rel=1e-14)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-100, 1e100, 1e200])
+def test_chasles_points_at_any_scale_are_told_apart(scale):
+    # The distinctness check used unscaled norms: five points 1e-200 apart "coincided".
+    value = invariants.conic_cross_ratio(*(ON_ELLIPSE * scale))
+    assert value == pytest.approx(invariants.conic_cross_ratio(*ON_ELLIPSE), rel=1e-13)
+
+
+@pytest.mark.parametrize("scale", SCALES)
+def test_apply_homography_does_not_depend_on_the_scale_of_H(scale):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        np.testing.assert_allclose(invariants.apply_homography(H0 * scale, ON_ELLIPSE),
+                                   invariants.apply_homography(H0, ON_ELLIPSE), rtol=1e-14)
+
+
+def test_apply_homography_of_far_points():
+    # H (x, y, 1) overflowed for points near 1e308 although the image is well inside float64, and
+    # the vanishing-line test was relative to |H x|: under H = I a point at x = 1e13 "mapped to infinity".
+    np.testing.assert_array_equal(invariants.apply_homography(np.eye(3), [[1e13, -1e14]]), [[1e13, -1e14]])
+    H = np.array([[1.0, 0, 0], [0, 1, 0], [1e-300, 0, 1]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        np.testing.assert_allclose(invariants.apply_homography(H, [[1e300, 1e299]]), [[1e300 / 2, 1e299 / 2]],
+                                   rtol=1e-14)
+
+
+@pytest.mark.parametrize("h, c", [(1e-100, 1e-100), (1e100, 1e100), (1e-100, 1.0), (2.0**-200, 2.0**300)])
+def test_transform_conic_keeps_its_documented_scale_without_overflow(h, c):
+    # C' = H^-T C H^-1 scales exactly as c / h^2: the unit-size computation must restore that scale.
+    expected = invariants.transform_conic(H0, ELLIPSE) * (c / h**2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        np.testing.assert_allclose(invariants.transform_conic(H0 * h, ELLIPSE * c), expected, rtol=1e-13)
+
+
+def test_transform_conic_beyond_float64_raises():
+    # It used to return inf (with a RuntimeWarning) or the zero matrix, which is no conic at all.
+    with pytest.raises(ValueError, match="H and C must be small enough for the transformed conic to fit"):
+        invariants.transform_conic(H0 * 1e-200, ELLIPSE)
+    with pytest.raises(ValueError, match="H and C must be large enough .* underflows to the zero matrix"):
+        invariants.transform_conic(H0 * 1e200, ELLIPSE)
+
+
+def test_conics_that_float64_cannot_hold_are_refused():
+    # a = 1e200 made 1/a^2 underflow to 0: an "ellipse" that was really a pair of lines. fit_conic of
+    # points 1e-200 apart overflowed T^T Cn T to inf/NaN, and of points 1e200 apart underflowed it.
+    for axes in ([1e200, 1.0], [1e-200, 1.0]):
+        with pytest.raises(ValueError, match="axes must be between about 1e-154 and 1e154"):
+            invariants.conic_from_ellipse([0.0, 0.0], axes, 0.3)
+    for scale in (1e-200, 1e200):
+        with pytest.raises(ValueError, match="points must have a size and an offset .* fit in float64"):
+            invariants.fit_conic(ON_ELLIPSE * scale)
+
+
+@pytest.mark.parametrize("scale", [1e-100, 1e100])
+def test_fit_conic_at_representable_extreme_scales(scale):
+    # Within float64's reach the fit is scale-covariant: C(s x) is diag(1/s, 1/s, 1) C diag(1/s, 1/s, 1).
+    C = invariants.fit_conic(ON_ELLIPSE * scale)
+    D = np.diag([scale, scale, 1.0])
+    back = D @ C @ D
+    ref = invariants.fit_conic(ON_ELLIPSE)
+    np.testing.assert_allclose(back / np.abs(back).max(), ref / np.abs(ref).max(), atol=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(e=st.integers(-1000, 1000), offset=st.floats(-1e3, 1e3),
+       t=st.lists(st.floats(-10, 10), min_size=4, max_size=4, unique=True))
+def test_cross_ratio_is_the_same_at_every_scale(e, offset, t):
+    t = np.array(t)
+    sep = np.abs(t[:, None] - t[None, :])[np.triu_indices(4, 1)]
+    if sep.min() < 1e-3 * sep.max():
+        return  # nearly coinciding points: the ratio is ill-conditioned, not the scale
+    k = 2.0**e
+    expected = invariants.cross_ratio_1d(*t)
+    direction = np.array([0.6, -0.8])
+    pts = [(offset + ti) * k * direction + [k, 2 * k] for ti in t]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert invariants.cross_ratio_1d(*((t + offset) * k)) == pytest.approx(expected, rel=1e-9)
+        assert invariants.cross_ratio(*pts) == pytest.approx(expected, rel=1e-9)
+
+
+def test_far_points_are_not_on_a_unit_conic():
+    # x^T C x and its gradient overflowed to inf for points near 1e200, and inf <= inf declared them on
+    # the ellipse; conic_residual returned NaN.
+    far = [[1e200, 1e200], [1e160, 0.0], [-1e300, 2.0]]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert not invariants.is_on_conic(ELLIPSE, far).any()
+        d = invariants.conic_residual(ELLIPSE, far)
+    assert np.all(np.isfinite(d)) and np.all(d > 1e150)
+    # The scaling changes nothing for ordinary points: |F| / |grad F| written out.
+    x = np.array([3.0, 2.0, 1.0])
+    direct = abs(x @ ELLIPSE @ x) / (2 * np.linalg.norm((ELLIPSE @ x)[:2]))
+    np.testing.assert_allclose(invariants.conic_residual(ELLIPSE, [x[:2]]), [direct], rtol=1e-14)

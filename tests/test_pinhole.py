@@ -14,6 +14,7 @@ from camtheory.pinhole import (
     thin_lens_image_distance,
     thin_lens_object_distance,
 )
+from camtheory import pinhole
 
 FAST = settings(max_examples=60, deadline=None)
 coord = st.floats(-50, 50, allow_nan=False)
@@ -225,3 +226,25 @@ def test_object_in_focal_plane_raises():
 def test_thin_lens_bad_input(func, f, z, match):
     with pytest.raises(ValueError, match=match):
         func(f, z)
+
+# -- hostile input: the adversarial QA's regression tests for this module (the cross-module input
+# -- matrix is test_adversarial.py; the scene is reference.py's matrix scene) ------------------------
+
+
+@pytest.mark.parametrize("f", [1e-200, 1e-100, 1.0, 1e100, 1e200])
+def test_thin_lens_formulas_scale_with_f(f):
+    # zi / f depends only on zo / f. The product f zo used to underflow to 0 (zi = 0 for f = 1e-200)
+    # or overflow to inf (f = 1e200, zo = 1e300).
+    ratios = np.array([2.0, 3.0, 1e3, 0.5, 1e-6])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        zi = pinhole.thin_lens_image_distance(f, ratios * f)
+        zo = pinhole.thin_lens_object_distance(f, zi)
+    np.testing.assert_allclose(zi / f, ratios / (ratios - 1), rtol=1e-14)
+    np.testing.assert_allclose(zo / f, ratios, rtol=1e-12)  # the inverse loses digits as zo / f grows
+
+
+def test_thin_lens_image_distance_beyond_float64_raises():
+    # An object a hair off the focal plane of a 1e300 lens images beyond float64.
+    with pytest.raises(ValueError, match="zo must be small enough for the image distance to fit in float64"):
+        pinhole.thin_lens_image_distance(1e300, 1e300 * (1 + 2**-52))

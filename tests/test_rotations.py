@@ -16,6 +16,8 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from camtheory import rotations as rot
 from camtheory.rotations import GimbalLockWarning
+from camtheory import rotations
+from reference import MATRIX_R
 
 PI = np.pi
 SETTINGS = settings(max_examples=200, deadline=None)
@@ -794,3 +796,15 @@ def test_rotation_difference():
     R = Rotation.from_rotvec([0.1, -0.2, 0.3]).as_matrix()
     assert rot.rotation_difference(R, np.eye(3)) == pytest.approx(np.linalg.norm([0.1, -0.2, 0.3]))
     assert rot.rotation_difference(R, R) == pytest.approx(0.0, abs=1e-7)
+
+# -- hostile input: the adversarial QA's regression tests for this module (the cross-module input
+# -- matrix is test_adversarial.py; the scene is reference.py's matrix scene) ------------------------
+
+
+@pytest.mark.parametrize("scale", [1e150, 1e200, 1e300])
+def test_huge_R_is_refused_before_R_transpose_R_overflows(scale):
+    # R^T R and det R overflowed first (RuntimeWarnings, and inf or NaN in the comparison).
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"R must be orthonormal .*got an entry of size .* \(> 1\)"):
+            rotations.matrix_to_quaternion(MATRIX_R * scale)

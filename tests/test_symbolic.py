@@ -27,14 +27,6 @@ from camtheory import rotations as num_rot
 from camtheory.symbolic import _core as C
 from camtheory.symbolic import affine, approximations, collinearity, errata, homogeneous, invariants, pinhole, rotations
 
-RNG_SEED = 20240517
-
-
-@pytest.fixture
-def rng():
-    return np.random.default_rng(RNG_SEED)
-
-
 def random_pose(rng):
     """A random rotation (scipy) and a translation that puts the origin well in front of the camera."""
     R = Rotation.random(random_state=int(rng.integers(2**31))).as_matrix()

@@ -1,7 +1,7 @@
 """The experiments of chapter 8: pictures formed by a known camera, and what can be read back from them.
 
 Each experiment returns the data that the book prints and that
-:mod:`camtheory.figures.images` draws, so a page shows the same numbers as its
+``camtheory.figures.images`` draws, so a page shows the same numbers as its
 figure:
 
 * :func:`model_images` -- a tilted checkerboard (``skimage.data.checkerboard``)
