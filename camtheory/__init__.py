@@ -8,18 +8,24 @@ when asked for.
 
 The numeric modules follow the chapters of the book:
 
-========================  ===============================================
-:mod:`camtheory.pinhole`  the physical and the virtual pinhole, thin lens
-:mod:`camtheory.frames`   object, camera, image and row-column frames
-:mod:`camtheory.camera`   W, M, P = W M and the :class:`Camera`
+===============================  ===============================================
+:mod:`camtheory.pinhole`         the physical and the virtual pinhole, thin lens
+:mod:`camtheory.frames`          object, camera, image and row-column frames
+:mod:`camtheory.camera`          W, M, P = W M and the :class:`Camera`
 :mod:`camtheory.approximations`  weak perspective, orthographic, ...
-:mod:`camtheory.affine`   the affine camera and :class:`AffineCamera`
-:mod:`camtheory.rotations`  Euler angles, Rodrigues, quaternions
-:mod:`camtheory.invariants`  cross ratio, pencils, Chasles' theorem
-========================  ===============================================
+:mod:`camtheory.affine`          the affine camera and :class:`AffineCamera`
+:mod:`camtheory.rotations`       Euler angles, Rodrigues, quaternions
+:mod:`camtheory.invariants`      cross ratio, pencils, Chasles' theorem
+:mod:`camtheory.conics`          conics: build, fit, test points on them
+:mod:`camtheory.homographies`    homographies applied to points and conics
+===============================  ===============================================
+
+Shared by them, private: ``_validate`` (input checks), ``_depth`` (the depth
+rules of every projection), ``_numeric`` (float64 range), ``_projective``
+(homogeneous coordinates, Hartley normalisation).
 """
 
-from camtheory import affine, approximations, camera, frames, invariants, pinhole, rotations
+from camtheory import affine, approximations, camera, conics, frames, homographies, invariants, pinhole, rotations
 from camtheory.affine import AffineCamera
 from camtheory.camera import Camera
 from camtheory.frames import BehindCameraWarning
@@ -35,7 +41,9 @@ __all__ = [
     "affine",
     "approximations",
     "camera",
+    "conics",
     "frames",
+    "homographies",
     "invariants",
     "pinhole",
     "rotations",
