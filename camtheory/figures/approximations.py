@@ -455,7 +455,8 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
     interactive : str, optional
         If given, one scene with the perspective and orthographic lines
         together is also exported to
-        ``book/_generated/interactive/<interactive>.html``.
+        ``<interactive>.html`` in :func:`camtheory.figures.interactive_dir` (the book's own
+        ``book/_generated/interactive`` while it is built).
 
     Returns
     -------

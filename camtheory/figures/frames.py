@@ -143,7 +143,8 @@ def four_frames_figure(camera=None, interactive=None):
     camera : camtheory.camera.Camera, optional
     interactive : str, optional
         If given, the scene is also exported to
-        ``book/_generated/interactive/<interactive>.html``.
+        ``<interactive>.html`` in :func:`camtheory.figures.interactive_dir` (the book's own
+        ``book/_generated/interactive`` while it is built).
 
     Returns
     -------

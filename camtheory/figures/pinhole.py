@@ -135,7 +135,8 @@ def image_planes_figure(f=1.5, zo=3.5, scale=1.0, interactive=None):
         As for :func:`image_planes_scene`.
     interactive : str, optional
         If given, the scene is also exported to
-        ``book/_generated/interactive/<interactive>.html``.
+        ``<interactive>.html`` in :func:`camtheory.figures.interactive_dir` (the book's own
+        ``book/_generated/interactive`` while it is built).
 
     Returns
     -------

@@ -408,7 +408,8 @@ def axis_angle_figure(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0
         As in :func:`axis_angle_scene`.
     interactive : str, optional
         If given, the scene is also exported to
-        ``book/_generated/interactive/<interactive>.html``.
+        ``<interactive>.html`` in :func:`camtheory.figures.interactive_dir` (the book's own
+        ``book/_generated/interactive`` while it is built).
 
     Returns
     -------
