@@ -25,8 +25,10 @@ import numpy as np
 
 from camtheory import invariants as inv
 from camtheory._validate import as_array, as_points, as_scalar
+from camtheory.camera import Camera
+from camtheory.frames import look_at
 
-from ._objects import IMAGE_SIZE
+from ._objects import IMAGE_SHAPE
 from ._style import COLORS, CYCLE, image_axes, label, new_figure, style
 
 __all__ = [
@@ -70,26 +72,12 @@ def look_at_camera(eye, target=(0.0, 0.0, 0.0), up=(0.0, 0.0, 1.0), f=1.0):
     Returns
     -------
     camtheory.camera.Camera
-        With ``R`` whose rows are the camera axes in the object frame and
-        ``T = -R eye``, so that ``camera.center == eye``.
+        With the pose of :func:`camtheory.frames.look_at`: ``R`` whose rows
+        are the camera axes in the object frame and ``T = -R eye``, so that
+        ``camera.center == eye``.
     """
-    from camtheory.camera import Camera
-
-    eye = as_array(eye, "eye", (3,), allow_batch=False)
-    target = as_array(target, "target", (3,), allow_batch=False)
-    up = as_array(up, "up", (3,), allow_batch=False)
-    zc = target - eye
-    if np.linalg.norm(zc) == 0:
-        raise ValueError(f"target must differ from eye, got both {eye.tolist()}")
-    zc /= np.linalg.norm(zc)
-    xc = np.cross(-up, zc)  # y_c x z_c = x_c with y_c ~ -up
-    if np.linalg.norm(xc) <= 1e-9 * np.linalg.norm(up):
-        raise ValueError(f"up must not be parallel to the viewing direction, got up = {up.tolist()}")
-    xc /= np.linalg.norm(xc)
-    yc = np.cross(zc, xc)
-    R = np.array([xc, yc, zc])
-    cols, rows = IMAGE_SIZE
-    return Camera(f, cols, cols, cols / 2, rows / 2, R, -R @ eye)
+    rows, cols = IMAGE_SHAPE
+    return Camera(f, cols, cols, cols / 2, rows / 2, *look_at(eye, target, up))
 
 
 def circle_points(center=(0.0, 0.0, 0.0), radius=0.6, n=120, normal=(0.0, 0.0, 1.0)):
@@ -213,7 +201,7 @@ def what_survives_figure(eye=(0.4, -2.7, 1.8), n_tiles=4):
         ax1.set_ylim(-1.25, 1.8)
         _text_box(ax1, f"tile edges: {tile:g} and {tile:g}\ncorner angles (dots): 90$^\\circ$ and 90$^\\circ$")
         label(ax1, "x", "y", "the floor (z = 0)")
-        cols, rows = IMAGE_SIZE
+        rows, cols = IMAGE_SHAPE
         image_axes(ax2, cols, rows)
         for L in lines:
             p = P(L)
@@ -267,7 +255,7 @@ def projected_circle_scene(eye=CIRCLE_VIEWS[0], radius=0.8, n_rays=12, window_si
     U = camera_to_image(Xc, cam.f)
     image_curve = np.column_stack([U, np.full(len(U), cam.f)])
     rays = cam.to_camera(circle_points(radius=radius, n=int(n_rays)))
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     half_w, half_h = cols / 2 / cam.sx * cam.f, rows / 2 / cam.sy * cam.f
 
     pl = _scene.new_plotter(**({"window_size": window_size} if window_size else {}))
@@ -321,7 +309,7 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
     if int(n) < 5:
         raise ValueError(f"n must be at least 5 (a conic has 5 degrees of freedom), got {n!r}")
     X = circle_points(radius=radius, n=int(n))
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     with style():
         fig, axes = new_figure(1, len(views), width=9.0, height=3.3)
         axes = np.atleast_1d(axes)
@@ -619,7 +607,7 @@ def ground_plane_figure(n_frames=30, height=0.4):
     """
     d = ground_plane_data(n_frames, height)
     p = d["p"]
-    cols, rows = IMAGE_SIZE
+    rows, cols = IMAGE_SHAPE
     frames = np.arange(len(p))
     with style():
         fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=4.2, width_ratios=[1.45, 1])
