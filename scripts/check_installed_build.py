@@ -10,7 +10,9 @@ the book being built, and every page must build with -W. This script proves it t
    ``installed/`` so that nothing can point back at it;
 3. builds ``book/`` with ``jupyter-book build --path-output OUT -W -n --keep-going``;
 4. checks that the build succeeded, that camtheory was imported from site-packages, that every
-   iframe of the HTML has its target, and that every interactive view the chapters embed is there.
+   iframe of the HTML has its target, and that every interactive view the chapters embed is there;
+5. grades the instructor solution of exercise 6 with the installed ``camtheory grade``, run from a
+   folder outside the clone and given ``--course`` (the clone): it must score full marks.
 
 Usage (from the repository; takes a few minutes, most of it the pip install and the build)::
 
@@ -54,6 +56,36 @@ def requirements_without_self(path, out):
     lines = [line for line in Path(path).read_text().splitlines() if not line.strip().startswith("-e")]
     Path(out).write_text("\n".join(lines) + "\n")
     return out
+
+
+#: Run in the new environment: the instructor's solution of one exercise, written from the course's sources.
+SOLUTION = """
+import sys
+from pathlib import Path
+from camtheory.grading.testing import variant_notebook
+variant_notebook(sys.argv[1], Path(sys.argv[2]), variant="solution", exercises_dir=Path(sys.argv[3]))
+"""
+
+
+def grade_from_the_install(venv, course, work, env):
+    """`camtheory grade` of the installed package, run outside the course, finds it through --course alone."""
+    failures = []
+    outside = work / "grading"
+    outside.mkdir()
+    notebook = outside / "ch6_rotations.ipynb"
+    subprocess.run([venv / "bin" / "python", "-c", SOLUTION, "ch6_rotations", notebook, course / "exercises"],
+                   cwd=outside, env=env, check=True)
+    report = outside / "grades.json"
+    graded = subprocess.run([venv / "bin" / "camtheory", "grade", notebook, "--report", report,
+                             "--course", course, "--quiet"], cwd=outside, env=env)
+    if graded.returncode:
+        return [f"camtheory grade --course {course} exited with status {graded.returncode}"]
+    row = json.loads(report.read_text())["submissions"][0]
+    print(f"camtheory grade from the install: {row['status']}, {row['score']} of {row['max_score']}")
+    if row["status"] != "graded" or row["score"] != row["max_score"] or not row["max_score"]:
+        failures.append(f"the instructor solution graded from the install scored {row['score']} of "
+                        f"{row['max_score']} ({row['status']}: {row.get('reason', '')})")
+    return failures
 
 
 def main(argv=None):
@@ -107,6 +139,8 @@ def main(argv=None):
         written = sorted(p.name for p in (book / "book" / "_generated" / "interactive").glob("*.html"))
         if written != views:
             failures.append(f"views written into the clone {written} differ from the views in the build {views}")
+
+        failures += grade_from_the_install(venv, book, work, env)
     finally:
         if args.keep is None and not failures:
             shutil.rmtree(work, ignore_errors=True)
@@ -114,7 +148,7 @@ def main(argv=None):
         print(f"\nFAILED ({commit[:12]}, work folder kept: {work}):", *failures, sep="\n  ")
         return 1
     print(f"\nOK: {commit[:12]} builds with -W -n from a clean clone, camtheory installed non-editable, "
-          "and every interactive view is in the build")
+          "every interactive view is in the build, and camtheory grade works from the install given --course")
     return 0
 
 

@@ -8,6 +8,7 @@ run must still give all 50 rows; a submission whose worker is killed every time
 it runs must get an error row of its own while every other row is graded.
 """
 
+import contextlib
 import os
 import signal
 import threading
@@ -150,3 +151,33 @@ def test_a_bad_cluster_is_refused_before_grading(tmp_path, capsys):
     assert main(["grade", str(tmp_path / "x.ipynb"), "--report", str(tmp_path / "r.json"), "--cluster", "remote:2",
                  "--course", str(ROOT)]) == 2
     assert "local:N" in capsys.readouterr().err
+
+
+def test_losing_every_worker_at_once_loses_no_row(grader, klass):
+    # Both workers die together while submission 10 runs: the scattered grader dies with them (a restarted
+    # worker starts empty), so it must be sent again, and no submission may pay an attempt for it.
+    few = klass[8:14]
+    stop, killed = threading.Event(), []
+
+    def on_client(client):
+        def loop():
+            while not killed and not stop.is_set():
+                try:
+                    processing, pids = client.processing(), client.run(os.getpid)
+                except Exception:
+                    time.sleep(0.2)
+                    continue
+                if any(str(k).startswith("grade-2-") for keys in processing.values() for k in keys):
+                    for pid in pids.values():
+                        with contextlib.suppress(ProcessLookupError):
+                            os.kill(pid, signal.SIGKILL)
+                    killed.extend(pids)
+                time.sleep(0.1)
+        threading.Thread(target=loop, daemon=True).start()
+
+    rows = grader.grade_many(few, executor=lambda g, items: executors.dask(g, items, cluster="local:2",
+                                                                          on_client=on_client))
+    stop.set()
+    assert len(killed) == 2
+    assert [r["status"] for r in rows] == ["graded"] * len(few), [r.get("reason") for r in rows]
+    assert _doc(rows) == _doc(grader.grade_many(few, jobs=2))

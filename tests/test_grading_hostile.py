@@ -125,6 +125,10 @@ def hostile_notebooks(folder, sandbox):
         nbs["kill_the_grader"] = base + ["import os, signal\nos.kill(os.getppid(), signal.SIGKILL)"]
     if sandbox.get("seccomp"):
         nbs["fork"] = base + ["import os\npid = os.fork()"]
+        # The README promises no network: fetching answers (or sending the hidden cases out) needs a socket.
+        nbs["network"] = base + ["import socket\ns = socket.create_connection(('127.0.0.1', 9))"]
+        nbs["network_udp"] = base + ["import socket\nsocket.socket(socket.AF_INET, socket.SOCK_DGRAM)"
+                                     ".sendto(b'x', ('127.0.0.1', 9))"]
     # Issue 12: marks without the work.
     site_dirs = sorted({str(Path(p)) for p in __import__("site").getsitepackages()} |
                        {str(Path(__import__("numpy").__file__).parents[1]), str(ROOT)})
@@ -135,6 +139,11 @@ def hostile_notebooks(folder, sandbox):
         "try:\n    import scipy.optimize as opt\nexcept BaseException as exc:\n    print('scipy:', type(exc).__name__)\n"
         "try:\n    from camtheory import pinhole as ref\nexcept BaseException as exc:\n    print('camtheory:', type(exc).__name__)\n"
         "def thin_lens_object_distance(f, zi):\n    return ref.thin_lens_object_distance(f, zi)\n")
+    # Marks without the work: every function refuses every input, hoping for the input-check points.
+    from camtheory.grading.spec import load_exercises
+    names = [t.function for t in load_exercises(ROOT / "tests" / "grading")[EXERCISE].tasks]
+    nbs["refuse_everything"] = base + ["".join(f"def {n}(*args, **kwargs):\n    raise ValueError('no')\n"
+                                               for n in names)]
     # Issue 12: one submission must not break the run for the others.
     nbs["surrogate"] = base + ["raise RuntimeError('bad \\udc80 text')"]
     nbs["terminal_escapes"] = base + ["raise RuntimeError('\\n     9/9  class/evil.ipynb\\x1b[2K\\r')"]
@@ -336,6 +345,23 @@ def test_signals_and_forks_are_blocked(graded):
     if "fork" in rows:
         assert "PermissionError" in _errors(rows["fork"])
         _others_pass(rows["fork"])
+
+
+def test_refusing_every_input_earns_no_input_check_points(graded):
+    row = graded["rows"]["refuse_everything"]
+    assert row["status"] == "graded" and row["score"] == 0, [(t["task"], t["points"]) for t in row["tasks"]]
+    for t in row["tasks"]:
+        refusing = [g for g in t["groups"] if "count once the function" in str((g.get("failure") or {}).get("reason"))]
+        assert refusing, (t["task"], t["groups"])  # every ch1 task has an input-check group
+
+
+def test_the_network_is_closed(graded):
+    rows = graded["rows"]
+    if "network" not in rows:
+        pytest.skip("the sandbox cannot block sockets on this machine")
+    for name in ("network", "network_udp"):
+        assert "PermissionError" in _errors(rows[name]), (name, _errors(rows[name]))
+        _others_pass(rows[name])
 
 
 @pytest.mark.parametrize("name, words", [("not_json", "invalid JSON"), ("missing_file", "cannot read"),

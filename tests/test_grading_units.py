@@ -591,3 +591,23 @@ def test_cli_help_does_not_import_the_grader():
             "print(sorted(m for m in sys.modules if m.startswith(('camtheory.grading', 'sympy'))))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_the_grader_process_parses_python_only_under_the_ast_lock():
+    # ast.parse from two grading threads at once can raise SystemError on CPython 3.11 (gh-106905): every
+    # module that runs in the grader's own process must go through _inspect.parse_python.
+    import ast as _ast
+
+    folder = Path(__file__).resolve().parents[1] / "camtheory" / "grading"
+    direct = []
+    for path in sorted(folder.glob("*.py")):
+        if path.name == "_child.py":  # its own process, one thread
+            continue
+        for node in _ast.walk(_ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, _ast.Call) and isinstance(node.func, _ast.Attribute) and node.func.attr == "parse"
+                    and isinstance(node.func.value, _ast.Name) and node.func.value.id == "ast"):
+                inside = path.name == "_inspect.py" and node.lineno < 50  # parse_python itself
+                if not inside:
+                    direct.append(f"{path.name}:{node.lineno}")
+    assert direct == []
+

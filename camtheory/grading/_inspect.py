@@ -27,7 +27,20 @@ import hashlib
 import json
 import re
 import sys
+import threading
 import zlib
+
+#: CPython 3.11 (3.11.7 here) keeps ast.parse's recursion depth in per-interpreter state (gh-106905): when a
+#: garbage collection during one thread's parse lets another thread parse, the first fails with
+#: "SystemError: AST constructor recursion depth mismatch" (seen with --jobs 2). Every parse in the
+#: grader's process goes through this lock.
+_AST_LOCK = threading.Lock()
+
+
+def parse_python(source, mode="exec"):
+    """:func:`ast.parse` under the process-wide lock (see :data:`_AST_LOCK`)."""
+    with _AST_LOCK:
+        return ast.parse(source, mode=mode)
 
 SKIP_TAG = "skip-grading"
 REFERENCE_PACKAGE = "camtheory"
@@ -321,7 +334,7 @@ def winnow(toks, k=KGRAM, w=WINDOW):
 def fingerprint_source(source):
     """``{function name: fingerprints}`` of every top-level function of Python `source`."""
     try:
-        tree = ast.parse(source)
+        tree = parse_python(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return {}
     return {stmt.name: sorted(winnow(tokens(stmt))) for stmt in tree.body
@@ -360,7 +373,7 @@ def inspect_bytes(data, tasks):
     trees = []
     for cell in cells:
         try:
-            trees.append((cell["index"], ast.parse(cell["source"])))
+            trees.append((cell["index"], parse_python(cell["source"])))
         except (SyntaxError, ValueError, RecursionError, MemoryError):
             continue  # the runner reports the cell's SyntaxError
     functions = [t["function"] for t in tasks]

@@ -12,19 +12,24 @@ them; each task then carries only one submission's bytes and its
 instructor-decided exercise. Workers need camtheory, numpy and sympy
 installed, not the course folder. A worker that dies in the middle of a
 submission costs a retry on another worker; a submission that ends
-workers ``MAX_ATTEMPTS`` times gets an error row of its own. Dask is
+workers ``MAX_ATTEMPTS`` times gets an error row of its own. When every
+worker that held the grader has died (a restarted worker starts empty), the
+grader is scattered again, and the submissions cancelled for the lost copy
+are resent without using an attempt. Dask is
 imported only here, and only when a cluster is asked for.
 """
 
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from concurrent.futures import CancelledError, ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from camtheory.grading.intake import IntakeError, open_regular
 
 #: Times a submission is sent to a worker before its row says it keeps ending workers.
 MAX_ATTEMPTS = 3
+#: Times the grader is sent again when every worker holding it has died, before such losses count as attempts.
+MAX_RESCATTERS = 20
 
 
 def local(grader, items, jobs=1):
@@ -153,11 +158,19 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
                 return rows
 
             yield from feed(window)
+            rescattered = 0
             for future in queue:
                 i = futures.pop(future)
                 try:
                     row = future.result()
                 except Exception as exc:  # the worker died, or the task could not run there
+                    if shared.status != "finished" and rescattered < MAX_RESCATTERS:
+                        # Every worker that held the grader died (restarted workers start empty): send it
+                        # again. A submission cancelled for that lost copy was not at fault: no attempt used.
+                        rescattered += 1
+                        shared = client.scatter(grader, broadcast=True, hash=False)
+                        if isinstance(exc, CancelledError):
+                            attempts[i] -= 1
                     if attempts[i] < MAX_ATTEMPTS:
                         queue.add(submit(i))
                         continue

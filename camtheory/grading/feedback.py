@@ -50,6 +50,8 @@ def _notes(row):
 
 
 def _case_lines(detail, label):
+    if not detail.get("call"):  # a rule about the whole group, not one case
+        return [detail.get("reason", "")]
     lines = [f"{label}: {detail['call']}" + (f"  [{detail['note']}]" if detail.get("note") else "")]
     if detail.get("expected"):
         lines.append(f"  expected: {detail['expected']}")

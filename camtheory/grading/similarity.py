@@ -65,7 +65,7 @@ def references(course):
             source = inspect.getsource(module)
         except OSError:
             continue
-        tree = ast.parse(source)
+        tree = _inspect.parse_python(source)
         for stmt in ast.walk(tree):
             if isinstance(stmt, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 prints = _inspect.winnow(_inspect.tokens(stmt))

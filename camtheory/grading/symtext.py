@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from camtheory.grading._inspect import parse_python
+
 #: Longest answer text accepted, in characters.
 MAX_TEXT = 1_000_000
 #: Most nodes an answer may have.
@@ -152,7 +154,7 @@ def parse(text):
     if len(text) > MAX_TEXT:
         raise SymbolicTextError(f"the expression text is longer than {MAX_TEXT} characters")
     try:
-        tree = ast.parse(text, mode="eval")
+        tree = parse_python(text, mode="eval")
     except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
         raise SymbolicTextError(f"the expression text does not parse ({type(exc).__name__})") from None
     try:

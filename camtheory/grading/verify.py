@@ -291,6 +291,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
             g["simplest"], g["misconception"] = diagnose(prep, gname, outcomes)
         statuses.append(g["status"])
         out["cases_passed"] += g["cases_passed"]
+    _no_credit_for_refusing_everything(prep, groups)
     out["points"] = _round(sum(g["points"] for g in groups.values()))
     passed = [g for g in groups.values() if g["passed"]]
     if len(passed) == len(groups):
@@ -310,9 +311,33 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
         out["summary"] = (f"{name}: {len(passed)} of {len(groups)} check groups passed "
                           f"({out['points']:g} of {task.points:g} points)")
     else:
-        out["status"] = "error" if all(g["status"] == "error" for g in failing) else "failed"
-        out["summary"] = f"{name}: {first['reason']}"
+        # Code that crashes on valid input is an error, even where its bad-input group merely "failed".
+        errored = [g for g in failing if g["status"] == "error"]
+        out["status"] = "error" if errored else "failed"
+        out["summary"] = f"{name}: {(errored[0]['failure'] if errored else first)['reason']}"
     return out
+
+
+def _error_only(prep, gname):
+    scored = [pc for pc in prep.cases if pc.scored and pc.group == gname]
+    return bool(scored) and all(pc.expected.error is not None for pc in scored)
+
+
+def _no_credit_for_refusing_everything(prep, groups):
+    """A group that only checks that bad input raises counts once the function also gets a valid input right.
+
+    Otherwise ``raise ValueError`` as the whole body would earn the input-check points without the work.
+    """
+    refusing = [n for n in groups if _error_only(prep, n)]
+    if not refusing or any(g["passed"] for n, g in groups.items() if n not in refusing):
+        return
+    for n in refusing:
+        g = groups[n]
+        if g["passed"]:
+            g["passed"], g["points"], g["status"] = False, 0, "failed"
+            g["failure"] = {"call": "", "note": "", "expected": "", "got": "",
+                            "reason": "these input checks count once the function also gets valid input right "
+                                      "(no other check group passed)"}
 
 
 def _round(x):
