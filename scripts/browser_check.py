@@ -97,6 +97,12 @@ MAX_INVISIBLE_INK = 0.05
 #: A 3-D view has drawn when at least this share of its canvas differs from the dominant colour.
 MIN_DRAWN_FRACTION = 0.001
 
+#: axe-core rules run on every page: WCAG 2.0 and 2.1, levels A and AA.
+AXE_TAGS = ("wcag2a", "wcag2aa", "wcag21a", "wcag21aa")
+#: The pinned axe-core (scripts/a11y/package.json), installed by ``npm ci --prefix scripts/a11y``.
+AXE_SCRIPT = Path(__file__).resolve().parent / "a11y" / "node_modules" / "axe-core" / "axe.min.js"
+AXE_INSTALL_HINT = "npm ci --prefix scripts/a11y"
+
 _FILE_NAME_ALT = re.compile(r"^[\w./\\-]+\.(png|jpe?g|gif|svg|webp|bmp)$", re.IGNORECASE)
 
 
@@ -129,6 +135,11 @@ class PageResult:
     interactive_views: int = 0
     links_checked: int = 0
     height_px: int = 0
+    axe: dict = field(default_factory=dict)
+    math_spoken: int = 0
+    focusable: int = 0
+    tab_stops: int = 0
+    animations: int = 0
     largest: list = field(default_factory=list)
     screenshots: list = field(default_factory=list)
     problems: list = field(default_factory=list)
@@ -349,6 +360,22 @@ def format_bytes(n):
     return f"{size:.1f} MB"  # pragma: no cover  (loop always returns)
 
 
+def accessibility_summary(report):
+    """The accessibility numbers of a report: axe violations (elements) per page, mode and rule.
+
+    Returns a dict ``{"tags", "pages": {page: {"light": {rule: n}, "dark": {rule: n}, "violations": n}},
+    "violations": total, "pages_with_violations": n}``, written next to the report as ``a11y-report.json``.
+    """
+    pages = {}
+    for p in report["pages"]:
+        modes = p.get("axe", {})
+        pages[p["page"]] = {**{mode: dict(sorted(rules.items())) for mode, rules in modes.items()},
+                            "violations": sum(sum(rules.values()) for rules in modes.values())}
+    return {"tags": list(AXE_TAGS), "pages": pages,
+            "violations": sum(v["violations"] for v in pages.values()),
+            "pages_with_violations": sum(1 for v in pages.values() if v["violations"])}
+
+
 def format_summary(report):
     """The readable summary printed at the end of a run (a string ending in a newline)."""
     pages = report["pages"]
@@ -471,8 +498,14 @@ _JS_PAGE = r"""() => {
     href: a.href, nav: !!a.closest('nav')}));
   const ids = Array.from(document.querySelectorAll('[id]')).map(el => el.id).concat(
     Array.from(document.querySelectorAll('a[name]')).map(a => a.getAttribute('name')));
+  // A 3-D view's static fallback: the figures its aria-describedby names, each with its picture's alt text.
+  const fallback = f => (f.getAttribute('aria-describedby') || '').split(/\s+/).filter(Boolean).map(id => {
+    const el = document.getElementById(id);
+    const img = el ? (el.tagName === 'IMG' ? el : el.querySelector('img')) : null;
+    return {id, found: !!el, alt: img ? img.getAttribute('alt') : null, src: img ? img.getAttribute('src') : null};
+  });
   const iframes = Array.from(document.querySelectorAll('iframe')).map((f, index) => ({
-    index, src: f.src, title: f.getAttribute('title')}));
+    index, src: f.src, title: f.getAttribute('title'), fallback: fallback(f)}));
   const stderr = Array.from(document.querySelectorAll('.output.stderr, .output_stderr')).map(
     el => el.textContent.trim().split('\n')[0].slice(0, 160));
   return {images, links, ids, iframes, stderr};
@@ -540,6 +573,170 @@ _JS_PIXELS = r"""async (b64) => {
   return {pixels: bitmap.width * bitmap.height, dominant, colours: counts.size};
 }"""
 
+# Runs axe-core (injected into every frame by an init script) on the page and its frames.
+_JS_AXE = r"""async (tags) => {
+  if (!window.axe) return {error: 'axe-core is not loaded in the page'};
+  const result = await axe.run(document, {
+    runOnly: {type: 'tag', values: tags}, resultTypes: ['violations'], iframes: true, frameWaitTime: 15000});
+  const target = t => Array.isArray(t) ? t.map(target).join(' >>> ') : String(t);
+  return {version: axe.version, violations: result.violations.map(v => ({
+    id: v.id, impact: v.impact, help: v.help,
+    nodes: v.nodes.map(n => ({target: target(n.target), html: n.html.replace(/\s+/g, ' ').slice(0, 160),
+                              summary: (n.failureSummary || '').replace(/\s+/g, ' ').slice(0, 240)}))}))};
+}"""
+
+# The elements a keyboard user should reach with Tab, in document order (an iframe is one stop: what is inside
+# a frame is the frame's own business), each with its look when not focused, and a focusin listener that logs
+# every focus move: index into the list (-1 if elsewhere), whether the focus shows, whether it is on screen.
+# An element counts when Tab can focus it (tabIndex >= 0, not disabled, not inert) and it is rendered
+# (checkVisibility: not display:none, not visibility:hidden, not in a closed <details>).
+# "Shows": the element, one of its three nearest ancestors, or one of their ::before / ::after boxes looks
+# different from the unfocused snapshot (an outline, a shadow, a colour, an underline), as the pydata theme
+# draws some rings on a parent's pseudo-element.
+_JS_FOCUS_SETUP = r"""() => {
+  const sel = 'a[href], area[href], button, input:not([type=hidden]), select, textarea, iframe, summary, ' +
+              '[tabindex], [contenteditable=""], [contenteditable=true], audio[controls], video[controls]';
+  const props = ['outlineStyle', 'outlineWidth', 'outlineColor', 'boxShadow', 'backgroundColor', 'color',
+                 'borderTopColor', 'borderBottomColor', 'textDecorationLine', 'textDecorationThickness', 'opacity'];
+  const one = (el, pseudo) => { const s = getComputedStyle(el, pseudo); return props.map(p => s[p]).join('|'); };
+  const look = el => {
+    const parts = [];
+    for (let e = el, depth = 0; e && e.nodeType === 1 && depth < 4; e = e.parentElement, depth++)
+      parts.push(one(e, null), one(e, '::before'), one(e, '::after'));
+    return parts.join('#');
+  };
+  const rendered = el => (el.checkVisibility ? el.checkVisibility({visibilityProperty: true})
+                                             : el.getClientRects().length > 0) && !el.closest('[inert]');
+  const all = Array.from(document.querySelectorAll(sel));
+  const positive = all.filter(el => el.tabIndex > 0).map(el => el.outerHTML.slice(0, 120));
+  const list = all.filter(el => el.tabIndex >= 0 && !el.disabled && rendered(el) &&
+                                !(el.tagName === 'SUMMARY' && el.parentElement.tagName !== 'DETAILS'));
+  const looks = list.map(look);
+  const describe = e => (e.tagName.toLowerCase() + (e.id ? '#' + e.id : '') +
+    (typeof e.className === 'string' && e.className.trim() ? '.' + e.className.trim().split(/\s+/).slice(0, 2).join('.') : '') +
+    ' "' + (e.getAttribute('aria-label') || e.textContent || e.getAttribute('title') || '').trim().replace(/\s+/g, ' ').slice(0, 40) + '"');
+  const log = [];
+  let seq = 0;
+  // Tab starts from here: the top of the page (Chromium resumes from the last focused element otherwise).
+  const start = document.createElement('span');
+  start.tabIndex = -1;
+  document.body.prepend(start);
+  start.focus({preventScroll: true});
+  const record = el => {
+    const n = seq++, index = list.indexOf(el);
+    const visible = index >= 0 ? look(el) !== looks[index] : true;
+    // Controls that appear while the reader moves (the page-contents sidebar unfolds the current section).
+    const dynamic = index < 0 && el.matches(sel) && rendered(el);
+    const entry = {n, index, what: describe(el), visible, dynamic, frame: el.tagName === 'IFRAME', onScreen: null};
+    log.push(entry);
+    // Where it ends up once its transitions are over (a skip link slides in), at most 1 s later.
+    const settled = Promise.all(el.getAnimations ? el.getAnimations().map(a => a.finished.catch(() => null)) : []);
+    Promise.race([settled, new Promise(r => setTimeout(r, 1000))]).then(() => {
+      const r = el.getBoundingClientRect();
+      entry.onScreen = r.width > 0 && r.height > 0 && r.bottom > 0 && r.right > 0 &&
+                       r.top < innerHeight && r.left < innerWidth;
+    });
+  };
+  document.addEventListener('focusin', ev => { if (ev.target !== start) record(ev.target); }, true);
+  // Focus moving into a frame fires no focusin here: the window loses focus, the frame is the active element.
+  window.addEventListener('blur', () => setTimeout(() => {
+    const el = document.activeElement;
+    if (el && el.tagName === 'IFRAME' && (!log.length || log[log.length - 1].index !== list.indexOf(el)))
+      record(el);
+  }, 0));
+  window.__a11yFocus = {list, log, start, rendered};
+  window.scrollTo(0, 0);
+  return {count: list.length, positive};
+}"""
+
+_JS_FOCUS_LOG = r"""async () => {
+  const f = window.__a11yFocus;
+  await new Promise(r => setTimeout(r, 0));
+  return {log: f.log.map(e => ({...e})), active: document.activeElement === document.body ||
+          !document.activeElement ? -2 : f.list.indexOf(document.activeElement)};
+}"""
+
+_JS_FOCUS_SETTLED = r"""async () => {
+  const f = window.__a11yFocus;
+  const t0 = Date.now();
+  while (f.log.some(e => e.onScreen === null) && Date.now() - t0 < 1500) await new Promise(r => setTimeout(r, 50));
+  const out = f.log.map(e => ({...e}));
+  f.log.length = 0;
+  if (document.activeElement && document.activeElement !== document.body) document.activeElement.blur();
+  f.start.remove();
+  window.scrollTo(0, 0);
+  // Controls no longer rendered at the end (a sidebar section folded up again) are not expected any more.
+  const gone = f.list.map((el, i) => f.rendered(el) ? -1 : i).filter(i => i >= 0);
+  return {log: out, gone};
+}"""
+
+_JS_FOCUS_NAMES = r"""(ix) => ix.map(i => { const e = window.__a11yFocus.list[i];
+  return e.tagName.toLowerCase() + ' ' + (e.getAttribute('href') || e.textContent || '').trim().slice(0, 40); })"""
+
+# Every typeset equation must carry something a screen reader can speak: MathJax's hidden MathML copy
+# (mjx-assistive-mml) or a speech string (aria-label / data-semantic-speech). For a sample of equations
+# the MathML must also hold what the TeX says: every letter and digit of the TeX source (outside control
+# words and environment names) appears in the MathML's text.
+_JS_MATH_SPEECH = r"""(sample) => {
+  const doc = window.MathJax && MathJax.startup && MathJax.startup.document;
+  const items = (doc && doc.math) || [];
+  const containers = Array.from(document.querySelectorAll('mjx-container'));
+  const spoken = c => {
+    const mml = c.querySelector('mjx-assistive-mml math');
+    const speech = c.getAttribute('aria-label') || c.getAttribute('data-semantic-speech') ||
+                   (c.querySelector('[data-semantic-speech]') || {getAttribute: () => ''}).getAttribute('data-semantic-speech');
+    return {mml: mml ? mml.textContent.replace(/\s+/g, '') : '', speech: (speech || '').trim()};
+  };
+  const missing = [];
+  containers.forEach((c, i) => {
+    const s = spoken(c);
+    if (!s.mml && !s.speech) {
+      const host = c.closest('[id]');
+      missing.push((host ? '#' + host.id : 'page') + ': ' + (c.textContent || '').slice(0, 60));
+    }
+  });
+  const texChars = tex => new Set(String(tex)
+      .replace(/\\(begin|end)\{[^}]*\}/g, ' ')
+      .replace(/\\(operatorname|mathrm|text|mathbf|mathit|mathsf|mathcal|mathbb|boldsymbol)\b/g, ' ')
+      .replace(/\\[a-zA-Z]+/g, ' ').replace(/\\./g, ' ')
+      .replace(/[^a-zA-Z0-9]/g, ''));
+  const step = Math.max(1, Math.floor(items.length / sample));
+  const mismatched = [], checked = [];
+  for (let i = 0; i < items.length && checked.length < sample; i += step) {
+    const item = items[i];
+    const root = item.typesetRoot;
+    if (!root || !root.querySelector) continue;
+    const s = spoken(root);
+    const letters = texChars(item.math);
+    const lost = Array.from(letters).filter(ch => !s.mml.includes(ch) && !s.speech.includes(ch));
+    checked.push(String(item.math).slice(0, 40));
+    if (lost.length) mismatched.push(String(item.math).trim().slice(0, 80) + ' (missing ' + lost.join('') + ')');
+  }
+  return {containers: containers.length, missing, checked: checked.length, mismatched};
+}"""
+
+# Motion (WCAG 2.2.2 Pause, Stop, Hide): players of matplotlib HTML animations (div.animation, written by
+# Animation.to_jshtml / camtheory.figures.animation_html), videos, and anything else that moves by itself.
+_JS_MOTION_INFO = r"""() => {
+  const name = el => (el.getAttribute('aria-label') || el.getAttribute('title') || el.textContent || '').trim();
+  const players = Array.from(document.querySelectorAll('div.animation')).map((div, index) => {
+    const img = div.querySelector('img');
+    const buttons = Array.from(div.querySelectorAll('button')).map(name);
+    return {index, src: img ? img.src.slice(-64) : null, alt: img ? img.getAttribute('alt') : null, buttons,
+            slider: !!div.querySelector('input[type=range]')};
+  });
+  const videos = Array.from(document.querySelectorAll('video')).map(v => ({
+    autoplay: v.autoplay, controls: v.controls, loop: v.loop, paused: v.paused, src: (v.currentSrc || '').slice(-64)}));
+  const moving = document.getAnimations().filter(a => a.playState === 'running').map(a => {
+    const t = a.effect && a.effect.getTiming ? a.effect.getTiming() : {};
+    return {iterations: t.iterations, duration: t.duration, target: a.effect && a.effect.target ?
+            a.effect.target.tagName.toLowerCase() + '.' + String(a.effect.target.className).slice(0, 40) : '?'};
+  }).filter(a => a.iterations === Infinity || (a.duration * (a.iterations || 1)) > 5000);
+  return {players, videos, moving};
+}"""
+
+_JS_MOTION_FRAMES = r"""() => Array.from(document.querySelectorAll('div.animation img')).map(img => img.src.slice(-64))"""
+
 _JS_LARGEST_CANVAS = r"""() => {
   let best = -1, area = 0;
   document.querySelectorAll('canvas').forEach((c, i) => {
@@ -573,6 +770,9 @@ class BookChecker:
         context.route_web_socket("**/*", self._route_ws)
         # Every page is a reader's first visit: nothing remembered from the pages checked before it.
         context.add_init_script("try { localStorage.clear(); sessionStorage.clear(); } catch (e) {}")
+        # axe-core from the pinned npm package, into every document and frame (never from the network, and
+        # not a file of the book: readers do not download it).
+        context.add_init_script(path=str(options.axe))
 
     # Requests ------------------------------------------------------------------------------------------
     def _route(self, route):
@@ -693,12 +893,17 @@ class BookChecker:
         self.ids[rel] = set(info["ids"])
         self.links[rel] = [(link["href"], link["nav"]) for link in info["links"]]
         self._check_legibility(page, info["images"], result, "light")
+        self._check_axe(page, result, "light")
+        self._check_keyboard(page, result, "light")
+        self._check_motion(page, result)
         page.evaluate("() => window.scrollTo(0, 0)")
         name = screenshot_name(rel)
         result.height_px = page.evaluate("() => document.documentElement.scrollHeight")
         self._screenshot(page, self.screenshots_dir / f"{name}.png", result.height_px)
         page.evaluate(_JS_DARK)
         self._check_legibility(page, info["images"], result, "dark")
+        self._check_axe(page, result, "dark")
+        self._check_keyboard(page, result, "dark")
         self._screenshot(page, self.screenshots_dir / f"{name}-dark.png", result.height_px)
         result.screenshots = [f"{name}.png", f"{name}-dark.png"]
 
@@ -729,6 +934,119 @@ class BookChecker:
             result.fail("math", f"not typeset: {item}")
         for item in math["errors"]:
             result.fail("math", f"MathJax error: {item}")
+        speech = page.evaluate(_JS_MATH_SPEECH, self.opt.math_sample)
+        result.math_spoken = speech["containers"] - len(speech["missing"])
+        for item in speech["missing"][:10]:
+            result.fail("math-speech", f"equation without assistive MathML or speech: {item}")
+        if len(speech["missing"]) > 10:
+            result.fail("math-speech", f"... and {len(speech['missing']) - 10} more equations without speech")
+        for item in speech["mismatched"]:
+            result.fail("math-speech", f"assistive MathML does not say what the TeX says: {item}")
+
+    def _check_axe(self, page, result, mode):
+        """axe-core's WCAG 2.0/2.1 A and AA rules (AXE_TAGS) on the page and its frames, in `mode`."""
+        found = page.evaluate(_JS_AXE, list(AXE_TAGS))
+        if "error" in found:
+            result.fail("axe", f"{mode} mode: {found['error']}")
+            return
+        result.axe[mode] = {v["id"]: len(v["nodes"]) for v in found["violations"]}
+        for v in found["violations"]:
+            first = v["nodes"][0] if v["nodes"] else {"target": "?", "html": "", "summary": ""}
+            result.fail("axe", f"{mode} mode: {v['id']} ({v['impact']}) on {len(v['nodes'])} element(s): "
+                               f"{v['help']}; first: {first['target']} {first['html']} -- {first['summary']}")
+
+    def _check_keyboard(self, page, result, mode):
+        """Tab through the page: every control reached once, in document order, each showing its focus.
+
+        Tab is pressed in batches (a focusin listener in the page logs each move), until the focus leaves the
+        page or comes back to the first control; a frame may hold the focus for ``--max-frame-tabs`` presses.
+        """
+        info = page.evaluate(_JS_FOCUS_SETUP)
+        result.focusable = info["count"]
+        for html in info["positive"][:5]:
+            result.fail("keyboard", f"tabindex > 0 reorders the Tab sequence: {html}")
+        budget = info["count"] + self.opt.max_frame_tabs * 4 + 10
+        pressed, done = 0, False
+        while pressed < budget and not done:
+            for _ in range(min(25, budget - pressed)):
+                page.keyboard.press("Tab")
+                pressed += 1
+            state = page.evaluate(_JS_FOCUS_LOG)
+            log = state["log"]
+            done = state["active"] == -2 or any(e["index"] == 0 for e in log[1:]) or (
+                info["count"] == 0)
+        settled = page.evaluate(_JS_FOCUS_SETTLED)
+        log = settled["log"]
+        order, invisible, offscreen, stray, in_frame = [], [], [], [], 0
+        for entry in log:
+            index = entry["index"]
+            if index == -1:
+                if not entry["dynamic"]:
+                    stray.append(entry["what"])
+                elif not entry["visible"]:
+                    invisible.append(entry["what"])
+                continue
+            if order and index <= order[-1]:
+                if index == 0:
+                    break  # wrapped round to the first control: the walk is complete
+                result.fail("keyboard", f"{mode} mode: Tab goes back to {entry['what']} (stop {index + 1} "
+                                        f"after stop {order[-1] + 1}: not the document order)")
+                break
+            order.append(index)
+            if not entry["visible"]:
+                invisible.append(entry["what"])
+            if entry["onScreen"] is False:
+                offscreen.append(entry["what"])
+        if not done and info["count"]:
+            last = order[-1] if order else -1
+            frame = page.evaluate("(i) => i >= 0 && window.__a11yFocus.list[i].tagName === 'IFRAME'", last)
+            if frame:
+                in_frame = pressed
+                result.fail("keyboard", f"{mode} mode: keyboard trap: the focus does not leave the frame at stop "
+                                        f"{last + 1} after {in_frame} presses of Tab")
+        result.tab_stops = len(order)
+        skipped = sorted(set(range(info["count"])) - set(order) - set(settled["gone"]))
+        if skipped and not in_frame:
+            names = page.evaluate(_JS_FOCUS_NAMES, skipped[:5])
+            result.fail("keyboard", f"{mode} mode: {len(skipped)} of {info['count']} controls not reached with Tab "
+                                    f"(first: {'; '.join(names)})")
+        if invisible:
+            result.fail("keyboard", f"{mode} mode: no visible focus on {len(invisible)} control(s), first: "
+                                    f"{'; '.join(invisible[:3])}")
+        if offscreen:
+            result.fail("keyboard", f"{mode} mode: {len(offscreen)} focused control(s) outside the viewport, "
+                                    f"first: {'; '.join(offscreen[:3])}")
+        if stray:
+            result.warn("keyboard", f"{mode} mode: Tab reached {len(stray)} element(s) not counted as controls, "
+                                    f"first: {'; '.join(stray[:3])}")
+
+    def _check_motion(self, page, result):
+        """WCAG 2.2.2: animations start paused (or can be paused) and have step controls; nothing else moves."""
+        info = page.evaluate(_JS_MOTION_INFO)
+        result.animations = len(info["players"])
+        before = page.evaluate(_JS_MOTION_FRAMES) if info["players"] else []
+        if info["players"]:
+            page.wait_for_timeout(self.opt.motion_wait * 1000)
+        after = page.evaluate(_JS_MOTION_FRAMES) if info["players"] else []
+        for player, src0, src1 in zip(info["players"], before, after):
+            label = f"animation {player['index'] + 1}"
+            names = " | ".join(player["buttons"])
+            if src0 != src1:
+                result.fail("motion", f"{label} plays by itself on load (it must start paused)")
+            for need, pattern in (("a pause control", r"\bpause\b"), ("a next-frame step", r"next frame|step forward"),
+                                  ("a previous-frame step", r"previous frame|step back")):
+                if not re.search(pattern, names, re.IGNORECASE):
+                    result.fail("motion", f"{label} has no {need} (buttons: {names or 'none'})")
+            if not player["slider"]:
+                result.warn("motion", f"{label} has no frame slider")
+            if is_missing_alt(player["alt"], player["src"]):
+                result.fail("motion", f"{label}: its frames have no alternative text")
+        for video in info["videos"]:
+            if video["autoplay"] and not video["controls"]:
+                result.fail("motion", f"video {video['src']} plays by itself without controls to pause it")
+        for item in info["moving"]:
+            result.fail("motion", f"{item['target']} moves by itself for more than 5 s "
+                                  f"(a CSS or Web animation, {item['iterations']} iterations of {item['duration']} ms)")
 
     def _check_images(self, images, result):
         result.images = len(images)
@@ -764,7 +1082,13 @@ class BookChecker:
             self.embedded.add(target[0])
             label = target[0]
             if not (frame_info["title"] or "").strip():
-                result.warn("view", f"3-D view {label} has no title (its accessible name)")
+                result.fail("view", f"3-D view {label} has no title (its accessible name)")
+            # Its text alternative: a static figure of the same scene, with alt text, named by aria-describedby.
+            fallbacks = [f for f in frame_info["fallback"] if f["found"] and not is_missing_alt(f["alt"], f["src"])]
+            if not fallbacks:
+                ids = ", ".join(f["id"] for f in frame_info["fallback"]) or "none"
+                result.fail("view", f"3-D view {label} has no static fallback: aria-describedby must name a "
+                                    f"figure of the same scene with alt text (named: {ids})")
             self._check_one_view(page, handle, label, result)
         if result.interactive_views > self.opt.max_views:
             result.warn("size", f"{result.interactive_views} interactive 3-D views on one page "
@@ -908,6 +1232,10 @@ def run(html_dir, screenshots_dir, report_path, options, pages=None, log=print):
     report["ok"] = report["problems"] == 0
     report_path.parent.mkdir(parents=True, exist_ok=True)
     report_path.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    a11y = accessibility_summary(report)
+    a11y_path = report_path.with_name("a11y-report.json")
+    a11y_path.write_text(json.dumps(a11y, indent=2) + "\n", encoding="utf-8")
+    report["a11y_report"] = str(a11y_path)
     return report
 
 
@@ -925,6 +1253,14 @@ def parse_args(argv=None):
                         help="transfer size budget of one page in MiB (default 10)")
     parser.add_argument("--max-shot-height", type=int, default=12000,
                         help="cut full-page screenshots at this many CSS pixels (default 12000)")
+    parser.add_argument("--axe", type=Path, default=AXE_SCRIPT,
+                        help=f"axe-core script to inject (default: the pinned copy, {AXE_INSTALL_HINT})")
+    parser.add_argument("--math-sample", type=int, default=12,
+                        help="equations per page whose assistive MathML is compared with the TeX (default 12)")
+    parser.add_argument("--max-frame-tabs", type=int, default=40,
+                        help="Tab presses inside one frame before it counts as a keyboard trap (default 40)")
+    parser.add_argument("--motion-wait", type=float, default=1.2,
+                        help="seconds to watch an animation for frames changing by themselves (default 1.2)")
     parser.add_argument("--max-views", type=int, default=3,
                         help="warn above this many 3-D views on one page (default 3)")
     return parser.parse_args(argv)
@@ -938,6 +1274,9 @@ def main(argv=None):
         return 2
     if not Path(args.chromium).is_file():
         print(f"browser_check: no Chromium at {args.chromium} (apt-get install chromium)", file=sys.stderr)
+        return 2
+    if not Path(args.axe).is_file():
+        print(f"browser_check: no axe-core at {args.axe} (run `{AXE_INSTALL_HINT}`)", file=sys.stderr)
         return 2
     screenshots = Path(args.screenshots) if args.screenshots else html_dir.parent / "screenshots"
     report_path = Path(args.report) if args.report else html_dir.parent / "browser-report.json"

@@ -1,9 +1,42 @@
-"""Small Sphinx fixes for the book, so that every page loads without a console error.
+"""Small Sphinx fixes for the book: every page loads without a console error and meets WCAG 2.1 AA.
 
+Loading
 - Sphinx 7.4 adds some inline scripts to a page twice (once under the filename None and
   once under ''), so sphinx-thebe's ``const THEBE_JS_URL`` is declared twice and throws.
 - The pydata theme logs "invalid theme mode" on a first visit unless a default mode is set.
+
+Accessibility (issue 18; checked by axe-core in scripts/browser_check.py, in light and dark mode)
+- ``book/_templates`` overrides two theme components: the search button (its aria-label "Search" hid the
+  visible "Ctrl+K") and the colour-mode button (its icons' titles counted as visible text); see the files.
+- ``book/_static/camtheory-a11y.css``: link colours with a contrast of at least 4.5:1 on the tinted
+  backgrounds of admonitions and exercises, a visible keyboard focus ring on every control, math that a
+  keyboard user can reach, and the static fallback of each interactive 3-D view.
+- The page body is rewritten in three places (see :data:`BODY_FIXES`): myst-nb's "Show code cell source"
+  toggles carry an aria-label that hides their visible text; the bibliography's entries carry the deprecated
+  role ``doc-biblioentry`` inside a ``role="list"`` that then has no list items.
+- MathJax's assistive MathML is switched on explicitly (:data:`MATHJAX_A11Y`), so every equation carries a
+  hidden MathML copy that screen readers speak (served from the book's own ``_static/mathjax``).
 """
+
+import re
+from pathlib import Path
+
+BOOK = Path(__file__).resolve().parents[1]
+
+#: (pattern, replacement, why) applied to the HTML body of every page.
+BODY_FIXES = (
+    (re.compile(r'<summary aria-label="Toggle hidden content">'), "<summary>",
+     "the name of a toggle must contain its visible text (WCAG 2.5.3)"),
+    (re.compile(r'(<div class="citation"[^>]*?) role="doc-biblioentry"'), r'\1 role="listitem"',
+     "doc-biblioentry is deprecated, and a role=list needs listitem children (WCAG 1.3.1)"),
+)
+
+#: MathJax 3 options merged into ``mathjax3_config``: the assistive-MathML extension, always on (the
+#: menu's setting is also its default, but a reader's stored menu choice could otherwise turn it off).
+MATHJAX_A11Y = {
+    "loader": {"load": ["a11y/assistive-mml"]},
+    "options": {"enableAssistiveMml": True, "menuOptions": {"settings": {"assistiveMml": True}}},
+}
 
 
 def _drop_repeated_scripts(app, pagename, templatename, context, doctree):
@@ -16,11 +49,44 @@ def _drop_repeated_scripts(app, pagename, templatename, context, doctree):
     context["script_files"][:] = unique
 
 
-def _default_mode(app, config):
+def fix_body(body):
+    """Apply :data:`BODY_FIXES` to the HTML of a page body; returns the new HTML."""
+    for pattern, replacement, _why in BODY_FIXES:
+        body = pattern.sub(replacement, body)
+    return body
+
+
+def _fix_body(app, pagename, templatename, context, doctree):
+    if "body" in context:
+        context["body"] = fix_body(context["body"])
+
+
+def _merge(base, extra):
+    """Deep-merge dict `extra` into dict `base` (lists are extended without duplicates)."""
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        elif isinstance(value, list) and isinstance(base.get(key), list):
+            base[key] += [v for v in value if v not in base[key]]
+        else:
+            base.setdefault(key, value)
+    return base
+
+
+def _configure(app, config):
     config.html_context.setdefault("default_mode", "auto")
+    templates = str(BOOK / "_templates")
+    if templates not in config.templates_path:
+        config.templates_path.insert(0, templates)
+    static = str(BOOK / "_static")
+    if static not in config.html_static_path:
+        config.html_static_path.append(static)
+    config.mathjax3_config = _merge(dict(config.mathjax3_config or {}), MATHJAX_A11Y)
 
 
 def setup(app):
-    app.connect("config-inited", _default_mode)
+    app.connect("config-inited", _configure)
     app.connect("html-page-context", _drop_repeated_scripts, priority=900)
+    app.connect("html-page-context", _fix_body, priority=901)
+    app.add_css_file("camtheory-a11y.css", priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

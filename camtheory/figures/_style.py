@@ -198,7 +198,7 @@ def register_notebook_display():
     return True
 
 
-def interactive_iframe(name, title, height=420, prefix="../interactive/"):
+def interactive_iframe(name, title, height=420, prefix="../interactive/", fallback=None):
     """Return an iframe that embeds ``interactive/NAME.html`` (written by ``_scene.export_html``) in a page.
 
     Parameters
@@ -214,6 +214,11 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/"):
         ``book/`` are built to ``_build/html/book/`` and ``html_extra_path``
         copies ``book/_generated/interactive`` to ``_build/html/interactive``,
         hence ``../interactive/``.
+    fallback : str, optional
+        The ``name`` of the static figure that shows the same scene (its id in the page, e.g.
+        ``"fig-image-planes"``). The vtk.js view is driven by the mouse only, so this still picture, with its
+        alt text and caption, is the view's text alternative (WCAG 1.1.1, 2.1.1): the iframe names it with
+        ``aria-describedby`` and a sentence under the view links to it. The browser check requires it.
 
     Returns
     -------
@@ -224,10 +229,70 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/"):
 
     if not name or not all(ch.isalnum() or ch in "-_" for ch in name):
         raise ValueError(f"name must be a non-empty file stem of letters, digits, '-' or '_', got {name!r}")
-    return RawHTML(
-        f'<iframe src="{escape(prefix + name)}.html" width="100%" height="{int(height)}" title="{escape(title)}" '
-        'loading="lazy" style="border: 1px solid #ccc; background: white;"></iframe>'
+    if fallback is not None and (not fallback or not all(ch.isalnum() or ch in "-_" for ch in fallback)):
+        raise ValueError(f"fallback must be the name of a figure (letters, digits, '-' or '_'), got {fallback!r}")
+    # The view is driven by the mouse only: with a fallback, it is left out of the Tab order (a stop where
+    # a keyboard can do nothing, and whose focus the page cannot show), and the link below takes its place.
+    described = f' aria-describedby="{escape(fallback)}" tabindex="-1"' if fallback else ""
+    frame = (
+        f'<iframe src="{escape(prefix + name)}.html" width="100%" height="{int(height)}" title="{escape(title)}"'
+        f'{described} loading="lazy" style="border: 1px solid #ccc; background: white;"></iframe>'
     )
+    if fallback:
+        frame += (
+            '<p class="camtheory-view-fallback">The same scene as a still picture, with a text description: '
+            f'<a href="#{escape(fallback)}">the figure above</a>.</p>'
+        )
+    return RawHTML(frame)
+
+
+#: Visible glyphs for the buttons of matplotlib's animation player (it draws Font Awesome icons fetched
+#: from a CDN, which an offline book cannot load). Each button keeps matplotlib's aria-label and title.
+ANIMATION_GLYPHS = {
+    "fa-minus": "\u2212", "fa-fast-backward": "\u23ee", "fa-step-backward": "\u25c1|",
+    "fa-play fa-flip-horizontal": "\u25c0", "fa-pause": "\u23f8", "fa-play": "\u25b6",
+    "fa-step-forward": "|\u25b7", "fa-fast-forward": "\u23ed", "fa-plus": "+",
+}
+
+
+def animation_html(anim, alt, fps=None):
+    """Return a matplotlib animation as an offline, accessible HTML player for a book page.
+
+    The rule of the book for motion (WCAG 2.2.2 Pause, Stop, Hide): an animation starts paused, on its first
+    frame, and plays once when asked; the reader can pause it and step through it frame by frame with the
+    keyboard. :meth:`matplotlib.animation.Animation.to_jshtml` writes such a player (paused until Play is
+    pressed, with pause and step buttons); this function also
+
+    * removes the stylesheet it links from a CDN and draws the buttons' icons as text glyphs instead;
+    * gives the frames the alternative text `alt` and the frame slider a name.
+
+    The browser check (``scripts/browser_check.py``, check ``motion``) fails a page whose player plays by
+    itself, lacks a pause or step control, or has frames without alt text.
+
+    Parameters
+    ----------
+    anim : matplotlib.animation.Animation
+    alt : str
+        What the animation shows, as a sentence (it is the alt text of every frame).
+    fps : float, optional
+        Passed to ``to_jshtml``.
+
+    Returns
+    -------
+    RawHTML
+    """
+    import re
+    from html import escape
+
+    if not isinstance(alt, str) or not alt.strip():
+        raise ValueError(f"alt must be a non-empty sentence describing the animation, got {alt!r}")
+    html = anim.to_jshtml(fps=fps, default_mode="once")
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*"\s*/?>', "", html)
+    for icon, glyph in ANIMATION_GLYPHS.items():
+        html = html.replace(f'<i class="fa {icon}"></i>', f'<span aria-hidden="true">{glyph}</span>')
+    html = re.sub(r'<img id="(_anim_img\w+)">', lambda m: f'<img id="{m.group(1)}" alt="{escape(alt)}">', html)
+    html = html.replace('type="range" class="anim-slider"', 'type="range" class="anim-slider" aria-label="Frame"')
+    return RawHTML(html)
 
 
 class RawHTML:
