@@ -30,19 +30,35 @@ What each page must satisfy (any failure makes the exit status 1)
     * ``math``: every Sphinx math element (``span.math``, ``div.math``) holds a MathJax ``mjx-container``, no
       TeX source is left untypeset and MathJax reports no error (``mjx-merror`` / ``data-mjx-error``);
     * ``image``: every ``<img>`` has loaded (``naturalWidth > 0``); ``alt``: it has real alternative text
-      (not empty, not its file name, which is what docutils writes when no alt is given); ``caption``: an
+      (not empty, not its file name, which is what docutils writes when no alt is given) and, in the article
+      body, a sentence that says more than the caption's first words (:func:`weak_alt`); ``caption``: an
       image in the article body sits in a ``<figure>`` with a non-empty caption;
     * ``dark-mode``: in light and in dark mode (``data-theme="dark"`` on ``<html>``, the pydata theme's
       switch) an article image is opaque or its ink stands out from the backdrop the page CSS gives it;
     * ``view``: each interactive 3-D view (an iframe whose page lives under ``/interactive/``) draws into
-      its canvas: a screenshot of the canvas is not all one colour;
+      its canvas (a screenshot of the canvas is not all one colour), has a title, and names with
+      ``aria-describedby`` its static fallback: a figure of the same scene with alt text (the vtk.js view
+      is driven by the mouse; the figure is its text alternative);
+    * ``axe``: axe-core (the pinned npm package in ``scripts/a11y``, injected into every frame by an init
+      script, never fetched) finds no violation of the WCAG 2.0 / 2.1 A and AA rules (:data:`AXE_TAGS`), in
+      light and in dark mode; the counts per page, mode and rule also go to ``a11y-report.json``;
+    * ``math-speech``: every typeset equation carries MathJax's assistive MathML (or a speech string), and
+      for a sample of ``--math-sample`` equations per page the MathML holds every letter and digit of the TeX;
+    * ``keyboard``: pressing Tab walks every rendered control (links, buttons, summaries, frames, elements
+      with ``tabindex="0"``) once, in document order (no ``tabindex`` above 0), each showing a visible
+      focus indicator and ending up in the viewport, without a keyboard trap; in light and in dark mode;
+    * ``motion`` (WCAG 2.2.2): a matplotlib animation player (``div.animation``) does not play by itself,
+      has pause, next-frame and previous-frame buttons and alt text on its frames; no video plays by itself
+      without controls; nothing else moves for more than 5 s (CSS or Web animations);
     * ``link``: every link to a local file resolves, and its ``#anchor`` exists on the target page;
     * ``size``: the page's transfer size stays under ``--max-page-mb``.
 
-Warnings (reported, exit status unchanged): an orphan page, an interactive export that no page embeds, a 3-D
-view without a ``title``, more than ``--max-views`` 3-D views on one page, a code cell showing stderr output.
+Warnings (reported, exit status unchanged): an orphan page, an interactive export that no page embeds, more
+than ``--max-views`` 3-D views on one page, a code cell showing stderr output, an element that Tab reaches but
+that is not a control.
 
 Outputs
+    ``a11y-report.json`` next to the report: the axe violations (elements) per page, mode and rule.
     ``SCREENSHOTS/NAME.png`` and ``SCREENSHOTS/NAME-dark.png`` (full page, cut at ``--max-shot-height``
     pixels) for every page, where NAME is the
     page path with ``/`` turned into ``-`` (``book-01_pinhole``); a JSON report (per page: transfer size, the
@@ -300,6 +316,28 @@ def is_missing_alt(alt, src):
     return alt == src or alt == PurePosixPath(src).name or bool(_FILE_NAME_ALT.match(alt))
 
 
+#: An alt text shorter than this many words is not a sentence that says what a figure shows.
+MIN_ALT_WORDS = 6
+_WORD = re.compile(r"[a-z0-9]+")
+
+
+def weak_alt(alt, caption=None):
+    """Why `alt` does not say what its figure shows, or None when it does.
+
+    An alt text fails when it has fewer than :data:`MIN_ALT_WORDS` words (shorter than a sentence), or when
+    it only repeats the caption's first words (its words, case and punctuation aside, are the first words of
+    `caption`; the whole caption counts too: the alt then tells a screen-reader user nothing the caption
+    does not already say). Missing and file-name alts are :func:`is_missing_alt`'s business.
+    """
+    words = _WORD.findall((alt or "").lower())
+    if len(words) < MIN_ALT_WORDS:
+        return f"alt text of {len(words)} word(s), shorter than a sentence ({MIN_ALT_WORDS} words at least)"
+    cap = _WORD.findall((caption or "").lower())
+    if cap and cap[:len(words)] == words:
+        return "alt text only repeats the first words of the caption"
+    return None
+
+
 def canvas_drawn(pixels, dominant):
     """True when a canvas of `pixels` pixels, `dominant` of them of its most common colour, shows a drawing."""
     if pixels <= 0:
@@ -492,7 +530,8 @@ _JS_PAGE = r"""() => {
     const cap = fig ? (fig.querySelector('figcaption .caption-text') || fig.querySelector('figcaption')) : null;
     return {index, src: img.currentSrc || img.src, attr_src: img.getAttribute('src'), alt: img.getAttribute('alt'),
             complete: img.complete, natural_width: img.naturalWidth, in_content: content.contains(img),
-            in_figure: !!fig, caption: cap ? cap.textContent.trim() : null};
+            in_figure: !!fig, caption: cap ? cap.textContent.trim() : null,
+            in_animation: !!img.closest('div.animation')};
   });
   const links = Array.from(document.querySelectorAll('a[href]')).map(a => ({
     href: a.href, nav: !!a.closest('nav')}));
@@ -609,7 +648,13 @@ _JS_FOCUS_SETUP = r"""() => {
                                              : el.getClientRects().length > 0) && !el.closest('[inert]');
   const all = Array.from(document.querySelectorAll(sel));
   const positive = all.filter(el => el.tabIndex > 0).map(el => el.outerHTML.slice(0, 120));
-  const list = all.filter(el => el.tabIndex >= 0 && !el.disabled && rendered(el) &&
+  // A group of radio buttons is one Tab stop: its checked button, or its first one if none is checked.
+  const radioStop = el => {
+    if (el.type !== 'radio' || !el.name) return true;
+    const group = all.filter(r => r.type === 'radio' && r.name === el.name && r.form === el.form && !r.disabled);
+    return el === (group.find(r => r.checked) || group[0]);
+  };
+  const list = all.filter(el => el.tabIndex >= 0 && !el.disabled && rendered(el) && radioStop(el) &&
                                 !(el.tagName === 'SUMMARY' && el.parentElement.tagName !== 'DETAILS'));
   const looks = list.map(look);
   const describe = e => (e.tagName.toLowerCase() + (e.id ? '#' + e.id : '') +
@@ -735,7 +780,12 @@ _JS_MOTION_INFO = r"""() => {
   return {players, videos, moving};
 }"""
 
-_JS_MOTION_FRAMES = r"""() => Array.from(document.querySelectorAll('div.animation img')).map(img => img.src.slice(-64))"""
+# A fingerprint of the frame each player shows (frames are data: URLs that end alike: hash all of it).
+_JS_MOTION_FRAMES = r"""() => Array.from(document.querySelectorAll('div.animation img')).map(img => {
+  let h = 0;
+  for (let i = 0; i < img.src.length; i++) h = (h * 31 + img.src.charCodeAt(i)) | 0;
+  return img.src.length + ':' + h;
+})"""
 
 _JS_LARGEST_CANVAS = r"""() => {
   let best = -1, area = 0;
@@ -1033,8 +1083,8 @@ class BookChecker:
             names = " | ".join(player["buttons"])
             if src0 != src1:
                 result.fail("motion", f"{label} plays by itself on load (it must start paused)")
-            for need, pattern in (("a pause control", r"\bpause\b"), ("a next-frame step", r"next frame|step forward"),
-                                  ("a previous-frame step", r"previous frame|step back")):
+            for need, pattern in (("pause control", r"\bpause\b"), ("next-frame step", r"next frame|step forward"),
+                                  ("previous-frame step", r"previous frame|step back")):
                 if not re.search(pattern, names, re.IGNORECASE):
                     result.fail("motion", f"{label} has no {need} (buttons: {names or 'none'})")
             if not player["slider"]:
@@ -1056,8 +1106,14 @@ class BookChecker:
                 result.fail("image", f"image did not load: {label[:200]}")
             if is_missing_alt(img["alt"], img["attr_src"]):
                 result.fail("alt", f"image without alternative text: {label[:200]}")
+            if img["in_animation"]:
+                continue  # an animation player's frame: its alt text is the motion check's business
             if img["in_content"] and not (img["in_figure"] and img["caption"]):
                 result.fail("caption", f"image without a figure caption: {label[:200]}")
+            weak = None if is_missing_alt(img["alt"], img["attr_src"]) or not img["in_content"] else \
+                weak_alt(img["alt"], img["caption"])
+            if weak:
+                result.fail("alt", f"{weak}: {label[:120]} (alt {img['alt'][:80]!r})")
 
     def _check_legibility(self, page, images, result, mode):
         for item in page.evaluate(_JS_IMAGE_SAMPLES, 10_000):
@@ -1230,12 +1286,11 @@ def run(html_dir, screenshots_dir, report_path, options, pages=None, log=print):
     }
     report["problems"] = sum(len(p["problems"]) for p in report["pages"]) + len(outside)
     report["ok"] = report["problems"] == 0
+    a11y_path = report_path.with_name("a11y-report.json")
+    report["a11y_report"] = str(a11y_path)
     report_path.parent.mkdir(parents=True, exist_ok=True)
     report_path.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
-    a11y = accessibility_summary(report)
-    a11y_path = report_path.with_name("a11y-report.json")
-    a11y_path.write_text(json.dumps(a11y, indent=2) + "\n", encoding="utf-8")
-    report["a11y_report"] = str(a11y_path)
+    a11y_path.write_text(json.dumps(accessibility_summary(report), indent=2) + "\n", encoding="utf-8")
     return report
 
 

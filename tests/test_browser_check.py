@@ -9,6 +9,7 @@ skipped where /usr/bin/chromium is missing (CI installs Chromium only after the 
 import argparse
 import importlib.util
 import json
+import re
 import struct
 import sysconfig
 import urllib.request
@@ -231,18 +232,21 @@ MATHJAX = Path(sysconfig.get_paths()["purelib"]) / "sphinx-mathjax-offline" / "s
 needs_chromium = pytest.mark.skipif(not Path(bc.CHROMIUM).is_file(), reason="needs /usr/bin/chromium")
 
 PAGES = ["good.html", "bad_math.html", "bad_image.html", "bad_link.html", "bad_console.html",
-         "bad_offline.html", "bad_view.html", "bad_dark.html", "bad_size.html", "orphan.html"]
+         "bad_offline.html", "bad_view.html", "bad_dark.html", "bad_size.html", "orphan.html",
+         "bad_axe.html", "bad_keyboard.html", "bad_motion.html", "bad_speech.html", "bad_alt.html"]
 
 _HEAD = """<!doctype html><html lang="en" data-theme="light"><head><meta charset="utf-8"><title>{title}</title>
 <style>
   html[data-theme="dark"] body {{ background: #121212; color: #eee; }}
+  html[data-theme="dark"] a {{ color: #8ab4f8; }}
   html[data-theme="dark"] .backdrop img {{ background: #fff; }}
 </style>
 {mathjax}</head><body>
 <nav>{nav}</nav><main>
 """
 
-_MATHJAX = """<script>window.MathJax = {options: {processHtmlClass: "math"}};</script>
+_MATHJAX = """<script>window.MathJax = {{loader: {{load: ["a11y/assistive-mml"]}},
+  options: {{processHtmlClass: "math", enableAssistiveMml: {speech}, menuOptions: {{settings: {{assistiveMml: {speech}}}}}}}}};</script>
 <script defer src="_static/mathjax/tex-chtml.js"></script>
 """
 
@@ -253,6 +257,28 @@ gl.clearColor(1, 1, 1, 1); gl.clear(gl.COLOR_BUFFER_BIT);
 </script></body></html>"""
 _DRAW = """gl.enable(gl.SCISSOR_TEST); gl.scissor(20, 20, 80, 60);
 gl.clearColor(0.2, 0.4, 0.8, 1); gl.clear(gl.COLOR_BUFFER_BIT);"""
+
+
+def animation(autoplay, steps=True):
+    """A matplotlib animation player as camtheory.figures.animation_html writes it (four frames, paused);
+    `autoplay` starts it on load, `steps=False` removes its pause and step buttons."""
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.figure import Figure
+
+    from camtheory.figures import _style
+
+    fig = Figure(figsize=(1.6, 1.2), dpi=40)
+    ax = fig.subplots()
+    (line,) = ax.plot([0, 1], [0, 0])
+    anim = FuncAnimation(fig, lambda i: (line.set_ydata([0, i / 3]), line)[1:], frames=4, interval=150)
+    html = _style.animation_html(anim, "A line rising from flat to steep in four frames.").html
+    if not steps:
+        html = re.sub(r'<button title="(Pause|Previous frame|Next frame)"[^>]*>.*?</button>', "", html, flags=re.DOTALL)
+    if autoplay:
+        html = html.replace("loop_select_id);", "loop_select_id); setTimeout(() => { "
+                            "document.querySelector('.anim-state input[value=loop]').click(); "
+                            "document.querySelector('.anim-buttons button[title=Play]').click(); }, 50);", 1)
+    return html
 
 
 def make_site(root):
@@ -271,20 +297,24 @@ def make_site(root):
 
     def page(name, body):
         # MathJax only where there is math, as Sphinx does: it is the heaviest file of a page.
-        mathjax = _MATHJAX if 'class="math' in body else ""
+        speech = "false" if name == "bad_speech.html" else "true"
+        mathjax = _MATHJAX.format(speech=speech) if 'class="math' in body else ""
         write(root / name, _HEAD.format(title=name, nav=nav, mathjax=mathjax) + body + "\n</main></body></html>")
 
-    figure = ('<figure class="backdrop"><img src="_images/{src}" alt="Black bars, evenly spaced.">'
+    figure = ('<figure class="backdrop" id="fig-{id}"><img src="_images/{src}" alt="{alt}">'
               '<figcaption><p><span class="caption-number">Fig. 1 </span><span class="caption-text">{cap}'
               '</span></p></figcaption></figure>')
+    alt = "Twelve black bars, evenly spaced, across a white field."
     page("good.html", f"""
 <h1 id="title">Good</h1>
 <p>Inline <span class="math notranslate nohighlight">\\(u = f x_c / z_c\\)</span> and display:</p>
 <div class="math notranslate nohighlight" id="equation-col"><span class="eqno">(1)<a class="headerlink"
   href="#equation-col">#</a></span>\\[c = s_x u + c_0\\]</div>
-{figure.format(src="opaque.png", cap="Opaque bars.")}
-{figure.format(src="transparent.png", cap="Transparent bars on a light backdrop.")}
-<iframe src="interactive/drawn.html" width="220" height="170" title="A blue rectangle" loading="lazy"></iframe>
+{figure.format(id="opaque", src="opaque.png", alt=alt, cap="Opaque bars.")}
+{figure.format(id="transparent", src="transparent.png", alt=alt, cap="Transparent bars on a light backdrop.")}
+<iframe src="interactive/drawn.html" width="220" height="170" title="A blue rectangle" loading="lazy"
+  aria-describedby="fig-opaque" tabindex="-1"></iframe>
+{animation(autoplay=False)}
 <p><a href="#equation-col">eq. 1</a>, <a href="bad_link.html#kept">kept</a>, <a href="good.html#top">top</a>,
 <a href="_static/notes.txt">notes</a>, <a href="./">home</a>, <a href="https://example.org/">outside</a>.</p>""")
     page("bad_math.html", '<p id="p1">Undefined <span class="math notranslate nohighlight">'
@@ -293,17 +323,29 @@ def make_site(root):
     page("bad_image.html", """
 <figure><img src="_images/missing.png" alt="A picture that is not there."><figcaption>Gone.</figcaption></figure>
 <figure><img src="_images/opaque.png" alt="../_images/opaque.png"><figcaption>No alt.</figcaption></figure>
-<img src="_images/opaque.png" alt="Bars without a caption.">""")
+<img src="_images/opaque.png" alt="Black bars on white, shown without any caption.">""")
     page("bad_link.html", '<p id="kept"><a href="nowhere.html">dead</a> and <a href="good.html#no-such-id">'
                           'missing anchor</a>.</p>')
     page("bad_console.html", "<script>console.error('something broke');</script>"
                              "<script>throw new Error('uncaught here');</script><p>console</p>")
-    page("bad_offline.html", '<figure><img src="https://example.invalid/remote.png" alt="A remote picture.">'
+    page("bad_offline.html", '<figure><img src="https://example.invalid/remote.png" alt="A remote picture that an offline book must not load.">'
                              '<figcaption>Remote.</figcaption></figure>'
                              '<script>new WebSocket("wss://example.invalid/socket");</script>')
-    page("bad_view.html", '<iframe src="interactive/blank.html" width="220" height="170"></iframe>')
-    page("bad_dark.html", '<figure><img src="_images/transparent.png" alt="Black bars, evenly spaced.">'
+    page("bad_view.html", '<iframe src="interactive/blank.html" width="220" height="170" tabindex="-1"></iframe>')
+    page("bad_dark.html", f'<figure><img src="_images/transparent.png" alt="{alt}">'
                           '<figcaption>Dark ink, no backdrop.</figcaption></figure>')
+    page("bad_axe.html", '<p style="color: #bbb">Faint grey text on white.</p><button></button>')
+    page("bad_keyboard.html", '<style>a.plain:focus { outline: none; }</style>'
+                              '<p><a class="plain" href="good.html">no ring</a> and '
+                              '<a href="good.html#title" tabindex="3">jumps the queue</a>.</p>')
+    page("bad_motion.html", animation(autoplay=True, steps=False) +
+         '<style>@keyframes turn { to { transform: rotate(1turn); } }</style>'
+         '<p style="animation: turn 2s linear infinite">Spinning for ever.</p>')
+    page("bad_speech.html", '<p>Silent <span class="math notranslate nohighlight">\\(u = f x_c / z_c\\)</span>.</p>')
+    page("bad_alt.html", f'<figure><img src="_images/opaque.png" alt="Opaque bars.">'
+                         '<figcaption>Opaque bars on white, twelve of them, evenly spaced.</figcaption></figure>'
+                         f'<figure><img src="_images/opaque.png" alt="Opaque bars on white, twelve of them">'
+                         '<figcaption>Opaque bars on white, twelve of them, evenly spaced.</figcaption></figure>')
     (root / "_static" / "big.bin").write_bytes(b"\0" * (2 * 2**20))
     page("bad_size.html", "<p>Heavy.</p><script>fetch('_static/big.bin').then(r => r.arrayBuffer());</script>")
     page("orphan.html", "<p>Nobody links here.</p>")
@@ -315,6 +357,8 @@ def site_report(tmp_path_factory):
         pytest.skip("needs /usr/bin/chromium")
     if not (MATHJAX / "tex-chtml.js").is_file():
         pytest.skip("needs the MathJax copy of sphinx-mathjax-offline")
+    if not bc.AXE_SCRIPT.is_file():
+        pytest.skip(f"needs axe-core ({bc.AXE_INSTALL_HINT})")
     root = tmp_path_factory.mktemp("site")
     html = root / "html"
     make_site(html)
@@ -348,8 +392,12 @@ def test_a_good_page_passes_every_check(site_report):
     assert good["problems"] == []
     assert good["warnings"] == []
     assert good["status"] == 200
-    assert (good["math"], good["images"], good["interactive_views"]) == (2, 2, 1)
+    assert (good["math"], good["images"], good["interactive_views"]) == (2, 3, 1)  # 1: the animation
     assert good["math_typeset"] >= 2
+    assert good["math_spoken"] == good["math_typeset"]
+    assert good["axe"] == {"light": {}, "dark": {}}
+    assert good["focusable"] >= len(PAGES) + 5 and good["tab_stops"] == good["focusable"]
+    assert good["animations"] == 1
     assert good["links_checked"] == len(PAGES) - 1 + 5  # the nav, five in the text; none outside
 
 
@@ -375,6 +423,11 @@ def test_transfer_size_counts_every_response_body(site_report):
     ("bad_view.html", {"view"}),
     ("bad_dark.html", {"dark-mode"}),
     ("bad_size.html", {"size"}),
+    ("bad_axe.html", {"axe"}),
+    ("bad_keyboard.html", {"keyboard"}),
+    ("bad_motion.html", {"motion"}),
+    ("bad_speech.html", {"math-speech"}),
+    ("bad_alt.html", {"alt"}),
 ])
 def test_each_defect_is_found_and_nothing_else(site_report, page, expected):
     _, _, report = site_report
@@ -392,6 +445,15 @@ def test_problem_messages_say_what_is_wrong(site_report):
     assert "example.invalid" in messages["bad_offline.html"]
     assert "interactive/blank.html" in messages["bad_view.html"]
     assert "dark mode" in messages["bad_dark.html"] and "light mode" not in messages["bad_dark.html"]
+    assert "color-contrast" in messages["bad_axe.html"] and "button-name" in messages["bad_axe.html"]
+    assert "light mode" in messages["bad_axe.html"] and "dark mode" in messages["bad_axe.html"]
+    assert "tabindex > 0" in messages["bad_keyboard.html"] and "no visible focus" in messages["bad_keyboard.html"]
+    assert "no ring" in messages["bad_keyboard.html"]
+    for needed in ("plays by itself", "no pause control", "no next-frame step", "moves by itself"):
+        assert needed in messages["bad_motion.html"]
+    assert "without assistive MathML" in messages["bad_speech.html"]
+    assert "shorter than a sentence" in messages["bad_alt.html"] and "first words" in messages["bad_alt.html"]
+    assert "no static fallback" in messages["bad_view.html"] and "no title" in messages["bad_view.html"]
     assert sorted(r["url"] for r in report["external_requests"]) == [
         "https://example.invalid/remote.png", "wss://example.invalid/socket"]
     assert {r["page"] for r in report["external_requests"]} == {"bad_offline.html"}
@@ -403,7 +465,7 @@ def test_warnings_for_orphans_unused_views_and_untitled_views(site_report):
     assert _page_of(report, "orphan.html")["problems"] == []
     global_warnings = {(w["check"], w["message"].split()[0]) for w in report["warnings"]}
     assert global_warnings == {("navigation", "orphan.html"), ("size", "interactive/unused.html")}
-    assert [w["check"] for w in _page_of(report, "bad_view.html")["warnings"]] == ["view"]
+    assert _page_of(report, "bad_view.html")["warnings"] == []
 
 
 @needs_chromium

@@ -51,7 +51,7 @@ RENDER_SCALE = 2
 INTERACTIVE_DIR = Path(__file__).resolve().parents[2] / "book" / "_generated" / "interactive"
 
 #: Colours of the axes of a frame drawn with :func:`add_frame` when no colour is given.
-AXIS_COLORS = ("#D62728", "#2CA02C", "#1F77B4")
+AXIS_COLORS = ("#D55E00", "#009E73", "#0072B2")  # x, y, z: the Okabe-Ito red, green and blue
 
 
 def new_plotter(window_size=WINDOW_SIZE):

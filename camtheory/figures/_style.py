@@ -43,7 +43,7 @@ COLORS = {
     "para": "#CC79A7",          # para-perspective (purple)
     "affine": "#D55E00",        # affine camera (vermillion)
     "error": "#D55E00",         # error arrows / error curves
-    "guide": "#7F7F7F",         # reference lines, thresholds, rays (grey)
+    "guide": "#666666",         # reference lines, thresholds, rays (grey; 5.7:1 on white, apart from green for deuteranopes)
     "black": "#000000",
 }
 
@@ -94,15 +94,163 @@ RC = {
 }
 
 
+#: Figures made by :func:`new_figure` inside the innermost open :func:`style` context.
+_OPEN = []
+
+#: WCAG 1.4.3: the contrast of a figure's text with what is behind it.
+MIN_TEXT_CONTRAST = 4.5
+#: Markers and hatches given to legend entries that only their colour told apart (WCAG 1.4.1).
+LEGEND_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+LEGEND_HATCHES = ("//", "\\\\", "xx", "..", "++", "oo")
+
+
 @contextlib.contextmanager
 def style():
     """Context manager that applies the book style (:data:`RC`) to figures built inside it.
 
     Fonts, tick sizes and colour cycles are read when artists are created, so
-    the whole figure function body should run inside the context.
+    the whole figure function body should run inside the context. On leaving
+    it, every figure made by :func:`new_figure` inside goes through
+    :func:`make_accessible` (text contrast, legends not by colour alone).
     """
-    with matplotlib.rc_context(RC):
-        yield
+    _OPEN.append([])
+    try:
+        with matplotlib.rc_context(RC):
+            yield
+    finally:
+        for fig in _OPEN.pop():
+            make_accessible(fig)
+
+
+def _no(value):
+    return value is None or (isinstance(value, str) and value.strip().lower() in ("", "none"))
+
+
+def legend_signature(handle):
+    """What tells a legend entry apart besides its colour: kind of artist, line style, marker, hatch."""
+    from matplotlib.collections import Collection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if isinstance(handle, Line2D):
+        ls = None if _no(handle.get_linestyle()) else handle.get_linestyle()
+        marker = None if _no(handle.get_marker()) else handle.get_marker()
+        filled = marker is not None and not _no(handle.get_markerfacecolor())
+        return ("line", ls, marker, filled, round(float(handle.get_linewidth()) * 2) / 2 if ls else None)
+    if isinstance(handle, Patch):
+        return ("patch", handle.get_hatch(), handle.get_fill(), handle.get_linestyle())
+    if isinstance(handle, Collection):
+        paths = handle.get_paths()
+        return ("collection", type(handle).__name__, len(paths[0].vertices) if paths else 0, handle.get_hatch())
+    return (type(handle).__name__,)
+
+
+def _contrast(rgb1, rgb2):
+    def lum(c):
+        c = [x / 12.92 if x <= 0.04045 else ((x + 0.055) / 1.055) ** 2.4 for x in c[:3]]
+        return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+
+    a, b = lum(rgb1), lum(rgb2)
+    return (max(a, b) + 0.05) / (min(a, b) + 0.05)
+
+
+def _over(rgba, background):
+    return tuple(rgba[i] * rgba[3] + background[i] * (1 - rgba[3]) for i in range(3))
+
+
+def text_background(text):
+    """The opaque colour behind a :class:`~matplotlib.text.Text`: its box, else its axes, else the figure."""
+    from matplotlib.colors import to_rgba
+
+    fig = text.get_figure(root=True) if hasattr(text, "get_figure") else text.figure
+    behind = to_rgba(fig.get_facecolor())[:3] if fig is not None else (1.0, 1.0, 1.0)
+    ax = text.axes
+    if ax is not None and ax.patch.get_visible():
+        behind = _over(to_rgba(ax.get_facecolor()), behind)
+    box = text.get_bbox_patch()
+    if box is not None and box.get_facecolor()[3] > 0:
+        behind = _over(box.get_facecolor(), behind)
+    return behind
+
+
+def readable_colour(colour, background, minimum=MIN_TEXT_CONTRAST):
+    """`colour` darkened (on a light background) or lightened (on a dark one) to `minimum` contrast."""
+    from matplotlib.colors import to_rgba
+
+    rgb = _over(to_rgba(colour), background)
+    if _contrast(rgb, background) >= minimum:
+        return colour
+    light_bg = _contrast((1, 1, 1), background) < _contrast((0, 0, 0), background)
+    target = (0.0, 0.0, 0.0) if light_bg else (1.0, 1.0, 1.0)
+    for step in range(1, 51):  # mix towards black (or white): the hue stays, the ink gets stronger
+        t = step / 50
+        mixed = tuple(c * (1 - t) + g * t for c, g in zip(rgb, target))
+        if _contrast(mixed, background) >= minimum:
+            return mixed
+    return target
+
+
+def make_accessible(fig):
+    """Make `fig` readable without colour and with low vision (issue 18); returns `fig`.
+
+    * every text gets at least :data:`MIN_TEXT_CONTRAST` against what is behind it (a coloured label is
+      darkened in its own hue);
+    * legend entries that only their colour told apart get distinct markers (lines, marker sets) or hatches
+      (regions), in the legend and in the plot.
+    """
+    from matplotlib.collections import PathCollection
+    from matplotlib.colors import to_rgba
+    from matplotlib.lines import Line2D
+    from matplotlib.markers import MarkerStyle
+    from matplotlib.patches import Patch
+    from matplotlib.text import Text
+
+    for text in fig.findobj(Text):
+        if not (text.get_visible() and text.get_text().strip()):
+            continue
+        colour = (*to_rgba(text.get_color())[:3], text.get_alpha() if text.get_alpha() is not None else 1.0)
+        readable = readable_colour(colour, text_background(text))
+        if readable is not colour:
+            text.set_color(readable)
+            text.set_alpha(None)
+    legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend()] + [(None, lg) for lg in fig.legends]
+    for ax, legend in legends:
+        pairs = [(t.get_text(), h) for t, h in zip(legend.get_texts(), legend.legend_handles) if h is not None]
+        axes = [ax] if ax is not None else fig.axes
+        used = {legend_signature(h) for _, h in pairs}
+        seen = set()
+        taken = {sig[2] for sig in used if sig[0] == "line"}
+        markers = iter([m for m in LEGEND_MARKERS if m not in taken])
+        hatches = iter(LEGEND_HATCHES)
+        for label, handle in pairs:
+            signature = legend_signature(handle)
+            if signature not in seen:
+                seen.add(signature)
+                continue
+            originals = [a for axis in axes for a in list(axis.lines) + list(axis.patches) + list(axis.collections)
+                         if a.get_label() == label]
+            if isinstance(handle, Line2D):
+                marker = next(markers, "o")
+                for artist in [handle] + originals:
+                    if isinstance(artist, Line2D):
+                        n = len(artist.get_xdata())
+                        artist.set_marker(marker)
+                        artist.set_markersize(max(artist.get_markersize(), 5))
+                        if artist is not handle and n > 12:
+                            artist.set_markevery(max(1, n // 8))
+            elif isinstance(handle, Patch):
+                hatch = next(hatches, "//")
+                for artist in [handle] + originals:
+                    if isinstance(artist, Patch):
+                        artist.set_hatch(hatch)
+            elif isinstance(handle, PathCollection):
+                style_ = MarkerStyle(next(markers, "o"))
+                path = style_.get_path().transformed(style_.get_transform())
+                for artist in [handle] + originals:
+                    if isinstance(artist, PathCollection):
+                        artist.set_paths([path])
+            seen.add(legend_signature(handle))
+    return fig
 
 
 def new_figure(nrows=1, ncols=1, width=FIG_WIDTH, height=None, subplot_kw=None, **gridspec_kw):
@@ -137,6 +285,8 @@ def new_figure(nrows=1, ncols=1, width=FIG_WIDTH, height=None, subplot_kw=None, 
         height = width * ASPECT * (1.0 + 0.8 * (nrows - 1))
     fig = Figure(figsize=(width, height), dpi=DPI, facecolor="white", edgecolor="white", layout="constrained")
     axes = fig.subplots(nrows, ncols, subplot_kw=subplot_kw, gridspec_kw=gridspec_kw or None, squeeze=True)
+    if _OPEN:
+        _OPEN[-1].append(fig)
     return fig, axes
 
 

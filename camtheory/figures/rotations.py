@@ -42,7 +42,7 @@ __all__ = [
 EULER_ANGLES = (np.radians(40.0), np.radians(35.0), np.radians(60.0))
 
 #: Colours of the x, y, z axes of a rotated frame (the shared scene colours).
-AXIS_COLORS = ("#D62728", "#2CA02C", "#1F77B4")
+AXIS_COLORS = ("#D55E00", "#009E73", "#0072B2")  # x, y, z: the Okabe-Ito red, green and blue
 
 #: Viewer placement for the 3-D scenes (object frame, z up).
 _VIEW_POSITION = (4.2, 2.6, 2.3)
@@ -255,7 +255,7 @@ def _euler_panel(ax, frames, turn_axes, angles, k):
             if abs(tip @ axis) > 0.999:
                 continue  # the axis of the turn does not move
             # The frame before the turn (faint) and the arc its tip sweeps.
-            _arrow3d(ax, tip, AXIS_COLORS[i], 1.2, alpha=0.3)
+            _arrow3d(ax, tip, AXIS_COLORS[i], 1.2, alpha=0.4)
             ax.plot(*_sweep(axis, tip, t).T, color=AXIS_COLORS[i], lw=1.2, ls="--")
     for i, name in enumerate("xyz"):
         e = frames[k][:, i]
