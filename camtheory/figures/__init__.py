@@ -19,11 +19,11 @@ and :mod:`camtheory.figures._scene` (pyvista scene building blocks).
 
 import importlib
 
-from ._style import COLORS, interactive_iframe, register_notebook_display
+from ._style import COLORS, animation_html, interactive_iframe, register_notebook_display
 
 register_notebook_display()
 
-__all__ = ["COLORS", "interactive_iframe", "register_notebook_display"]
+__all__ = ["COLORS", "animation_html", "interactive_iframe", "register_notebook_display"]
 
 
 def __getattr__(name):
