@@ -669,7 +669,17 @@ _JS_FOCUS_SETUP = r"""() => {
   start.focus({preventScroll: true});
   const record = el => {
     const n = seq++, index = list.indexOf(el);
-    const visible = index >= 0 ? look(el) !== looks[index] : true;
+    let visible = index >= 0 ? look(el) !== looks[index] : true;
+    // In a frame of the book's own origin, the focus shows on the element focused inside it.
+    if (el.tagName === 'IFRAME') {
+      try {
+        const d = el.contentDocument, inner = d && d.activeElement;
+        if (inner && inner !== d.body && inner !== d.documentElement) {
+          const s = d.defaultView.getComputedStyle(inner);
+          if ((s.outlineStyle !== 'none' && parseFloat(s.outlineWidth) >= 1) || s.boxShadow !== 'none') visible = true;
+        }
+      } catch (e) { /* another origin: judged by the frame element's own look */ }
+    }
     // Controls that appear while the reader moves (the page-contents sidebar unfolds the current section).
     const dynamic = index < 0 && el.matches(sel) && rendered(el);
     const entry = {n, index, what: describe(el), visible, dynamic, frame: el.tagName === 'IFRAME', onScreen: null};

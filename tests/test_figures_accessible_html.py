@@ -9,9 +9,9 @@ from matplotlib.figure import Figure
 from camtheory.figures import _style, animation_html, interactive_iframe
 
 
-def test_a_view_with_a_fallback_names_it_and_leaves_the_tab_order():
+def test_a_view_with_a_fallback_names_it():
     html = interactive_iframe("image_planes", "A 3-D view", fallback="fig-image-planes")._repr_html_()
-    assert 'aria-describedby="fig-image-planes"' in html and 'tabindex="-1"' in html
+    assert 'aria-describedby="fig-image-planes"' in html and "tabindex" not in html
     assert '<a href="#fig-image-planes">' in html and 'title="A 3-D view"' in html
     plain = interactive_iframe("image_planes", "A 3-D view")._repr_html_()
     assert "aria-describedby" not in plain and "tabindex" not in plain

@@ -366,8 +366,9 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/", fallba
         hence ``../interactive/``.
     fallback : str, optional
         The ``name`` of the static figure that shows the same scene (its id in the page, e.g.
-        ``"fig-image-planes"``). The vtk.js view is driven by the mouse only, so this still picture, with its
-        alt text and caption, is the view's text alternative (WCAG 1.1.1, 2.1.1): the iframe names it with
+        ``"fig-image-planes"``). The vtk.js view is turned with the mouse (Tab reaches it, and its focus
+        shows, but it has no keyboard commands for turning), so this still picture, with its alt text and
+        caption, is the view's text alternative (WCAG 1.1.1, 2.1.1): the iframe names it with
         ``aria-describedby`` and a sentence under the view links to it. The browser check requires it.
 
     Returns
@@ -381,9 +382,7 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/", fallba
         raise ValueError(f"name must be a non-empty file stem of letters, digits, '-' or '_', got {name!r}")
     if fallback is not None and (not fallback or not all(ch.isalnum() or ch in "-_" for ch in fallback)):
         raise ValueError(f"fallback must be the name of a figure (letters, digits, '-' or '_'), got {fallback!r}")
-    # The view is driven by the mouse only: with a fallback, it is left out of the Tab order (a stop where
-    # a keyboard can do nothing, and whose focus the page cannot show), and the link below takes its place.
-    described = f' aria-describedby="{escape(fallback)}" tabindex="-1"' if fallback else ""
+    described = f' aria-describedby="{escape(fallback)}"' if fallback else ""
     frame = (
         f'<iframe src="{escape(prefix + name)}.html" width="100%" height="{int(height)}" title="{escape(title)}"'
         f'{described} loading="lazy" style="border: 1px solid #ccc; background: white;"></iframe>'
