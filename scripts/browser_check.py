@@ -1084,14 +1084,15 @@ class BookChecker:
         """WCAG 2.2.2: animations start paused (or can be paused) and have step controls; nothing else moves."""
         info = page.evaluate(_JS_MOTION_INFO)
         result.animations = len(info["players"])
-        before = page.evaluate(_JS_MOTION_FRAMES) if info["players"] else []
-        if info["players"]:
-            page.wait_for_timeout(self.opt.motion_wait * 1000)
-        after = page.evaluate(_JS_MOTION_FRAMES) if info["players"] else []
-        for player, src0, src1 in zip(info["players"], before, after):
+        # Watch the players for --motion-wait seconds (six looks): a frame that changes means it plays.
+        samples = [page.evaluate(_JS_MOTION_FRAMES)] if info["players"] else []
+        for _ in range(6 if info["players"] else 0):
+            page.wait_for_timeout(self.opt.motion_wait * 1000 / 6)
+            samples.append(page.evaluate(_JS_MOTION_FRAMES))
+        for k, player in enumerate(info["players"]):
             label = f"animation {player['index'] + 1}"
             names = " | ".join(player["buttons"])
-            if src0 != src1:
+            if len({frames[k] for frames in samples if k < len(frames)}) > 1:
                 result.fail("motion", f"{label} plays by itself on load (it must start paused)")
             for need, pattern in (("pause control", r"\bpause\b"), ("next-frame step", r"next frame|step forward"),
                                   ("previous-frame step", r"previous frame|step back")):
