@@ -153,6 +153,7 @@ class PageResult:
     height_px: int = 0
     axe: dict = field(default_factory=dict)
     math_spoken: int = 0
+    math_compared: int = 0
     focusable: int = 0
     tab_stops: int = 0
     animations: int = 0
@@ -667,39 +668,66 @@ _JS_FOCUS_SETUP = r"""() => {
   start.tabIndex = -1;
   document.body.prepend(start);
   start.focus({preventScroll: true});
+  const onScreen = el => {
+    const r = el.getBoundingClientRect();
+    return r.width > 0 && r.height > 0 && r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth;
+  };
+  const ring = (el, view) => {
+    const s = view.getComputedStyle(el);
+    return (s.outlineStyle !== 'none' && parseFloat(s.outlineWidth) >= 1) || s.boxShadow !== 'none';
+  };
   const record = el => {
     const n = seq++, index = list.indexOf(el);
-    let visible = index >= 0 ? look(el) !== looks[index] : true;
-    // In a frame of the book's own origin, the focus shows on the element focused inside it.
-    if (el.tagName === 'IFRAME') {
-      try {
-        const d = el.contentDocument, inner = d && d.activeElement;
-        if (inner && inner !== d.body && inner !== d.documentElement) {
-          const s = d.defaultView.getComputedStyle(inner);
-          if ((s.outlineStyle !== 'none' && parseFloat(s.outlineWidth) >= 1) || s.boxShadow !== 'none') visible = true;
-        }
-      } catch (e) { /* another origin: judged by the frame element's own look */ }
-    }
+    const visible = index >= 0 ? look(el) !== looks[index] : true;
     // Controls that appear while the reader moves (the page-contents sidebar unfolds the current section).
     const dynamic = index < 0 && el.matches(sel) && rendered(el);
     const entry = {n, index, what: describe(el), visible, dynamic, frame: el.tagName === 'IFRAME', onScreen: null};
     log.push(entry);
+    if (entry.frame) {
+      // Judged when the focus lands on an element inside the frame (frameFocus below); a frame with nothing
+      // focusable inside keeps the look of the frame element itself.
+      setTimeout(() => { if (entry.onScreen === null) entry.onScreen = onScreen(el); }, 50);
+      return entry;
+    }
     // Where it ends up once its transitions are over (a skip link slides in), at most 1 s later.
     const settled = Promise.all(el.getAnimations ? el.getAnimations().map(a => a.finished.catch(() => null)) : []);
-    Promise.race([settled, new Promise(r => setTimeout(r, 1000))]).then(() => {
-      const r = el.getBoundingClientRect();
-      entry.onScreen = r.width > 0 && r.height > 0 && r.bottom > 0 && r.right > 0 &&
-                       r.top < innerHeight && r.left < innerWidth;
-    });
+    Promise.race([settled, new Promise(r => setTimeout(r, 1000))]).then(() => { entry.onScreen = onScreen(el); });
+    return entry;
   };
-  document.addEventListener('focusin', ev => { if (ev.target !== start) record(ev.target); }, true);
-  // Focus moving into a frame fires no focusin here: the window loses focus, the frame is the active element.
-  window.addEventListener('blur', () => setTimeout(() => {
+  // The focus arrived on `inner`, inside `frame` (same origin): the frame's stop shows when `inner` does.
+  const frameFocus = (frame, inner) => {
+    let entry = log.length ? log[log.length - 1] : null;
+    if (!entry || entry.index !== list.indexOf(frame)) entry = record(frame);
+    if (inner && inner !== inner.ownerDocument.body && ring(inner, inner.ownerDocument.defaultView))
+      entry.visible = true;
+    entry.onScreen = onScreen(frame);
+  };
+  document.addEventListener('focusin', ev => {
+    if (window.__a11yFocus === state && ev.target !== start) record(ev.target);
+  }, true);
+  // Focus moving into a frame fires no focusin here: the element before it loses focus (focusout), the
+  // window may lose it too (blur), and the frame becomes the active element.
+  const intoFrame = () => setTimeout(() => {
     const el = document.activeElement;
-    if (el && el.tagName === 'IFRAME' && (!log.length || log[log.length - 1].index !== list.indexOf(el)))
+    if (window.__a11yFocus === state && el && el.tagName === 'IFRAME' &&
+        (!log.length || log[log.length - 1].index !== list.indexOf(el)))
       record(el);
-  }, 0));
-  window.__a11yFocus = {list, log, start, rendered};
+  }, 0);
+  window.addEventListener('blur', intoFrame);
+  document.addEventListener('focusout', intoFrame, true);
+  // Surer, for frames of this origin: the frame's own window and document hear the focus arrive.
+  list.filter(el => el.tagName === 'IFRAME').forEach(frame => {
+    try {
+      frame.contentWindow.addEventListener('focus', () => {
+        if (window.__a11yFocus === state) frameFocus(frame, null);
+      });
+      frame.contentDocument.addEventListener('focusin', ev => {
+        if (window.__a11yFocus === state) frameFocus(frame, ev.target);
+      }, true);
+    } catch (e) { /* another origin: the blur and focusout above */ }
+  });
+  const state = {list, log, start, rendered};  // the listeners of an earlier walk see another state: idle
+  window.__a11yFocus = state;
   window.scrollTo(0, 0);
   return {count: list.length, positive};
 }"""
@@ -734,7 +762,7 @@ _JS_FOCUS_NAMES = r"""(ix) => ix.map(i => { const e = window.__a11yFocus.list[i]
 # words and environment names) appears in the MathML's text.
 _JS_MATH_SPEECH = r"""(sample) => {
   const doc = window.MathJax && MathJax.startup && MathJax.startup.document;
-  const items = (doc && doc.math) || [];
+  const items = Array.from((doc && doc.math) || []);  // a MathJax LinkedList: iterable, no length
   const containers = Array.from(document.querySelectorAll('mjx-container'));
   const spoken = c => {
     const mml = c.querySelector('mjx-assistive-mml math');
@@ -750,8 +778,14 @@ _JS_MATH_SPEECH = r"""(sample) => {
       missing.push((host ? '#' + host.id : 'page') + ': ' + (c.textContent || '').slice(0, 60));
     }
   });
+  // Letters that TeX does not print: environment names and array column specs, spacing dimensions
+  // (\\[4pt], \hspace{1em}, \mkern3mu), labels and colours.
   const texChars = tex => new Set(String(tex)
+      .replace(/\\begin\{array\}\{[^}]*\}/g, ' ')
       .replace(/\\(begin|end)\{[^}]*\}/g, ' ')
+      .replace(/\\\\\s*\[[^\]]*\]/g, ' ')
+      .replace(/\\(hspace|vspace|kern|mkern|hskip|mskip|mspace)\*?\s*\{?[-+0-9.]*[a-z]{0,2}\}?/g, ' ')
+      .replace(/\\(label|ref|eqref|color|textcolor|href)\{[^}]*\}/g, ' ')
       .replace(/\\(operatorname|mathrm|text|mathbf|mathit|mathsf|mathcal|mathbb|boldsymbol)\b/g, ' ')
       .replace(/\\[a-zA-Z]+/g, ' ').replace(/\\./g, ' ')
       .replace(/[^a-zA-Z0-9]/g, ''));
@@ -996,6 +1030,9 @@ class BookChecker:
             result.fail("math", f"MathJax error: {item}")
         speech = page.evaluate(_JS_MATH_SPEECH, self.opt.math_sample)
         result.math_spoken = speech["containers"] - len(speech["missing"])
+        result.math_compared = speech["checked"]
+        if speech["containers"] and not speech["checked"]:
+            result.fail("math-speech", "no equation could be compared with its TeX (MathJax's math list is empty)")
         for item in speech["missing"][:10]:
             result.fail("math-speech", f"equation without assistive MathML or speech: {item}")
         if len(speech["missing"]) > 10:

@@ -233,7 +233,7 @@ needs_chromium = pytest.mark.skipif(not Path(bc.CHROMIUM).is_file(), reason="nee
 
 PAGES = ["good.html", "bad_math.html", "bad_image.html", "bad_link.html", "bad_console.html",
          "bad_offline.html", "bad_view.html", "bad_dark.html", "bad_size.html", "orphan.html",
-         "bad_axe.html", "bad_keyboard.html", "bad_motion.html", "bad_speech.html", "bad_alt.html"]
+         "bad_axe.html", "bad_keyboard.html", "bad_motion.html", "bad_speech.html", "bad_alt.html", "bad_mml.html"]
 
 _HEAD = """<!doctype html><html lang="en" data-theme="light"><head><meta charset="utf-8"><title>{title}</title>
 <style>
@@ -342,6 +342,11 @@ def make_site(root):
          '<style>@keyframes turn { to { transform: rotate(1turn); } }</style>'
          '<p style="animation: turn 2s linear infinite">Spinning for ever.</p>')
     page("bad_speech.html", '<p>Silent <span class="math notranslate nohighlight">\\(u = f x_c / z_c\\)</span>.</p>')
+    # The assistive MathML loses its identifiers after typesetting: what a screen reader says is not the TeX.
+    page("bad_mml.html", '<p>Garbled <span class="math notranslate nohighlight">\\(c = s_x u + c_0\\)</span>.</p>'
+                         '<script>window.addEventListener("load", () => MathJax.startup.promise.then(() => '
+                         'document.querySelectorAll("mjx-assistive-mml mi").forEach(n => { n.textContent = "?"; '
+                         '})));</script>')
     page("bad_alt.html", f'<figure><img src="_images/opaque.png" alt="Opaque bars.">'
                          '<figcaption>Opaque bars on white, twelve of them, evenly spaced.</figcaption></figure>'
                          f'<figure><img src="_images/opaque.png" alt="Opaque bars on white, twelve of them">'
@@ -394,7 +399,7 @@ def test_a_good_page_passes_every_check(site_report):
     assert good["status"] == 200
     assert (good["math"], good["images"], good["interactive_views"]) == (2, 3, 1)  # 1: the animation
     assert good["math_typeset"] >= 2
-    assert good["math_spoken"] == good["math_typeset"]
+    assert good["math_spoken"] == good["math_typeset"] and good["math_compared"] == 2
     assert good["axe"] == {"light": {}, "dark": {}}
     assert good["focusable"] >= len(PAGES) + 5 and good["tab_stops"] == good["focusable"]
     assert good["animations"] == 1
@@ -428,6 +433,7 @@ def test_transfer_size_counts_every_response_body(site_report):
     ("bad_motion.html", {"motion"}),
     ("bad_speech.html", {"math-speech"}),
     ("bad_alt.html", {"alt"}),
+    ("bad_mml.html", {"math-speech"}),
 ])
 def test_each_defect_is_found_and_nothing_else(site_report, page, expected):
     _, _, report = site_report
@@ -452,6 +458,7 @@ def test_problem_messages_say_what_is_wrong(site_report):
     for needed in ("plays by itself", "no pause control", "no next-frame step", "moves by itself"):
         assert needed in messages["bad_motion.html"]
     assert "without assistive MathML" in messages["bad_speech.html"]
+    assert "does not say what the TeX says" in messages["bad_mml.html"] and "missing" in messages["bad_mml.html"]
     assert "shorter than a sentence" in messages["bad_alt.html"] and "first words" in messages["bad_alt.html"]
     assert "no static fallback" in messages["bad_view.html"] and "no title" in messages["bad_view.html"]
     assert sorted(r["url"] for r in report["external_requests"]) == [
