@@ -45,7 +45,7 @@ COLORS = {
     "para": "#CC79A7",          # para-perspective (purple)
     "affine": "#D55E00",        # affine camera (vermillion)
     "error": "#D55E00",         # error arrows / error curves
-    "guide": "#7F7F7F",         # reference lines, thresholds, rays (grey)
+    "guide": "#666666",         # reference lines, thresholds, rays (grey; 5.7:1 on white, apart from green for deuteranopes)
     "black": "#000000",
 }
 
@@ -96,15 +96,163 @@ RC = {
 }
 
 
+#: Figures made by :func:`new_figure` inside the innermost open :func:`style` context.
+_OPEN = []
+
+#: WCAG 1.4.3: the contrast of a figure's text with what is behind it.
+MIN_TEXT_CONTRAST = 4.5
+#: Markers and hatches given to legend entries that only their colour told apart (WCAG 1.4.1).
+LEGEND_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+LEGEND_HATCHES = ("//", "\\\\", "xx", "..", "++", "oo")
+
+
 @contextlib.contextmanager
 def style():
     """Context manager that applies the book style (:data:`RC`) to figures built inside it.
 
     Fonts, tick sizes and colour cycles are read when artists are created, so
-    the whole figure function body should run inside the context.
+    the whole figure function body should run inside the context. On leaving
+    it, every figure made by :func:`new_figure` inside goes through
+    :func:`make_accessible` (text contrast, legends not by colour alone).
     """
-    with matplotlib.rc_context(RC):
-        yield
+    _OPEN.append([])
+    try:
+        with matplotlib.rc_context(RC):
+            yield
+    finally:
+        for fig in _OPEN.pop():
+            make_accessible(fig)
+
+
+def _no(value):
+    return value is None or (isinstance(value, str) and value.strip().lower() in ("", "none"))
+
+
+def legend_signature(handle):
+    """What tells a legend entry apart besides its colour: kind of artist, line style, marker, hatch."""
+    from matplotlib.collections import Collection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    if isinstance(handle, Line2D):
+        ls = None if _no(handle.get_linestyle()) else handle.get_linestyle()
+        marker = None if _no(handle.get_marker()) else handle.get_marker()
+        filled = marker is not None and not _no(handle.get_markerfacecolor())
+        return ("line", ls, marker, filled, round(float(handle.get_linewidth()) * 2) / 2 if ls else None)
+    if isinstance(handle, Patch):
+        return ("patch", handle.get_hatch(), handle.get_fill(), handle.get_linestyle())
+    if isinstance(handle, Collection):
+        paths = handle.get_paths()
+        return ("collection", type(handle).__name__, len(paths[0].vertices) if paths else 0, handle.get_hatch())
+    return (type(handle).__name__,)
+
+
+def _contrast(rgb1, rgb2):
+    def lum(c):
+        c = [x / 12.92 if x <= 0.04045 else ((x + 0.055) / 1.055) ** 2.4 for x in c[:3]]
+        return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+
+    a, b = lum(rgb1), lum(rgb2)
+    return (max(a, b) + 0.05) / (min(a, b) + 0.05)
+
+
+def _over(rgba, background):
+    return tuple(rgba[i] * rgba[3] + background[i] * (1 - rgba[3]) for i in range(3))
+
+
+def text_background(text):
+    """The opaque colour behind a :class:`~matplotlib.text.Text`: its box, else its axes, else the figure."""
+    from matplotlib.colors import to_rgba
+
+    fig = text.get_figure(root=True) if hasattr(text, "get_figure") else text.figure
+    behind = to_rgba(fig.get_facecolor())[:3] if fig is not None else (1.0, 1.0, 1.0)
+    ax = text.axes
+    if ax is not None and ax.patch.get_visible():
+        behind = _over(to_rgba(ax.get_facecolor()), behind)
+    box = text.get_bbox_patch()
+    if box is not None and box.get_facecolor()[3] > 0:
+        behind = _over(box.get_facecolor(), behind)
+    return behind
+
+
+def readable_colour(colour, background, minimum=MIN_TEXT_CONTRAST):
+    """`colour` darkened (on a light background) or lightened (on a dark one) to `minimum` contrast."""
+    from matplotlib.colors import to_rgba
+
+    rgb = _over(to_rgba(colour), background)
+    if _contrast(rgb, background) >= minimum:
+        return colour
+    light_bg = _contrast((1, 1, 1), background) < _contrast((0, 0, 0), background)
+    target = (0.0, 0.0, 0.0) if light_bg else (1.0, 1.0, 1.0)
+    for step in range(1, 51):  # mix towards black (or white): the hue stays, the ink gets stronger
+        t = step / 50
+        mixed = tuple(c * (1 - t) + g * t for c, g in zip(rgb, target))
+        if _contrast(mixed, background) >= minimum:
+            return mixed
+    return target
+
+
+def make_accessible(fig):
+    """Make `fig` readable without colour and with low vision (issue 18); returns `fig`.
+
+    * every text gets at least :data:`MIN_TEXT_CONTRAST` against what is behind it (a coloured label is
+      darkened in its own hue);
+    * legend entries that only their colour told apart get distinct markers (lines, marker sets) or hatches
+      (regions), in the legend and in the plot.
+    """
+    from matplotlib.collections import PathCollection
+    from matplotlib.colors import to_rgba
+    from matplotlib.lines import Line2D
+    from matplotlib.markers import MarkerStyle
+    from matplotlib.patches import Patch
+    from matplotlib.text import Text
+
+    for text in fig.findobj(Text):
+        if not (text.get_visible() and text.get_text().strip()):
+            continue
+        colour = (*to_rgba(text.get_color())[:3], text.get_alpha() if text.get_alpha() is not None else 1.0)
+        readable = readable_colour(colour, text_background(text))
+        if readable is not colour:
+            text.set_color(readable)
+            text.set_alpha(None)
+    legends = [(ax, ax.get_legend()) for ax in fig.axes if ax.get_legend()] + [(None, lg) for lg in fig.legends]
+    for ax, legend in legends:
+        pairs = [(t.get_text(), h) for t, h in zip(legend.get_texts(), legend.legend_handles) if h is not None]
+        axes = [ax] if ax is not None else fig.axes
+        used = {legend_signature(h) for _, h in pairs}
+        seen = set()
+        taken = {sig[2] for sig in used if sig[0] == "line"}
+        markers = iter([m for m in LEGEND_MARKERS if m not in taken])
+        hatches = iter(LEGEND_HATCHES)
+        for label, handle in pairs:
+            signature = legend_signature(handle)
+            if signature not in seen:
+                seen.add(signature)
+                continue
+            originals = [a for axis in axes for a in list(axis.lines) + list(axis.patches) + list(axis.collections)
+                         if a.get_label() == label]
+            if isinstance(handle, Line2D):
+                marker = next(markers, "o")
+                for artist in [handle] + originals:
+                    if isinstance(artist, Line2D):
+                        n = len(artist.get_xdata())
+                        artist.set_marker(marker)
+                        artist.set_markersize(max(artist.get_markersize(), 5))
+                        if artist is not handle and n > 12:
+                            artist.set_markevery(max(1, n // 8))
+            elif isinstance(handle, Patch):
+                hatch = next(hatches, "//")
+                for artist in [handle] + originals:
+                    if isinstance(artist, Patch):
+                        artist.set_hatch(hatch)
+            elif isinstance(handle, PathCollection):
+                style_ = MarkerStyle(next(markers, "o"))
+                path = style_.get_path().transformed(style_.get_transform())
+                for artist in [handle] + originals:
+                    if isinstance(artist, PathCollection):
+                        artist.set_paths([path])
+            seen.add(legend_signature(handle))
+    return fig
 
 
 def new_figure(nrows=1, ncols=1, width=FIG_WIDTH, height=None, subplot_kw=None, **gridspec_kw):
@@ -139,6 +287,8 @@ def new_figure(nrows=1, ncols=1, width=FIG_WIDTH, height=None, subplot_kw=None, 
         height = width * ASPECT * (1.0 + 0.8 * (nrows - 1))
     fig = Figure(figsize=(width, height), dpi=DPI, facecolor="white", edgecolor="white", layout="constrained")
     axes = fig.subplots(nrows, ncols, subplot_kw=subplot_kw, gridspec_kw=gridspec_kw or None, squeeze=True)
+    if _OPEN:
+        _OPEN[-1].append(fig)
     return fig, axes
 
 
@@ -200,7 +350,7 @@ def register_notebook_display():
     return True
 
 
-def interactive_iframe(name, title, height=420, prefix="../interactive/"):
+def interactive_iframe(name, title, height=420, prefix="../interactive/", fallback=None):
     """Return an iframe that embeds ``interactive/NAME.html`` (written by ``_scene.export_html``) in a page.
 
     Parameters
@@ -216,6 +366,12 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/"):
         ``book/`` are built to ``_build/html/book/`` and ``html_extra_path``
         copies ``book/_generated/interactive`` to ``_build/html/interactive``,
         hence ``../interactive/``.
+    fallback : str, optional
+        The ``name`` of the static figure that shows the same scene (its id in the page, e.g.
+        ``"fig-image-planes"``). The vtk.js view is turned with the mouse (Tab reaches it, and its focus
+        shows, but it has no keyboard commands for turning), so this still picture, with its alt text and
+        caption, is the view's text alternative (WCAG 1.1.1, 2.1.1): the iframe names it with
+        ``aria-describedby`` and a sentence under the view links to it. The browser check requires it.
 
     Returns
     -------
@@ -226,10 +382,68 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/"):
 
     if not name or not all(ch.isalnum() or ch in "-_" for ch in name):
         raise ValueError(f"name must be a non-empty file stem of letters, digits, '-' or '_', got {name!r}")
-    return RawHTML(
-        f'<iframe src="{escape(prefix + name)}.html" width="100%" height="{int(height)}" title="{escape(title)}" '
-        'loading="lazy" style="border: 1px solid #ccc; background: white;"></iframe>'
+    if fallback is not None and (not fallback or not all(ch.isalnum() or ch in "-_" for ch in fallback)):
+        raise ValueError(f"fallback must be the name of a figure (letters, digits, '-' or '_'), got {fallback!r}")
+    described = f' aria-describedby="{escape(fallback)}"' if fallback else ""
+    frame = (
+        f'<iframe src="{escape(prefix + name)}.html" width="100%" height="{int(height)}" title="{escape(title)}"'
+        f'{described} loading="lazy" style="border: 1px solid #ccc; background: white;"></iframe>'
     )
+    if fallback:
+        frame += (
+            '<p class="camtheory-view-fallback">The same scene as a still picture, with a text description: '
+            f'<a href="#{escape(fallback)}">the figure above</a>.</p>'
+        )
+    return RawHTML(frame)
+
+
+#: Visible glyphs for the buttons of matplotlib's animation player (it draws Font Awesome icons fetched
+#: from a CDN, which an offline book cannot load). Each button keeps matplotlib's aria-label and title.
+ANIMATION_GLYPHS = {
+    "fa-minus": "\u2212", "fa-fast-backward": "\u23ee", "fa-step-backward": "\u25c1|",
+    "fa-play fa-flip-horizontal": "\u25c0", "fa-pause": "\u23f8", "fa-play": "\u25b6",
+    "fa-step-forward": "|\u25b7", "fa-fast-forward": "\u23ed", "fa-plus": "+",
+}
+
+
+def animation_html(anim, alt, fps=None):
+    """Return a matplotlib animation as an offline, accessible HTML player for a book page.
+
+    The rule of the book for motion (WCAG 2.2.2 Pause, Stop, Hide): an animation starts paused, on its first
+    frame, and plays once when asked; the reader can pause it and step through it frame by frame with the
+    keyboard. :meth:`matplotlib.animation.Animation.to_jshtml` writes such a player (paused until Play is
+    pressed, with pause and step buttons); this function also
+
+    * removes the stylesheet it links from a CDN and draws the buttons' icons as text glyphs instead;
+    * gives the frames the alternative text `alt` and the frame slider a name.
+
+    The browser check (``scripts/browser_check.py``, check ``motion``) fails a page whose player plays by
+    itself, lacks a pause or step control, or has frames without alt text.
+
+    Parameters
+    ----------
+    anim : matplotlib.animation.Animation
+    alt : str
+        What the animation shows, as a sentence (it is the alt text of every frame).
+    fps : float, optional
+        Passed to ``to_jshtml``.
+
+    Returns
+    -------
+    RawHTML
+    """
+    import re
+    from html import escape
+
+    if not isinstance(alt, str) or not alt.strip():
+        raise ValueError(f"alt must be a non-empty sentence describing the animation, got {alt!r}")
+    html = anim.to_jshtml(fps=fps, default_mode="once")
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*"\s*/?>', "", html)
+    for icon, glyph in ANIMATION_GLYPHS.items():
+        html = html.replace(f'<i class="fa {icon}"></i>', f'<span aria-hidden="true">{glyph}</span>')
+    html = re.sub(r'<img id="(_anim_img\w+)">', lambda m: f'<img id="{m.group(1)}" alt="{escape(alt)}">', html)
+    html = html.replace('type="range" class="anim-slider"', 'type="range" class="anim-slider" aria-label="Frame"')
+    return RawHTML(html)
 
 
 class RawHTML:
