@@ -27,13 +27,14 @@ while the book is built, the book's own ``book/_generated/interactive``
 import importlib
 
 from ._objects import default_camera
-from ._style import COLORS, INTERACTIVE_DIR_ENV, interactive_dir, interactive_iframe, register_notebook_display
+from ._style import (COLORS, INTERACTIVE_DIR_ENV, animation_html, interactive_dir, interactive_iframe,
+                     register_notebook_display)
 
 register_notebook_display()
 
 __all__ = [
-    "COLORS", "INTERACTIVE_DIR_ENV", "default_camera", "interactive_dir", "interactive_iframe", "register_notebook_display",
-    "scene_figure",
+    "COLORS", "INTERACTIVE_DIR_ENV", "animation_html", "default_camera", "interactive_dir", "interactive_iframe",
+    "register_notebook_display", "scene_figure",
 ]
 
 #: Public names defined in a private module that imports pyvista: loaded on first access.
