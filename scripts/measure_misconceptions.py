@@ -23,6 +23,8 @@ from camtheory.cli import main as camtheory_main
 from camtheory.grading.course import Course
 from camtheory.grading.testing import plant_notebook, variant_notebook
 
+from bench_grading import processor  # noqa: E402 (scripts/ is on sys.path when a script runs)
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -74,7 +76,7 @@ def main(argv=None):
         "with that mutant planted after its function), plus one instructor solution per exercise, graded with",
         f"`camtheory grade --jobs {args.jobs}`.",
         "",
-        f"- Machine: {os.cpu_count()} cores; load average at the end {os.getloadavg()[0]:.2f}; "
+        f"- Machine: {processor()}, {os.cpu_count()} cores; load average at the end {os.getloadavg()[0]:.2f}; "
         f"graded {len(rows)} notebooks in {elapsed:.0f} s (exit status {rc}).",
         f"- Catalogue entries: **{total}**; the right misconception named: **{outcome['right']}** "
         f"({100 * share:.1f}%), another one named: {outcome['wrong']}, none named: {outcome['missed']}.",
