@@ -434,8 +434,10 @@ def test_groups_give_partial_credit_and_name_the_misconception():
     assert out["status"] == "partial" and out["points"] == 1
     tripled = dict(right, results=[_ok(3.0), _ok(6.0), _ok(1.5), {"error": {"type": "ValueError", "value_error": True}}])
     out = judge(prep, tripled, None, {}, make_diagnose("https://book.example/"))
-    numbers = out["groups"][0]
-    assert out["points"] == 0.5 and not numbers["passed"]
+    numbers, bad = out["groups"]
+    # The input check alone earns nothing: it counts once a value group passes (a raise-only body is no work).
+    assert out["points"] == 0 and not numbers["passed"] and not bad["passed"]
+    assert "count once the function also gets valid input right" in bad["failure"]["reason"]
     assert numbers["misconception"]["name"] == "tripled"
     assert numbers["misconception"]["url"] == "https://book.example/01_pinhole.html#sec-x"
     assert numbers["simplest"]["call"] == "f(0.5)"
@@ -482,11 +484,12 @@ def _graded_row():
 def test_text_html_and_markdown_say_the_same_things():
     row = _graded_row()
     txt, md, page = feedback.text(row), feedback.markdown(row), feedback.html_page(row)
-    for words in ("a<b>.ipynb (ex): 0.5 of 1.5 points", "numbers", "tripled", "f(0.5)", "chapter 1, section"):
+    for words in ("a<b>.ipynb (ex): 0 of 1.5 points", "numbers", "tripled", "f(0.5)", "chapter 1, section",
+                  "these input checks count once"):
         assert words in txt and words in md, words
         assert feedback.html.escape(words, quote=True) in page, words
     assert "<b>" not in page.replace("<b>", "", 0) or "a&lt;b&gt;" in page  # student text is escaped
-    assert "printed &lt;here&gt;" in page and "PARTIAL" in txt
+    assert "printed &lt;here&gt;" in page and "FAIL" in txt
 
 
 def test_csv_groups_task_columns_by_exercise_and_survives_hostile_text():
@@ -611,3 +614,24 @@ def test_the_grader_process_parses_python_only_under_the_ast_lock():
                     direct.append(f"{path.name}:{node.lineno}")
     assert direct == []
 
+
+
+def test_html_feedback_brings_its_own_colours():
+    # In a dark theme the page's light text would sit on this block's light table rows (axe: color-contrast):
+    # the block sets its text and background, and its code, pre and links inherit or set a dark ink.
+    import re
+
+    page = feedback.to_html(_graded_row())
+    box = re.match(r'<div class="camtheory-feedback" style="([^"]*)"', page)
+    assert box, page[:200]
+    style = dict(item.split(":", 1) for item in box.group(1).split(";") if item)
+
+    def luminance(hex_colour):
+        rgb = [int(hex_colour.lstrip("#")[i:i + 2], 16) / 255 for i in (0, 2, 4)]
+        lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in rgb]
+        return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+    fg, bg = luminance(style["color"].replace("#111", "#111111")), luminance(style["background"].replace("#fff", "#ffffff"))
+    assert (max(fg, bg) + 0.05) / (min(fg, bg) + 0.05) >= 4.5
+    for tag in re.findall(r"<(?:pre|code)\b[^>]*>", page):
+        assert "color:inherit" in tag, tag

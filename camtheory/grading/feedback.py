@@ -157,13 +157,18 @@ def _output_md(row):
     return ["", "## What the notebook printed (first 4 KiB)", "", f"{fence}text", head.rstrip("\n"), fence]
 
 
+_INK = "color:inherit;background:transparent"
+_BOX = "color:#111;background:#fff;padding:0.25em 0.5em;border:1px solid #767676"
+
+
 def _e(s):
     return html.escape(str(s), quote=True)
 
 
 def to_html(row):
     """HTML fragment, as ``check()`` shows it in Jupyter and feedback files hold it."""
-    parts = [f'<div class="camtheory-feedback"><p><strong>{_e(headline(row))}</strong></p>']
+    # Its own colours, so it reads the same on a light page, a dark theme and a feedback file (4.5:1 or more).
+    parts = [f'<div class="camtheory-feedback" style="{_BOX}"><p><strong>{_e(headline(row))}</strong></p>']
     if row["status"] != "graded":
         return "".join(parts) + "</div>"
     notes = _notes(row)
@@ -172,7 +177,7 @@ def to_html(row):
     for t in row["tasks"]:
         mark = _MARK.get(t["status"], "FAIL")
         parts.append('<table style="border-collapse:collapse;margin:0.4em 0;text-align:left">')
-        parts.append(f"<caption style=\"text-align:left\"><code>{_e(t['task'])}</code>: "
+        parts.append(f"<caption style=\"text-align:left;color:inherit\"><code style=\"{_INK}\">{_e(t['task'])}</code>: "
                      f"{_points(t['points'])} of {_points(t['max_points'])} points, {mark} "
                      f"({_e(STATUSES[t['status']])})</caption>")
         parts.append('<thead><tr><th scope="col">check group</th><th scope="col">points</th>'
@@ -190,13 +195,14 @@ def to_html(row):
                     link = ""
                     m = g.get("misconception")
                     if m and m.get("url"):
-                        link = f'<br><a href="{_e(m["url"])}">Read: {_e(m["section"])}</a>'
-                    parts.append(f'<tr><td colspan="3"><pre style="white-space:pre-wrap;margin:0">{_e(body)}</pre>'
+                        link = f'<br><a style="color:#0645ad" href="{_e(m["url"])}">Read: {_e(m["section"])}</a>'
+                    parts.append(f'<tr><td colspan="3"><pre style="white-space:pre-wrap;margin:0;{_INK}">{_e(body)}</pre>'
                                  f"{link}</td></tr>")
         parts.append("</tbody></table>")
     head = (row.get("output") or {}).get("stdout_head")
     if head:
-        parts.append(f"<details><summary>What the notebook printed (first 4 KiB)</summary><pre>{_e(head)}</pre>"
+        parts.append(f"<details><summary>What the notebook printed (first 4 KiB)</summary>"
+                     f"<pre style='{_INK}'>{_e(head)}</pre>"
                      f"</details>")
     parts.append("</div>")
     return "".join(parts)
