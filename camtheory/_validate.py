@@ -17,6 +17,7 @@ converted: ``True`` read as 1.0, ``"2"`` read as 2.0 or ``1 + 1j`` losing its
 imaginary part would each be a silent wrong answer.
 """
 
+import math
 import numbers
 
 import numpy as np
@@ -182,6 +183,9 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
         finiteness itself on the way (with :func:`check_finite`, for the same
         error), such as the blocked projection.
     """
+    if type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2 and X.shape[1] == dim and len(X):
+        # The common case, a float64 array of points: nothing to convert.
+        return check_finite(X, name) if finite else X
     arr = as_float_array(X, name)
     if arr.ndim == 1 and arr.shape == (dim,):
         arr = arr[None, :]
@@ -194,6 +198,16 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
 
 def as_scalar(x, name, nonzero=False, positive=False):
     """Return `x` as a finite Python float, optionally required to be nonzero or positive."""
+    if type(x) is float or (type(x) is int and -(2**53) <= x <= 2**53):
+        # Plain Python numbers (bool is a subclass of int, not int itself): no array needed.
+        val = float(x)
+        if not math.isfinite(val):
+            raise ValueError(f"{name} must be finite, got 1 NaN or infinite value(s)")
+        if positive and not val > 0:
+            raise ValueError(f"{name} must be positive, got {val}")
+        if nonzero and val == 0:
+            raise ValueError(f"{name} must be nonzero, got {val}")
+        return val
     arr = as_float_array(x, name)
     if arr.shape != ():
         raise ValueError(f"{name} must be a scalar, got shape {arr.shape}")
@@ -246,6 +260,9 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     The matrix is not silently orthogonalised.
     """
     R = as_array(R, name, (3, 3), allow_batch=allow_batch)
+    if R.shape == (3, 3):
+        _check_one_rotation(R.tolist(), name, atol)
+        return R
     # Entries of a rotation are at most 1 in size; larger ones are refused before R^T R, which
     # would overflow (to inf, or to NaN, which compares False with any tolerance).
     big = float(np.abs(R).max(initial=0.0))
@@ -262,6 +279,27 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     if np.any(det < 0):
         raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {float(np.min(det)):.6g} (a reflection)")
     return R
+
+
+def _check_one_rotation(r, name, atol):
+    """:func:`as_rotation` for one finite matrix given as nested lists: plain floats, no numpy calls."""
+    big = max(abs(x) for row in r for x in row)
+    if big > 2.0:
+        raise ValueError(
+            f"{name} must be orthonormal (R^T R = I to within {atol:g}), got an entry of size {big:.3g} (> 1)"
+        )
+    err = 0.0
+    for j in range(3):
+        for k in range(j, 3):
+            g = r[0][j] * r[0][k] + r[1][j] * r[1][k] + r[2][j] * r[2][k] - (j == k)
+            err = max(err, abs(g))
+    if not err <= atol:
+        raise ValueError(f"{name} must be orthonormal (R^T R = I to within {atol:g}), got a deviation of {err:.3g}")
+    det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+           - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+           + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
+    if det < 0:
+        raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {det:.6g} (a reflection)")
 
 
 def broadcast_shapes(shapes, what="shapes"):

@@ -18,8 +18,9 @@ import numpy as np
 
 from camtheory import affine as _affine
 from camtheory import approximations as _approx
-from camtheory._depth import ZERO_DEPTH_RTOL, BehindCameraWarning, report_in_front, screen_depths
-from camtheory._numeric import LARGE, exponent
+from camtheory import _kernels_projection as _kernels
+from camtheory._depth import BehindCameraWarning
+from camtheory._numeric import exponent
 from camtheory._validate import (
     as_array,
     as_flag,
@@ -54,7 +55,7 @@ MODELS = ("perspective", "weak_perspective", "orthographic", "scaled_orthographi
 #: :func:`decompose_projection_matrix` applies it to the left 3x3 block of P,
 #: :func:`project_homogeneous` to the largest 3x3 minor of P after scaling
 #: its rows and last column to unit size.
-RANK_RTOL = 1e-13
+RANK_RTOL = _kernels.RANK_RTOL
 
 
 def intrinsic_matrix(f, sx, sy, c0, r0):
@@ -117,94 +118,12 @@ def exterior_matrix(R, T):
     return np.hstack([R, T[:, None]])
 
 
-#: Points per block in :func:`_project`: a block of X and its rows H (24 bytes a point
-#: each) stay in the L2 cache from the product to the division.
-_BLOCK = 32768
-
-
-def _project_blocks(P, X, xlimit):
-    """The block loop of :func:`_project`: pixels, lambda and reductions gathered on the way.
-
-    Returns None as soon as a block has a coordinate above `xlimit` in size or a
-    non-finite one (NaN fails the comparison), before the product could overflow;
-    otherwise ``(p, lam, xmax, lmin, lmax, finite)`` with ``finite`` False when
-    the sum of some block of p is not finite (a NaN or inf in p, or, rarely, an
-    overflowing sum of finite pixels: the caller then checks exactly).
-    """
-    n = X.shape[0]
-    A, t = P[:, :3].T, P[:, 3:]
-    p = np.empty((n, 2))
-    lam = np.empty(n)
-    H = np.empty((3, min(n, _BLOCK)))
-    xmax, lmin, lmax, finite = 0.0, np.inf, -np.inf, True
-    # Block by block, so that the intermediate rows stay in cache: one BLAS call writes
-    # h = P (X, 1)^T as contiguous rows (3, b) (through its transposed view), then 1-D passes;
-    # no (N, 4) copy of X and no element-wise loops over rows of length 3 or 2. The bounds on
-    # X and lambda and the finiteness of p are reductions over data still in cache.
-    # Zero depths are reported by screen_depths, hence no division warnings here.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for a in range(0, n, _BLOCK):
-            Xb = X[a : a + _BLOCK]
-            b = a + len(Xb)
-            xb = max(float(Xb.max()), -float(Xb.min()))
-            if not xb <= xlimit:
-                return None
-            xmax = max(xmax, xb)
-            h = H[:, : len(Xb)]
-            np.matmul(Xb, A, out=h.T)
-            h += t
-            lb = lam[a:b]
-            lb[:] = h[2]
-            lmin, lmax = min(lmin, float(lb.min())), max(lmax, float(lb.max()))
-            pb = p[a:b]
-            np.divide(h[0], h[2], out=pb[:, 0])
-            np.divide(h[1], h[2], out=pb[:, 1])
-            finite = finite and np.isfinite(float(pb.sum()))
-    return p, lam, xmax, lmin, lmax, finite
-
-
-def _project(P, X, return_mask, stacklevel):
-    """Perspective division for validated P (3, 4) and X (N, 3); see project_homogeneous.
-
-    X must have the right shape; its finiteness is checked here (in the block loop
-    when nothing needs rescaling).
-    """
-    pmax = float(np.abs(P).max())
-    out = None
-    if pmax >= 1.0 / LARGE:
-        # Fast path: no rescaling while max(|X|, 1) * max|P| stays below LARGE.
-        out = _project_blocks(P, X, LARGE / pmax if pmax * 1.0 <= LARGE else -1.0)
-    if out is None:
-        check_finite(X, "X")
-        xmax = max(float(X.max()), -float(X.min()))
-        # (X, 1) and P are homogeneous: P (X, 1) / k / m gives the same pixels, and powers of
-        # two make the rescaling exact. Then no product below can overflow, nor a tiny P underflow.
-        P = np.ldexp(P, -exponent(pmax))
-        if xmax > 1.0:
-            e = exponent(xmax)
-            X, P = np.ldexp(X, -e), np.column_stack([P[:, :3], np.ldexp(P[:, 3], -e)])
-        out = _project_blocks(P, X, np.inf)
-    p, lam, xmax, lmin, lmax, finite = out
-    # Bound on the terms summed into lambda, the scale of its rounding error: first one bound
-    # for the whole batch, which is cheap and clears almost every point ...
-    tol = ZERO_DEPTH_RTOL * (float(np.abs(P[2, :3]).sum()) * xmax + abs(float(P[2, 3])))
-    if lmin > tol and not as_flag(return_mask, "return_mask"):
-        # (every point clearly in front and no mask wanted: what screen_depths returns, without
-        # its pass over lambda)
-        in_front = None
-    else:
-        # (every depth clearly on one side of the camera plane: no temporaries)
-        if not (lmin > tol or lmax < -tol) and np.any(np.abs(lam) <= tol):
-            # ... then, if some point is under it, the bound of each point's own terms.
-            tol = ZERO_DEPTH_RTOL * (np.abs(X) @ np.abs(P[2, :3]) + abs(float(P[2, 3])))
-        in_front = screen_depths(lam, tol, return_mask, stacklevel + 1)
-    if not finite:
-        check_result(p, "X", "the projection")
-    return (p, in_front) if return_mask else p
-
-
 def project_homogeneous(P, X, return_mask=False):
     """Project points with a 3x4 matrix: ``lambda (c, r, 1) = P (X, 1)`` (eq. 9).
+
+    The formula as the book writes it is :func:`project_homogeneous_reference`;
+    this function computes the same pixels with a blocked kernel and adds the
+    checks and the depth rules.
 
     Parameters
     ----------
@@ -239,51 +158,52 @@ def project_homogeneous(P, X, return_mask=False):
         If some ``lambda < 0`` and `return_mask` is False.
     """
     P = as_projection_matrix(P)
-    _check_projection_rank(P)
-    X = as_points(X, "X", finite=False)  # _project checks finiteness
-    return _project(P, X, return_mask, stacklevel=2)
+    _kernels.check_projection_rank(P)
+    return_mask = as_flag(return_mask, "return_mask")
+    X = as_points(X, "X", finite=False)  # the kernel checks finiteness on its way
+    return _kernels.perspective(P, X, return_mask, stacklevel=2)
 
 
-def _check_projection_rank(P, name="P"):
-    """Refuse a P whose last row is zero (lambda = 0 everywhere) or whose rank is below 3.
+# ----------------------------------------------------------------------------
+# Reference formulas. They read like the equations of chapters 3 to 5 and are what
+# the book shows; the public functions compute the same numbers with the kernels of
+# camtheory/_kernels_projection.py (tests/test_kernels.py holds them together). They
+# check nothing: give them what the public functions accept after their checks.
 
-    A rank-2 P sends all of space onto one image line, a rank-1 P onto one
-    pixel: such a matrix is not a camera, and its "images" would be garbage.
-    P has rank 3 exactly when one of its four 3x3 minors is nonzero.
+
+def project_homogeneous_reference(P, X):
+    """Eq. 9 as written: ``lambda (c, r, 1) = P (x, y, z, 1)``, then divide by lambda.
+
+    P (3, 4), X (N, 3) finite; returns the pixels (N, 2).
     """
-    rows = P.tolist()  # plain floats: for a 3x4 matrix this is several times faster than numpy calls
-    if not any(rows[2]):
-        raise ValueError(
-            f"{name} must have a nonzero last row (it gives the depth lambda of every point), got {rows[2]}"
-        )
-    sizes = [max(abs(x) for x in row) for row in rows]
-    if not all(sizes):
-        raise ValueError(f"{name} must have rank 3 (a camera), got a zero row {sizes.index(0.0)}")
-    # The rank does not change when rows (pixel units) or the last column (the unit of X) are
-    # scaled: equilibrate both, so that a large translation does not pass for a small minor.
-    B = [[x / size for x in row] for row, size in zip(rows, sizes)]
-    left, last = max(abs(x) for row in B for x in row[:3]), max(abs(row[3]) for row in B)
-    if left == 0:
-        raise ValueError(f"{name} must have rank 3 (a camera), got a zero left 3x3 block (rank 1)")
-    if last > 0:
-        for row in B:
-            row[3] *= left / last
-    B = [[x / max(abs(y) for y in row) for x in row] for row in B]  # rows at unit size again
-    minors = [_det3([[row[j] for j in cols] for row in B]) for cols in ((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2))]
-    # Hadamard: no minor exceeds the product of the row norms; rounding alone leaves about 1e-16 of it.
-    relative = max(abs(m) for m in minors) / math.prod(math.hypot(*row) for row in B)
-    if relative <= RANK_RTOL:
-        raise ValueError(
-            f"{name} must have rank 3 (a camera), got a matrix whose 3x3 minors all vanish "
-            f"(largest {relative:.3g} of the Hadamard bound, after scaling its rows and last column)"
-        )
+    X1 = np.column_stack([X, np.ones(len(X))])  # homogeneous object points (x, y, z, 1)
+    lam_c_r_1 = X1 @ P.T  # each row is lambda (c, r, 1)
+    lam = lam_c_r_1[:, 2:]
+    return lam_c_r_1[:, :2] / lam
 
 
-def _det3(a):
-    """Determinant of a 3x3 nested list."""
-    return (a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]))
+def project_linear_reference(P, X):
+    """A linear model, eqs. 13, 15, 17: ``(c, r) = P[:2] (x, y, z, 1) / p34``, one depth for all points.
+
+    P (3, 4) with last row ``(0, 0, 0, p34)``, X (N, 3); returns the pixels (N, 2).
+    """
+    X1 = np.column_stack([X, np.ones(len(X))])
+    return X1 @ P[:2].T / P[2, 3]
+
+
+def project_reference(camera, X, model="perspective", *, zbar=None, s=None, Xbar=None):
+    """:meth:`Camera.project` in equations: the model's matrix, then eq. 9 or its linear form.
+
+    The references default to the centroid of X, as in :meth:`Camera.project`;
+    the affine matrix of eq. 17 acts on centroid-relative points ``X - Xbar``.
+    """
+    if model == "affine":
+        Xbar = X.mean(axis=0) if Xbar is None else np.asarray(Xbar, dtype=float)
+        return project_linear_reference(camera.projection_matrix("affine", Xbar=Xbar), X - Xbar)
+    P = camera.projection_matrix(model, X, zbar=zbar, s=s, Xbar=Xbar)
+    if model == "perspective":
+        return project_homogeneous_reference(P, X)
+    return project_linear_reference(P, X)
 
 
 class ProjectionDecomposition(NamedTuple):
@@ -455,13 +375,34 @@ class Camera:
         # intrinsic_matrix has validated them; as_scalar only converts (e.g. a 0-d array or an int).
         self._f, self._sx, self._sy = as_scalar(f, "f"), as_scalar(sx, "sx"), as_scalar(sy, "sy")
         self._c0, self._r0 = as_scalar(c0, "c0"), as_scalar(r0, "r0")
-        self._W = _readonly(W)
-        self._M = _readonly(M)
         with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported by check_result
             P = W @ M
-        self._P = _readonly(check_result(P, "T", "P = W M"))
-        self._R = _readonly(M[:, :3])
-        self._T = _readonly(M[:, 3])
+        check_result(P, "T", "P = W M")
+        W.setflags(write=False)
+        M.setflags(write=False)
+        P.setflags(write=False)
+        self._W, self._M, self._P = W, M, P
+        self._R, self._T = M[:, :3], M[:, 3]
+        # Per-camera constants of the kernels, computed once: the camera's own W, R, T are
+        # valid from here on and are not checked again by project.
+        self._pmax = float(np.abs(P).max())
+        self._rows = M.tolist()  # (r_i, t_i) as plain floats, for the model matrices
+        self._fsx, self._fsy = float(W[0, 0]), float(W[1, 1])
+        self._orthographic = self._linear_rows(self._sx, self._sy, self._c0, self._r0)
+
+    def _linear_rows(self, a, b, c, r, zc=None):
+        """Kernel rows ``[a r1, a tx + c], [b r2, b ty + r], [r3, tz]`` (3, 4), or None on overflow.
+
+        The first two are a linear model's ``P[:2] / p34``; the third gives the
+        true depth of each point. `zc`, when given, replaces tz (the affine
+        model, whose kernel works on X - Xbar).
+        """
+        (r11, r12, r13, tx), (r21, r22, r23, ty), (r31, r32, r33, tz) = self._rows
+        rows = [[a * r11, a * r12, a * r13, a * tx + c], [b * r21, b * r22, b * r23, b * ty + r],
+                [r31, r32, r33, tz if zc is None else zc]]
+        if not all(math.isfinite(x) for row in rows for x in row):
+            return None
+        return np.array(rows)
 
     # -- parameters ---------------------------------------------------------
     f = property(lambda self: self._f, doc="float: image distance.")
@@ -558,6 +499,59 @@ class Camera:
         return check_result(X @ self._R[2] + self._T[2], "X", "the depth r3 X + tz")
 
     # -- models -------------------------------------------------------------
+    def _kernel_rows(self, model, X, zbar, s, Xbar):
+        """The rows of :func:`camtheory._kernels_projection.linear` for a linear model, and its Xbar.
+
+        The same matrices as :meth:`projection_matrix` (held to them by
+        tests/test_kernels.py), from the camera's constants. Whenever a
+        reference is refused, or a matrix overflows, the checked matrix
+        functions are called instead: they raise the documented error.
+        """
+        if model == "orthographic":
+            return self._orthographic, None
+        if model == "weak_perspective" or model == "scaled_orthographic":
+            if s is not None:
+                s = as_scalar(s, "s", nonzero=True)
+            else:
+                if zbar is not None:
+                    zbar = as_scalar(zbar, "zbar")
+                else:
+                    Xbar = _kernels.centroid(X) if Xbar is None else as_array(Xbar, "Xbar", (3,), allow_batch=False)
+                    zbar = float(self._R[2] @ Xbar + self._T[2])
+                if not zbar > 0:
+                    self._reference_depth(X, None if Xbar is not None else zbar, Xbar, model)  # raises
+                if model == "weak_perspective":
+                    A = self._linear_rows(self._fsx / zbar, self._fsy / zbar, self._c0, self._r0)
+                    return A, None
+                s = self._f / zbar
+            return self._linear_rows(s * self._sx, s * self._sy, self._c0, self._r0), None
+        Xbar = _kernels.centroid(X) if Xbar is None else as_array(Xbar, "Xbar", (3,), allow_batch=False)
+        if model == "affine":
+            xc, yc, zc = (self._R @ Xbar + self._T).tolist()
+            if not zc > 0:
+                return None, Xbar
+            # Eq. 17 divided by zbar_c, acting on X - Xbar; row 3 then gives r3 (X - Xbar) + zbar_c = zc.
+            k = 1.0 / zc
+            A = self._linear_rows(self._fsx * k, self._fsy * k, 0.0, 0.0, zc)
+            if A is not None:
+                A[0, 3], A[1, 3] = self._fsx * xc * k + self._c0, self._fsy * yc * k + self._r0
+            return A, Xbar
+        # Paraperspective: pbar = f(Xbar), J = (A - pbar r3) / dbar, P_para = [[J, pbar - J Xbar], [0, 1]].
+        x = Xbar.tolist() + [1.0]
+        rows = self._P.tolist()  # [A a] in its first two rows, (r3, tz) in its last
+        dbar = sum(pk * xk for pk, xk in zip(rows[2], x))
+        if not dbar > 0:
+            return None, Xbar
+        out = []
+        for row in rows[:2]:
+            pbar = sum(pk * xk for pk, xk in zip(row, x)) / dbar
+            J = [(row[j] - pbar * rows[2][j]) / dbar for j in range(3)]
+            out.append(J + [pbar - (J[0] * x[0] + J[1] * x[1] + J[2] * x[2])])
+        out.append(rows[2])
+        if not all(math.isfinite(v) for row in out for v in row):
+            return None, Xbar
+        return np.array(out), None
+
     def _centroid(self, X, Xbar, model, need):
         if Xbar is not None:
             return as_array(Xbar, "Xbar", (3,), allow_batch=False)
@@ -669,25 +663,23 @@ class Camera:
             depth, so they project points at ``zc = 0`` too (and count them
             as not in front).
         """
-        _check_references(model, zbar, s, Xbar)
-        X = as_points(X, "X", finite=model != "perspective")  # _project checks it
+        if not (type(model) is str and model == "perspective" and zbar is None and s is None and Xbar is None):
+            _check_references(model, zbar, s, Xbar)
+        return_mask = as_flag(return_mask, "return_mask")
+        X = as_points(X, "X", finite=False)  # the kernels check finiteness on their way
         if model == "perspective":
-            return _project(self._P, X, return_mask, stacklevel=2)
-        if model == "affine":
-            # Eq. 17 is written for coordinates relative to the reference point.
-            Xbar = self._centroid(X, Xbar, model, "a reference point (Xbar or X)")
-            P = self.projection_matrix(model, Xbar=Xbar)
-            p = (X - Xbar) @ P[:2, :3].T
-        else:
+            return _kernels.perspective(self._P, X, return_mask, 2, self._pmax)
+        A, Xbar = self._kernel_rows(model, X, zbar, s, Xbar)
+        if A is None:
+            # Paraperspective, or a reference the fast rows refuse: the checked matrix (it raises
+            # the documented error for a bad reference), brought to the kernel's rows.
+            check_finite(X, "X")
             P = self.projection_matrix(model, X, zbar=zbar, s=s, Xbar=Xbar)
-            p = X @ P[:2, :3].T
-        p += P[:2, 3]
-        p /= P[2, 3]
-        check_result(p, "X", "the projection")
-        # The mask and warning concern the real camera: the true depth of each point.
-        in_front = (X @ self._R[2] + self._T[2]) > 0
-        in_front = report_in_front(in_front, return_mask, stacklevel=2)
-        return (p, in_front) if return_mask else p
+            A = np.vstack([P[:2] / P[2, 3], np.append(self._R[2], self._T[2])])
+            if model == "affine":
+                A[2, 3] = float(self._R[2] @ Xbar + self._T[2])
+            Xbar = Xbar if model == "affine" else None
+        return _kernels.linear(A, X, return_mask, 2, origin=Xbar)
 
     def affine_camera(self, model, X=None, *, zbar=None, s=None, Xbar=None):
         """The :class:`~camtheory.affine.AffineCamera` ``(M, v)`` of a linear model.
