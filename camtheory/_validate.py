@@ -108,6 +108,10 @@ def as_float_array(a, name, allow_bool=False):
 
 def check_finite(arr, name):
     """Raise ValueError if `arr` holds NaN or infinity."""
+    # A NaN or an infinity makes the sum non-finite: one reduction and no boolean temporary in
+    # the common case. (A non-finite sum of finite entries, an overflow, goes to the exact test.)
+    if type(arr) is np.ndarray and arr.dtype == np.float64 and math.isfinite(arr.sum()):
+        return arr
     if not np.all(np.isfinite(arr)):
         bad = int(np.size(arr) - np.count_nonzero(np.isfinite(arr)))
         raise ValueError(f"{name} must be finite, got {bad} NaN or infinite value(s)")

@@ -32,10 +32,12 @@ Every function accepts a single input or a batch with leading dimensions;
 batches broadcast against each other the way numpy does.
 """
 
+import math
 import warnings
 
 import numpy as np
 
+from camtheory import _kernels_rotations as _kernels
 from camtheory._numeric import norm, scalar_or_array
 from camtheory._validate import as_array, as_float_array, as_rotation, as_scalar, broadcast_shapes, rotation_error
 
@@ -87,23 +89,12 @@ def _angle(x, name):
 
 def _unit(v, name, length):
     """Return `v` (shape (..., length)) scaled to unit length; raise ValueError if any is zero."""
-    v = as_array(v, name, (length,))
-    # Scale by the largest component first, so 1e-300 or 1e300 vectors normalise fine.
-    big = np.max(np.abs(v), axis=-1, keepdims=True)
-    zero = big[..., 0] == 0
-    if np.any(zero):
-        where = "" if v.ndim == 1 else f" ({int(np.count_nonzero(zero))} of {zero.size} in the batch)"
-        raise ValueError(f"{name} must be a nonzero vector of length {length}, got the zero vector{where}")
-    u = v / big
-    return u / norm(u)[..., None]
+    return _kernels.unit(as_array(v, name, (length,)), name, length)
 
 
 def _canonical(q):
     """Flip each quaternion so that its first nonzero component is positive (q0 >= 0)."""
-    first = np.argmax(q != 0, axis=-1)
-    lead = np.take_along_axis(q, first[..., None], axis=-1)
-    # "+ 0.0" turns -0.0 into +0.0 so the output is deterministic.
-    return np.where(lead < 0, -q, q) + 0.0
+    return _kernels.canonical(q)
 
 
 def _wrap_pi(a):
@@ -205,8 +196,22 @@ def euler_to_matrix(omega, phi, kappa):
         with ``c* = cos``, ``s* = sin`` of omega (w), phi (p), kappa (k).
         Equal to scipy's ``Rotation.from_euler('xyz', [omega, phi, kappa]).inv()``.
     """
+    angles = _kernels.scalar(omega), _kernels.scalar(phi), _kernels.scalar(kappa)
+    if None not in angles:
+        return _kernels.euler_to_matrix_one(*angles)
     Rx, Ry, Rz = rotation_x(omega), rotation_y(phi), rotation_z(kappa)
     _broadcast(omega=Rx.shape[:-2], phi=Ry.shape[:-2], kappa=Rz.shape[:-2])
+    return Rx @ Ry @ Rz
+
+
+def euler_to_matrix_reference(omega, phi, kappa):
+    """The notes' ``R = Rx(omega) Ry(phi) Rz(kappa)``, three frame rotations multiplied (one rotation)."""
+    cw, sw = np.cos(omega), np.sin(omega)
+    cp, sp = np.cos(phi), np.sin(phi)
+    ck, sk = np.cos(kappa), np.sin(kappa)
+    Rx = np.array([[1, 0, 0], [0, cw, sw], [0, -sw, cw]])
+    Ry = np.array([[cp, 0, -sp], [0, 1, 0], [sp, 0, cp]])
+    Rz = np.array([[ck, sk, 0], [-sk, ck, 0], [0, 0, 1]])
     return Rx @ Ry @ Rz
 
 
@@ -247,6 +252,11 @@ def matrix_to_euler(R, gimbal_tol=GIMBAL_TOL):
     gimbal_tol = as_scalar(gimbal_tol, "gimbal_tol")
     if gimbal_tol < 0:
         raise ValueError(f"gimbal_tol must be >= 0, got {gimbal_tol}")
+    if R.shape == (3, 3):
+        omega, phi, kappa, locked = _kernels.matrix_to_euler_one(R.tolist(), gimbal_tol)
+        if locked:
+            _warn_gimbal_lock(np.bool_(True), gimbal_tol)
+        return omega, phi, kappa
     # Row 0 is (cp ck, cp sk, -sp), so its first two entries give cos(phi) >= 0 and kappa.
     cos_phi = np.hypot(R[..., 0, 0], R[..., 0, 1])
     locked = cos_phi < gimbal_tol
@@ -258,26 +268,35 @@ def matrix_to_euler(R, gimbal_tol=GIMBAL_TOL):
     m21 = R[..., 2, 1] * ck - R[..., 2, 0] * sk
     omega = np.arctan2(-m21, m11)
     if np.any(locked):
-        n = int(np.count_nonzero(locked))
-        where = "" if locked.ndim == 0 else f" for {n} of {locked.size} matrices"
-        warnings.warn(
-            f"gimbal lock{where}: |cos phi| < {gimbal_tol:g} (phi = +-pi/2), so omega and kappa are "
-            "not separately determined; returning kappa = 0 with the whole rotation about the "
-            "common axis in omega",
-            GimbalLockWarning,
-            stacklevel=2,
-        )
+        _warn_gimbal_lock(locked, gimbal_tol)
     return scalar_or_array(_wrap_pi(omega)), scalar_or_array(phi + 0.0), scalar_or_array(_wrap_pi(kappa))
+
+
+def matrix_to_euler_reference(R):
+    """Angles read off the notes' matrix: row 0 is ``(cp ck, cp sk, -sp)``, column 2 ``(-sp, sw cp, cw cp)``.
+
+    One rotation away from gimbal lock (``cos phi > 0``); returns ``(omega, phi, kappa)``.
+    """
+    phi = np.arctan2(-R[0, 2], np.hypot(R[0, 0], R[0, 1]))
+    kappa = np.arctan2(R[0, 1], R[0, 0])
+    omega = np.arctan2(R[1, 2], R[2, 2])
+    return omega, phi, kappa
+
+
+def _warn_gimbal_lock(locked, gimbal_tol):
+    n = int(np.count_nonzero(locked))
+    where = "" if locked.ndim == 0 else f" for {n} of {locked.size} matrices"
+    warnings.warn(
+        f"gimbal lock{where}: |cos phi| < {gimbal_tol:g} (phi = +-pi/2), so omega and kappa are "
+        "not separately determined; returning kappa = 0 with the whole rotation about the "
+        "common axis in omega",
+        GimbalLockWarning,
+        stacklevel=3,
+    )
 
 
 # ----------------------------------------------------------------------------
 # axis / angle (Rodrigues)
-
-
-#: Batch elements per block in the component-wise batch code: each temporary row
-#: (64 KiB) is reused from the allocator and stays in cache, where whole-batch rows
-#: would each be fresh memory (page faults cost more than the arithmetic).
-_BLOCK = 8192
 
 
 def axis_angle_to_matrix(axis, theta):
@@ -298,65 +317,27 @@ def axis_angle_to_matrix(axis, theta):
 
     Notes
     -----
-    One trigonometric call, ``u = tan(theta / 4)`` (numpy's vectorised tan is
-    several times cheaper than sin and cos): ``(1 - u^2, 2 u w)`` is the
-    quaternion ``(cos(theta/2), w sin(theta/2))`` times ``1 + u^2``, and the
-    matrix is built from it and its own rounded squared norm ``N``, as
-    ``I + (2 / N) (p0 [p]_x + [p]_x^2)``, which is orthogonal to rounding. Its
-    entries are products of ``u`` and w, so tiny angles keep their relative
-    accuracy (unlike ``1 - cos(theta)``); at ``theta = 2 pi`` ``u`` sits at
-    tan's pole (about 1e16) and ``N`` (about 1e64) is still representable.
-    The entries are computed component by component on blocks of the batch.
+    The formula as the book writes it is :func:`axis_angle_to_matrix_reference`.
+    The kernel computes the matrix from ``u = tan(theta / 4)`` (one
+    trigonometric call) and the unnormalised quaternion ``(1 - u^2, 2 u w)``,
+    which keeps tiny angles accurate and the result orthogonal to rounding.
     """
+    w, t = _kernels.floats(axis, 3), _kernels.scalar(theta)
+    if w is not None and t is not None and (w := _kernels.unit_floats(w)) is not None:
+        return _kernels.axis_angle_to_matrix_one(w, t)
     v = as_array(axis, "axis", (3,))
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=v.shape[:-1], theta=theta.shape)
-    a = np.broadcast_to(v, shape + (3,)).reshape(-1, 3)  # a view unless the axis is broadcast
-    t = np.broadcast_to(theta, shape).reshape(-1)
-    m = t.size
-    out = np.empty((m, 9))
-    for lo in range(0, m, _BLOCK):
-        hi = min(lo + _BLOCK, m)
-        x, y, z = a[lo:hi, 0], a[lo:hi, 1], a[lo:hi, 2]
-        with np.errstate(over="ignore", under="ignore"):  # caught by the range test below
-            n2 = x * x + y * y + z * z
-        # Where |a|^2 could overflow or underflow
-        # (or an axis is zero), normalise the whole batch with the scaled, checked path.
-        if not (1e-280 < float(n2.min()) and float(n2.max()) < 1e280):
-            a = np.broadcast_to(_unit(v, "axis", 3), shape + (3,)).reshape(-1, 3)
-            x, y, z = a[lo:hi, 0], a[lo:hi, 1], a[lo:hi, 2]
-            n2 = x * x + y * y + z * z
-        u = np.tan(t[lo:hi] / 4)
-        # The unnormalised quaternion (1 - u^2, 2 u w) = (1 + u^2) q, and the matrix from its
-        # own rounded norm N: R = I + (2 / N) (p0 [p]_x + [p]_x^2), orthogonal to rounding.
-        # With w = a / |a|, the factor 2 u / |a| is one 1-D pass instead of scaling a first.
-        f = np.sqrt(n2)
-        np.divide(u, f, out=f)
-        f *= 2.0
-        p0 = 1.0 - u * u
-        px, py, pz = x * f, y * f, z * f
-        xx, yy, zz = px * px, py * py, pz * pz
-        k = 2.0 / (p0 * p0 + xx + yy + zz)
-        qx, qy, qz = px * k, py * k, pz * k
-        xyC, xzC, yzC = px * qy, px * qz, py * qz
-        r0 = p0 * k
-        xs, ys, zs = r0 * px, r0 * py, r0 * pz
-        x, y, z = yy + zz, xx + zz, xx + yy
-        x *= k
-        y *= k
-        z *= k
-        # Straight into the (m, 9) output: strided writes into a block that is in cache.
-        o = out[lo:hi].T
-        np.subtract(1.0, x, out=o[0])
-        np.subtract(xyC, zs, out=o[1])
-        np.add(xzC, ys, out=o[2])
-        np.add(xyC, zs, out=o[3])
-        np.subtract(1.0, y, out=o[4])
-        np.subtract(yzC, xs, out=o[5])
-        np.subtract(xzC, ys, out=o[6])
-        np.add(yzC, xs, out=o[7])
-        np.subtract(1.0, z, out=o[8])
-    return out.reshape(shape + (3, 3))
+    return _kernels.axis_angle_to_matrix(v, theta, shape)
+
+
+def axis_angle_to_matrix_reference(w, theta):
+    """Rodrigues' formula: ``R = cos(theta) I + (1 - cos(theta)) w w^T + sin(theta) [w]_x``.
+
+    One unit axis w (3,) and one angle theta.
+    """
+    w_x = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])  # [w]_x v = w x v
+    return np.cos(theta) * np.eye(3) + (1 - np.cos(theta)) * np.outer(w, w) + np.sin(theta) * w_x
 
 
 def matrix_to_axis_angle(R):
@@ -384,7 +365,16 @@ def matrix_to_axis_angle(R):
     Within rounding of pi the sign of the axis follows the sign of the tiny
     q0 that the matrix carries; both signs describe R to rounding.
     """
-    return _quaternion_to_axis_angle(matrix_to_quaternion(R))
+    R = as_rotation(R, "R")
+    if R.shape == (3, 3):
+        axis, theta = _kernels.quaternion_to_axis_angle_one(_kernels.matrix_to_quaternion_one(R.tolist()))
+        return np.array(axis), theta
+    return _quaternion_to_axis_angle(_kernels.matrix_to_quaternion(R))
+
+
+def matrix_to_axis_angle_reference(R):
+    """Axis and angle of one rotation R through its quaternion: ``theta = 2 atan2(|v|, q0)``, ``w = v / |v|``."""
+    return quaternion_to_axis_angle_reference(matrix_to_quaternion_reference(R))
 
 
 # ----------------------------------------------------------------------------
@@ -416,6 +406,9 @@ def quaternion_to_matrix(q):
 
         ``q`` and ``-q`` give the same matrix.
     """
+    one = _kernels.floats(q, 4)
+    if one is not None and (one := _kernels.unit_floats(one)) is not None:
+        return _kernels.quaternion_to_matrix_one(one)
     q = _as_quaternion(q)
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     rows = [
@@ -424,6 +417,16 @@ def quaternion_to_matrix(q):
         [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
     ]
     return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+
+def quaternion_to_matrix_reference(q):
+    """The notes' rotation matrix of one unit quaternion ``q = (q0, q1, q2, q3)``."""
+    q0, q1, q2, q3 = q
+    return np.array([
+        [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
+        [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
+        [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
+    ])
 
 
 def matrix_to_quaternion(R):
@@ -442,49 +445,35 @@ def matrix_to_quaternion(R):
 
     Notes
     -----
-    Shepperd's method: of ``4 q0^2 = 1 + tr R`` and ``4 qi^2 = 1 + 2 Rii - tr R``
-    the largest is picked (it is at least 1, so nothing divides by a small
-    number) and the other components come from sums and differences of
-    off-diagonal entries. The branch is picked per matrix with ``np.choose``
-    on blocks of the batch, and since the picked row has an entry of at least
-    1 and none above 4 in size, it is normalised with a plain square root.
+    Shepperd's method (:func:`matrix_to_quaternion_reference`): of
+    ``4 q0^2 = 1 + tr R`` and ``4 qi^2 = 1 + 2 Rii - tr R`` the largest is
+    picked, and the other components come from sums and differences of
+    off-diagonal entries, so nothing divides by a small number.
     """
     R = as_rotation(R, "R")
-    shape = R.shape[:-2]
-    e = R.reshape(-1, 9)  # a view for the usual C-contiguous input
-    m = e.shape[0]
-    out = np.empty((m, 4))
-    for lo in range(0, m, _BLOCK):
-        hi = min(lo + _BLOCK, m)
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = (e[lo:hi, j] for j in range(9))
-        tr = r00 + r11 + r22
-        # Row k of S = 4 q q^T is 4 q_k q: diagonal 1 + tr and 1 + 2 Rii - tr, off-diagonal
-        # sums and differences of off-diagonal entries of R.
-        d1, d2, d3 = 1.0 + 2.0 * r00 - tr, 1.0 + 2.0 * r11 - tr, 1.0 + 2.0 * r22 - tr
-        s01, s02, s03 = r21 - r12, r02 - r20, r10 - r01
-        s12, s13, s23 = r01 + r10, r02 + r20, r12 + r21
-        # Shepperd: the row with the largest diagonal entry d_k = 1 - tr + 2 (tr, R00, R11, R22)_k
-        # (ties go to the first, as argmax does).
-        k = np.argmax(np.stack([tr, r00, r11, r22]), axis=0)
-        # The picked row component by component; np.choose works on the 1-D block rows.
-        v0 = np.choose(k, (1.0 + tr, s01, s02, s03))
-        v1 = np.choose(k, (s01, d1, s12, s13))
-        v2 = np.choose(k, (s02, s12, d2, s23))
-        v3 = np.choose(k, (s03, s13, s23, d3))
-        # The picked row has an entry d_k >= 1 and none above 4 in size: a plain norm is safe.
-        n = np.sqrt(v0 * v0 + v1 * v1 + v2 * v2 + v3 * v3)
-        np.negative(n, out=n, where=v0 < 0)  # q0 >= 0
-        o = out[lo:hi].T
-        np.divide(v0, n, out=o[0])
-        np.divide(v1, n, out=o[1])
-        np.divide(v2, n, out=o[2])
-        np.divide(v3, n, out=o[3])
-        if not v0.all():
-            # Half turns (q0 == 0): the first nonzero component decides the sign.
-            out[lo:hi] = _canonical(out[lo:hi])
-        else:
-            out[lo:hi] += 0.0  # -0.0 -> +0.0, as _canonical does
-    return out.reshape(shape + (4,))
+    if R.shape == (3, 3):
+        return np.array(_kernels.matrix_to_quaternion_one(R.tolist()))
+    return _kernels.matrix_to_quaternion(R)
+
+
+def matrix_to_quaternion_reference(R):
+    """Shepperd's method for one rotation R: the largest row of ``S = 4 q q^T``, read off R, divided by its root.
+
+    ``S[0, 0] = 1 + tr R``, ``S[i, i] = 1 + 2 R[i-1, i-1] - tr R``; the
+    off-diagonal entries are sums and differences of R's. Returns the unit q
+    with its first nonzero component positive.
+    """
+    tr = np.trace(R)
+    S = np.array([
+        [1 + tr, R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]],
+        [R[2, 1] - R[1, 2], 1 + 2 * R[0, 0] - tr, R[0, 1] + R[1, 0], R[0, 2] + R[2, 0]],
+        [R[0, 2] - R[2, 0], R[0, 1] + R[1, 0], 1 + 2 * R[1, 1] - tr, R[1, 2] + R[2, 1]],
+        [R[1, 0] - R[0, 1], R[0, 2] + R[2, 0], R[1, 2] + R[2, 1], 1 + 2 * R[2, 2] - tr],
+    ])
+    k = np.argmax(np.diag(S))  # the largest 4 q_k^2: at least 1, so nothing small is divided by
+    q = S[k] / np.linalg.norm(S[k])  # row k is 4 q_k q
+    lead = q[np.flatnonzero(q)[0]]
+    return q if lead > 0 else -q
 
 
 def axis_angle_to_quaternion(axis, theta):
@@ -503,11 +492,19 @@ def axis_angle_to_quaternion(axis, theta):
         Unit quaternion, exactly the formula (not sign-canonicalised, so
         theta in (pi, 2 pi) gives q0 < 0; it is still the same rotation).
     """
-    w = _unit(axis, "axis", 3)
+    w, t = _kernels.floats(axis, 3), _kernels.scalar(theta)
+    if w is not None and t is not None and (w := _kernels.unit_floats(w)) is not None:
+        s = math.sin(t / 2)
+        return np.array([math.cos(t / 2), w[0] * s, w[1] * s, w[2] * s])
+    v = as_array(axis, "axis", (3,))
     theta = _angle(theta, "theta")
-    shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
-    half = np.broadcast_to(theta, shape)[..., None] / 2
-    return np.concatenate([np.cos(half), w * np.sin(half)], axis=-1)
+    shape = _broadcast(axis=v.shape[:-1], theta=theta.shape)
+    return _kernels.axis_angle_to_quaternion(v, theta, shape)
+
+
+def axis_angle_to_quaternion_reference(w, theta):
+    """The notes' ``q = (cos(theta/2), w sin(theta/2))`` of one unit axis w (3,) and angle theta."""
+    return np.concatenate([[np.cos(theta / 2)], np.sin(theta / 2) * np.asarray(w)])
 
 
 def _quaternion_to_axis_angle(q):
@@ -542,7 +539,21 @@ def quaternion_to_axis_angle(q):
     theta : float or ndarray, shape (...)
         Angle in [0, pi], ``2 atan2(|(q1, q2, q3)|, |q0|)``.
     """
+    one = _kernels.floats(q, 4)
+    if one is not None and (one := _kernels.unit_floats(one)) is not None:
+        axis, theta = _kernels.quaternion_to_axis_angle_one(one)
+        return np.array(axis), theta
     return _quaternion_to_axis_angle(_as_quaternion(q))
+
+
+def quaternion_to_axis_angle_reference(q):
+    """``theta = 2 atan2(|v|, q0)`` and ``w = v / |v|`` of one unit quaternion ``q = (q0, v)``, made q0 >= 0 first."""
+    q = np.asarray(q, dtype=float)
+    q = q if q[np.flatnonzero(q)[0]] > 0 else -q
+    v = q[1:]
+    theta = 2 * np.arctan2(np.linalg.norm(v), q[0])
+    w = v / np.linalg.norm(v) if theta > 0 else np.array([1.0, 0.0, 0.0])
+    return w, theta
 
 
 def quaternion_multiply(p, q):
@@ -625,6 +636,19 @@ def slerp(q0, q1, t):
     wb = np.where(near, t, np.sin(t * angle) / sin_angle)
     out = wa * a + wb * b
     return out / norm(out)[..., None]
+
+
+def slerp_reference(q0, q1, t):
+    """``(sin((1 - t) Omega) q0 + sin(t Omega) q1) / sin(Omega)``, Omega the angle between unit q0 and q1.
+
+    One pair of quaternions, ``q1`` flipped to ``-q1`` first when ``q0 . q1 < 0``
+    (the short way round); Omega must not be 0.
+    """
+    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
+    if q0 @ q1 < 0:
+        q1 = -q1
+    Omega = 2 * np.arctan2(np.linalg.norm(q0 - q1), np.linalg.norm(q0 + q1))
+    return (np.sin((1 - t) * Omega) * q0 + np.sin(t * Omega) * q1) / np.sin(Omega)
 
 
 def euler_interpolate(e0, e1, t):
