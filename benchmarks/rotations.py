@@ -12,7 +12,15 @@ axis-angle -> matrix   ``axis_angle_to_matrix(axis, theta)``           ``Rot.fro
 matrix -> axis-angle   ``matrix_to_axis_angle(R)``                     ``Rot.from_matrix(R).as_rotvec()``
 Euler -> matrix        ``euler_to_matrix(omega, phi, kappa)``          ``Rot.from_euler('xyz', [w, p, k]).inv().as_matrix()``
 matrix -> Euler        ``matrix_to_euler(R)``                          ``Rot.from_matrix(R).inv().as_euler('xyz')``
+axis-angle -> quat     ``axis_angle_to_quaternion(axis, theta)``       ``Rot.from_rotvec(theta * axis).as_quat(scalar_first=True)``
+quat -> axis-angle     ``quaternion_to_axis_angle(q)``                 ``Rot.from_quat(q, scalar_first=True).as_rotvec()``
+slerp                  ``slerp(q0, q1, t)``                            ``r0 * Rot.from_rotvec(t * (r0.inv() * r1).as_rotvec())``
 =====================  ==============================================  ============================================
+
+Sizes: a batch of n, or, for n = 1, one rotation given without a batch axis
+(``q`` of shape (4,), ``R`` of shape (3, 3), ``theta`` a float), the way a
+user converts a single pose; one call is then too short to time alone, so
+each round times :data:`SINGLE_CALLS` calls.
 
 The notes' Euler matrix ``Rx(omega) Ry(phi) Rz(kappa)`` is built from
 passive (frame) rotations, hence the ``inv()`` on the scipy side.
@@ -57,7 +65,11 @@ def make_batch(n, seed=0):
     # |phi| < pi/2 - 0.01: gimbal lock (where both sides pick different, equally valid angles) is not timed.
     phi = rng.uniform(-np.pi / 2 + 0.01, np.pi / 2 - 0.01, size=n)
     kappa = rng.uniform(-np.pi, np.pi, size=n)
+    q1 = rng.normal(size=(n, 4))
+    q1 /= np.linalg.norm(q1, axis=1, keepdims=True)
     return {
+        "q1": q1,
+        "t": rng.uniform(0.0, 1.0, size=n),
         "q": q,
         "R": quaternion_to_matrix(q),
         "axis": axis,
@@ -79,7 +91,18 @@ DIRECTIONS = (
     "matrix -> axis-angle",
     "Euler -> matrix",
     "matrix -> Euler",
+    "axis-angle -> quaternion",
+    "quaternion -> axis-angle",
+    "slerp",
 )
+
+#: Calls per round when one rotation is converted (n = 1).
+SINGLE_CALLS = 200
+
+
+def single(batch):
+    """The first rotation of a batch, without the batch axis (q (4,), R (3, 3), theta a float, ...)."""
+    return {k: (float(v[0]) if v.ndim == 1 else v[0]) for k, v in batch.items()}
 
 
 def candidates(batch, direction):
@@ -117,7 +140,7 @@ def candidates(batch, direction):
 
         def ours():
             axis, theta = rot.matrix_to_axis_angle(b["R"])
-            return axis * theta[:, None]
+            return axis * np.asarray(theta)[..., None]
 
         return ("matrix_to_axis_angle", ours, "from_matrix.as_rotvec", lambda: Rot.from_matrix(b["R"]).as_rotvec())
     if direction == "Euler -> matrix":
@@ -134,12 +157,36 @@ def candidates(batch, direction):
             "matrix_to_euler", ours,
             "from_matrix.inv.as_euler", lambda: Rot.from_matrix(b["R_euler"]).inv().as_euler("xyz"),
         )
+    if direction == "axis-angle -> quaternion":
+        return (
+            "axis_angle_to_quaternion", lambda: rot.axis_angle_to_quaternion(b["axis"], b["theta"]),
+            "from_rotvec.as_quat", lambda: Rot.from_rotvec(b["rotvec"]).as_quat(scalar_first=True),
+        )
+    if direction == "quaternion -> axis-angle":
+
+        def ours():
+            axis, theta = rot.quaternion_to_axis_angle(b["q"])
+            return axis * np.asarray(theta)[..., None]
+
+        return ("quaternion_to_axis_angle", ours, "from_quat.as_rotvec",
+                lambda: Rot.from_quat(b["q"], scalar_first=True).as_rotvec())
+    if direction == "slerp":
+
+        def theirs():
+            r0, r1 = Rot.from_quat(b["q"], scalar_first=True), Rot.from_quat(b["q1"], scalar_first=True)
+            t = np.asarray(b["t"])[..., None]
+            return (r0 * Rot.from_rotvec(t * (r0.inv() * r1).as_rotvec())).as_quat(canonical=True, scalar_first=True)
+
+        # slerp returns q0's side of the sphere; the comparison takes the canonical sign of both.
+        return "slerp", lambda: rot.slerp(b["q"], b["q1"], b["t"]), "Rotation slerp (rotvec)", theirs
     raise ValueError(f"direction must be one of {', '.join(DIRECTIONS)}; got {direction!r}")
 
 
 def verify(ours, theirs, direction):
     """Raise RuntimeError unless both callables return the same array (to :data:`ATOL`)."""
     a, b = np.asarray(ours()), np.asarray(theirs())
+    if direction == "slerp":  # q and -q are one rotation: compare canonical signs
+        a = np.where(a[..., :1] < 0, -a, a)
     if a.shape != b.shape:
         raise RuntimeError(f"{direction}: camtheory returned shape {a.shape}, scipy {b.shape}")
     diff = float(np.max(np.abs(a - b))) if a.size else 0.0
@@ -148,24 +195,43 @@ def verify(ours, theirs, direction):
     return diff
 
 
+#: The targets: no slower than scipy on a batch, at most 1.5x its time for one rotation.
+VS_SCIPY_ONE = report.Target(1 / 1.5, "<= 1.5x scipy's time")
+
+
 def run(n=100_000, repeat=7, seed=0):
-    """Time every direction on a batch of `n`; return (rows, raw) with raw[direction] = {name: seconds}."""
+    """Time every direction on a batch of `n` (n = 1: one rotation); return (rows, raw), raw[direction] = {name: s}."""
     batch = make_batch(n, seed)
+    calls = 1
+    if n == 1:
+        batch, calls = single(batch), SINGLE_CALLS
+    label = "one rotation" if n == 1 else f"batch of {n:,}"
     rows, raw = [], {}
     for direction in DIRECTIONS:
         our_name, ours, their_name, theirs = candidates(batch, direction)
         verify(ours, theirs, direction)
-        times = best_of({our_name: ours, their_name: theirs}, repeat)
+        fns = {our_name: ours, their_name: theirs}
+        if calls > 1:
+            fns = {k: _repeated(f, calls) for k, f in fns.items()}
+        times = {k: v / calls for k, v in best_of(fns, repeat).items()}
         raw[direction] = times
         rows.append(
             report.Row(
-                f"rotations, batch of {n:,}: {direction}",
+                f"rotations, {label}: {direction}",
                 our_name,
                 times[our_name],
                 f"scipy {their_name}",
                 times[their_name],
-                report.VS_SCIPY,
+                VS_SCIPY_ONE if n == 1 else report.VS_SCIPY,
                 extra={"fn": ours},  # for --profile
             )
         )
     return rows, raw
+
+
+def _repeated(fn, calls):
+    def many():
+        for _ in range(calls):
+            fn()
+
+    return many

@@ -168,22 +168,38 @@ def axis_angle_to_matrix_one(w, theta):
 
 
 def axis_angle_to_quaternion(v, theta, shape):
-    """``(cos(theta/2), w sin(theta/2))`` (..., 4) for validated finite axes v (..., 3) and angles theta."""
-    v = np.broadcast_to(v, shape + (3,))
-    half = np.broadcast_to(theta, shape) * 0.5
-    with np.errstate(over="ignore", under="ignore"):
-        n2 = np.einsum("...i,...i->...", v, v)
-    if n2.size and not (1e-280 < float(n2.min()) and float(n2.max()) < 1e280):
-        w, scale = unit(v, "axis", 3), None
-    else:
-        w, scale = v, np.sqrt(n2)
-    q = np.empty(shape + (4,))
-    np.cos(half, out=q[..., 0])
-    s = np.sin(half)
-    if scale is not None:
-        s /= scale  # w sin(theta/2) = v (sin(theta/2) / |v|): one pass over the angles, not the axes
-    np.multiply(w, s[..., None], out=q[..., 1:])
-    return q
+    """``(cos(theta/2), w sin(theta/2))`` (..., 4) for validated finite axes v (..., 3) and angles theta.
+
+    On blocks, from one tangent: with ``u = tan(theta / 4)``,
+    ``cos(theta/2) = (1 - u^2) / (1 + u^2)`` and ``sin(theta/2) = 2 u / (1 + u^2)``
+    (numpy's tan costs about as much as one of sin and cos), and
+    ``w sin(theta/2) = v (2 u / ((1 + u^2) |v|))``: one pass over the angles
+    scales the axis.
+    """
+    a = np.broadcast_to(v, shape + (3,)).reshape(-1, 3)
+    t = np.broadcast_to(theta, shape).reshape(-1)
+    m = t.size
+    q = np.empty((m, 4))
+    for lo in range(0, m, BLOCK):
+        hi = min(lo + BLOCK, m)
+        ab = a[lo:hi]
+        with np.errstate(over="ignore", under="ignore"):  # caught by the range test below
+            n2 = np.einsum("ij,ij->i", ab, ab)
+        if not (1e-280 < float(n2.min()) and float(n2.max()) < 1e280):
+            # An axis whose |a|^2 under- or overflows (or a zero axis): the whole batch takes the
+            # scaled, checked path (so that an error counts the zero axes of the whole batch).
+            a = np.broadcast_to(unit(v, "axis", 3), shape + (3,)).reshape(-1, 3)
+            ab = a[lo:hi]
+            n2 = np.einsum("ij,ij->i", ab, ab)
+        u = np.tan(t[lo:hi] * 0.25)
+        u2 = u * u
+        k = 1.0 + u2
+        np.divide(1.0 - u2, k, out=q[lo:hi, 0])
+        k *= np.sqrt(n2)
+        np.divide(u, k, out=k)
+        k *= 2.0
+        np.multiply(ab, k[:, None], out=q[lo:hi, 1:])
+    return q.reshape(shape + (4,))
 
 
 # ------------------------------------------------------------------------------- quaternions
@@ -303,3 +319,18 @@ def matrix_to_euler_one(r, gimbal_tol):
 def _wrap_pi(a):
     """atan2 output from [-pi, pi] into (-pi, pi]; -0.0 into 0.0."""
     return math.pi if a <= -math.pi else a + 0.0
+
+
+def slerp_one(a, b, t, nlerp_angle):
+    """Slerp of two unit quaternions a, b (4 floats each) at t, as rotations.slerp computes it (plain floats)."""
+    if sum(x * y for x, y in zip(a, b)) < 0:
+        b = [-x for x in b]
+    angle = 2.0 * math.atan2(math.hypot(*(x - y for x, y in zip(a, b))), math.hypot(*(x + y for x, y in zip(a, b))))
+    if angle < nlerp_angle:
+        wa, wb = 1.0 - t, t
+    else:
+        s = math.sin(angle)
+        wa, wb = math.sin((1.0 - t) * angle) / s, math.sin(t * angle) / s
+    out = [wa * x + wb * y for x, y in zip(a, b)]
+    n = math.hypot(*out)
+    return np.array([x / n for x in out])

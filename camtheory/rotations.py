@@ -623,6 +623,11 @@ def slerp(q0, q1, t):
     for nearly equal quaternions; below 1e-6 rad the normalised lerp is used,
     which differs from slerp by far less than rounding there.
     """
+    a, b, s = _kernels.floats(q0, 4), _kernels.floats(q1, 4), _kernels.scalar(t)
+    if a is not None and b is not None and s is not None:
+        a, b = _kernels.unit_floats(a), _kernels.unit_floats(b)
+        if a is not None and b is not None:
+            return _kernels.slerp_one(a, b, s, _SLERP_NLERP_ANGLE)
     a = _as_quaternion(q0, "q0")
     b = _as_quaternion(q1, "q1")
     t = _angle(t, "t")
