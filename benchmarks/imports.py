@@ -141,3 +141,47 @@ def importtime_top(statement="import camtheory", count=12, python=sys.executable
         self_us, cum_us, name = (part.strip() for part in line[len("import time:"):].split("|"))
         entries.append((int(self_us), int(cum_us), name.strip()))
     return sorted(entries, reverse=True)[:count]
+
+
+#: The command-line target: ``camtheory --help`` at most 1.2 times a bare ``import camtheory``.
+VS_IMPORT_CAMTHEORY = report.Target(1 / 1.2, "<= 1.2x import camtheory")
+
+
+def cli_command(python=sys.executable):
+    """``camtheory --help`` as installed next to `python` (the console script), else through ``-m``."""
+    script = Path(python).parent / "camtheory"
+    if script.is_file():
+        return [str(script), "--help"]
+    return [python, "-c", "import sys; from camtheory.cli import main; sys.argv[0] = 'camtheory'; main(['--help'])"]
+
+
+def _wall(cmd):
+    import time
+
+    t0 = time.perf_counter()
+    out = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, env=child_env(), check=False)
+    t = time.perf_counter() - t0
+    if out.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n{out.stderr.strip()}")
+    return t
+
+
+def run_cli(runs=9, python=sys.executable):
+    """Whole-process medians of ``camtheory --help`` and ``python -c "import camtheory"``, interleaved.
+
+    Both are whole processes (interpreter start-up included), as a user waits for them.
+    Returns (rows, raw).
+    """
+    if not (isinstance(runs, int) and runs >= 1):
+        raise ValueError(f"runs must be an integer >= 1, got {runs!r}")
+    cmds = {"camtheory --help": cli_command(python), 'python -c "import camtheory"': [python, "-c", "import camtheory"]}
+    for cmd in cmds.values():
+        _wall(cmd)  # warm-up: byte code and file caches
+    samples = {k: [] for k in cmds}
+    for _ in range(runs):
+        for k, cmd in cmds.items():
+            samples[k].append(_wall(cmd))
+    times = {k: median(v) for k, v in samples.items()}
+    row = report.Row("fresh process, whole (median)", "camtheory --help", times["camtheory --help"],
+                     'python -c "import camtheory"', times['python -c "import camtheory"'], VS_IMPORT_CAMTHEORY)
+    return [row], times

@@ -208,3 +208,142 @@ def run(n=1_000_000, repeat=7, seed=0):
                 row.extra["fn"] = fns[row.subject]  # for --profile
                 rows.append(row)
     return rows, raw
+
+
+# -- every model, its default references --------------------------------------------------------------
+
+
+def model_candidates(scene):
+    """``Camera.project(X, model)`` for every model with its default references, OpenCV and the copy floor.
+
+    Returns
+    -------
+    dict of str to callable
+        ``"Camera.project <model>"`` for each of camtheory.camera.MODELS,
+        ``"cv2.projectPoints"`` and ``"X.copy()"``.
+    """
+    import cv2
+
+    from camtheory.camera import MODELS
+
+    cam, X = scene["cam"], scene["X"]
+    rvec, tvec, K = scene["rvec"], scene["tvec"], scene["K"]
+    fns = {"X.copy()": X.copy, "cv2.projectPoints": lambda: cv2.projectPoints(X, rvec, tvec, K, None)[0].reshape(-1, 2)}
+    for model in MODELS:
+        fns[f"Camera.project {model}"] = lambda model=model: cam.project(X, model)
+    return fns
+
+
+def verify_models(scene, fns):
+    """Every model's pixels against camtheory's reference formula (project_reference) to :data:`PIXEL_ATOL`.
+
+    Returns the largest difference; raises RuntimeError beyond it.
+    """
+    from camtheory.camera import MODELS, project_reference
+
+    worst = 0.0
+    for model in MODELS:
+        p, ref = fns[f"Camera.project {model}"](), project_reference(scene["cam"], scene["X"], model)
+        diff = float(np.max(np.abs(p - ref)))
+        if not diff <= PIXEL_ATOL:
+            raise RuntimeError(f"Camera.project {model} differs from its reference formula by {diff:.3g} px")
+        worst = max(worst, diff)
+    return worst
+
+
+def run_models(n=1_000_000, repeat=7, seed=0):
+    """Time every model (default references) on `n` points; return (rows, raw)."""
+    import warnings
+
+    scene = make_scene(n, seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fns = model_candidates(scene)
+        verify_models(scene, fns)
+        times = best_of(fns, repeat)
+    section = f"project {n:,} points, every model (default references)"
+    rows = []
+    for name, t in times.items():
+        if not name.startswith("Camera.project"):
+            continue
+        rows.append(report.Row(section, name, t, "cv2.projectPoints", times["cv2.projectPoints"], report.VS_OPENCV,
+                               extra={"fn": fns[name]}))
+        rows.append(report.Row(section, name, t, "X.copy()", times["X.copy()"], report.VS_COPY, extra={"fn": fns[name]}))
+    return rows, times
+
+
+# -- per call, on a few points ----------------------------------------------------------------------
+
+
+#: Points per call and calls per round of the per-call figures.
+FEW_POINTS = 8
+CALLS = 500
+
+#: The per-call targets.
+VS_PLAIN = report.Target(1 / 3, "<= 3x the plain numpy expression")
+CAMERA_BUDGET_S = 30e-6
+VS_BUDGET = report.Target(1.0, "<= 30 us")
+
+
+def plain_expression(cam, X, model):
+    """The model as one numpy expression, its matrix (and reference point) computed beforehand."""
+    P = cam.projection_matrix(model, X)
+    if model == "perspective":
+        A, t = P[:, :3].T.copy(), P[:, 3].copy()
+
+        def plain():
+            h = X @ A + t
+            return h[:, :2] / h[:, 2:]
+
+        return plain
+    A, t, p34 = P[:2, :3].T.copy(), P[:2, 3].copy(), float(P[2, 3])
+    if model == "affine":
+        Xbar = X.mean(axis=0)
+        return lambda: ((X - Xbar) @ A + t) / p34
+    return lambda: (X @ A + t) / p34
+
+
+def per_call_candidates(scene):
+    """(camtheory name, callable, reference name, callable or None, target) of every per-call figure."""
+    from camtheory import Camera
+    from camtheory.camera import MODELS, project_homogeneous
+
+    cam = scene["cam"]
+    X = np.ascontiguousarray(scene["X"][:FEW_POINTS])
+    out = []
+    for model in MODELS:
+        out.append((f"Camera.project {model}", lambda model=model: cam.project(X, model),
+                    "plain numpy", plain_expression(cam, X, model), VS_PLAIN))
+    P = cam.P.copy()
+    out.append(("project_homogeneous", lambda: project_homogeneous(P, X), "plain numpy",
+                plain_expression(cam, X, "perspective"), VS_PLAIN))
+    args = (cam.f, cam.sx, cam.sy, cam.c0, cam.r0, cam.R.copy(), cam.T.copy())
+    out.append(("Camera(...)", lambda: Camera(*args), "30 us", None, VS_BUDGET))
+    out.append(("Camera.from_euler(...)", lambda: Camera.from_euler(*args[:5], 0.1, -0.2, 0.3, args[6]), "30 us",
+                None, VS_BUDGET))
+    return out
+
+
+def run_per_call(repeat=7, seed=0):
+    """Per-call times on :data:`FEW_POINTS` points (each round :data:`CALLS` calls); return (rows, raw)."""
+    scene = make_scene(FEW_POINTS, seed)
+    rows, raw = [], {}
+    for name, ours, ref_name, ref, target in per_call_candidates(scene):
+        fns = {name: _repeated(ours, CALLS)}
+        if ref is not None:
+            np.testing.assert_allclose(ours(), ref(), rtol=1e-12)  # the same pixels, or the ratio means nothing
+            fns[ref_name] = _repeated(ref, CALLS)
+        times = {k: v / CALLS for k, v in best_of(fns, repeat).items()}
+        raw[name] = times
+        ref_s = times.get(ref_name, CAMERA_BUDGET_S)
+        rows.append(report.Row(f"per call, {FEW_POINTS} points", name, times[name], ref_name, ref_s, target,
+                               extra={"fn": ours}))
+    return rows, raw
+
+
+def _repeated(fn, calls):
+    def many():
+        for _ in range(calls):
+            fn()
+
+    return many

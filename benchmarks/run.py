@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    .venv/bin/python -m benchmarks            # projection, rotations, imports, grading (about a minute)
+    .venv/bin/python -m benchmarks            # projection, rotations, imports, grading (several minutes)
     .venv/bin/python -m benchmarks --book     # and the book builds (several minutes more)
     .venv/bin/python -m benchmarks --profile  # and a profile of every camtheory call that misses its target
 
@@ -40,7 +40,11 @@ def parse_args(argv=None):
     p.add_argument("--book-chapter", default=None, help="chapter that gets the one-line change (path from the repo root)")
     p.add_argument("--only", action="append", choices=PARTS, help="run only these parts (repeatable)")
     p.add_argument("--points", type=int, default=1_000_000, help="points projected (default 1,000,000)")
-    p.add_argument("--batch", type=int, default=100_000, help="rotations per batch (default 100,000)")
+    p.add_argument("--batch", type=int, action="append", default=None,
+                   help="rotations per batch, repeatable; 1 means one rotation without a batch axis "
+                        "(default 1, 10,000, 100,000 and 1,000,000)")
+    p.add_argument("--model-points", type=int, action="append", default=None,
+                   help="points for the every-model figures, repeatable (default 100,000 and 1,000,000)")
     p.add_argument("--repeat", type=int, default=7, help="rounds of best-of timing (default 7)")
     p.add_argument("--import-runs", type=int, default=9, help="fresh processes per import figure (default 9)")
     p.add_argument("--profile", action="store_true", help="profile the camtheory calls that miss their target")
@@ -51,9 +55,13 @@ def parse_args(argv=None):
     p.add_argument("--output", type=Path, default=RESULTS, help=f"Markdown file written (default {RESULTS.relative_to(REPO)})")
     p.add_argument("--no-write", action="store_true", help="print the table only")
     args = p.parse_args(argv)
-    for name in ("points", "batch", "repeat", "import_runs"):
-        if getattr(args, name) < 1:
-            p.error(f"--{name.replace('_', '-')} must be at least 1, got {getattr(args, name)}")
+    args.batch = args.batch or [1, 10_000, 100_000, 1_000_000]
+    args.model_points = args.model_points or [100_000, 1_000_000]
+    for name in ("points", "batch", "model_points", "repeat", "import_runs"):
+        values = getattr(args, name)
+        for value in values if isinstance(values, list) else [values]:
+            if value < 1:
+                p.error(f"--{name.replace('_', '-')} must be at least 1, got {value}")
     if args.blas_threads is not None and args.blas_threads < 1:
         p.error(f"--blas-threads must be at least 1, got {args.blas_threads}")
     if args.camtheory is not None and not (args.camtheory / "camtheory" / "__init__.py").is_file():
@@ -96,16 +104,23 @@ def collect(args):
 
         _say(f"projection: {args.points:,} points, best of {args.repeat} ...")
         rows += projection.run(args.points, args.repeat)[0]
+        for n in args.model_points:
+            _say(f"projection: every model on {n:,} points, best of {args.repeat} ...")
+            rows += projection.run_models(n, args.repeat)[0]
+        _say(f"projection: per call on {projection.FEW_POINTS} points ...")
+        rows += projection.run_per_call(args.repeat)[0]
     if "rotations" in parts:
         from benchmarks import rotations
 
-        _say(f"rotations: batch of {args.batch:,}, best of {args.repeat} ...")
-        rows += rotations.run(args.batch, args.repeat)[0]
+        for n in args.batch:
+            _say(f"rotations: {'one rotation' if n == 1 else f'batch of {n:,}'}, best of {args.repeat} ...")
+            rows += rotations.run(n, args.repeat)[0]
     if "imports" in parts:
         from benchmarks import imports
 
         _say(f"imports: median of {args.import_runs} fresh processes ...")
         rows += imports.run(args.import_runs)[0]
+        rows += imports.run_cli(args.import_runs)[0]
     if args.book:
         from benchmarks import book
 

@@ -26,6 +26,12 @@ from camtheory._validate import check_finite, check_result
 #: from the product to the division.
 BLOCK = 32768
 
+#: Up to this many points a projection is one expression over the whole array, not a block loop:
+#: for a few points the cost is the number of numpy calls, not the passes over memory.
+SMALL = 256
+
+_max, _min = np.maximum.reduce, np.minimum.reduce  # ndarray.max without its Python wrapper
+
 #: Relative size at or below which a matrix counts as rank deficient (see camera.RANK_RTOL).
 RANK_RTOL = 1e-13
 
@@ -72,6 +78,27 @@ def _perspective_blocks(P, X, xlimit):
     return p, lam, xmax, lmin, lmax, finite
 
 
+def _perspective_small(P, X, pmax, return_mask):
+    """:func:`perspective` for a few points in the common case, or None (then the general path runs).
+
+    The common case: no coordinate large enough for the product to overflow,
+    every lambda clearly positive, finite pixels.
+    """
+    xmax = max(float(_max(X, None)), -float(_min(X, None)))
+    if not xmax * pmax <= LARGE:  # (NaN fails the comparison)
+        return None
+    h = X @ P[:, :3].T
+    h += P[:, 3]
+    lam = h[:, 2]
+    p3 = P[2].tolist()
+    if not float(lam.min()) > ZERO_DEPTH_RTOL * ((abs(p3[0]) + abs(p3[1]) + abs(p3[2])) * xmax + abs(p3[3])):
+        return None
+    p = h[:, :2] / h[:, 2:]
+    if not math.isfinite(float(p.sum())):
+        return None
+    return (p, lam > 0) if return_mask else p
+
+
 def perspective(P, X, return_mask, stacklevel, pmax=None):
     """``lambda (c, r, 1) = P (X, 1)`` for validated P (3, 4) and X (N, 3) of any finiteness.
 
@@ -81,6 +108,10 @@ def perspective(P, X, return_mask, stacklevel, pmax=None):
     """
     if pmax is None:
         pmax = float(np.abs(P).max())
+    if len(X) <= SMALL and pmax >= 1.0 / LARGE:
+        out = _perspective_small(P, X, pmax, return_mask)
+        if out is not None:
+            return out
     out = None
     if pmax >= 1.0 / LARGE:
         # Fast path: no rescaling while max(|X|, 1) * max|P| stays below LARGE.
@@ -157,6 +188,25 @@ def det3(a):
 # -------------------------------------------------------------------------------- linear models
 
 
+def _linear_small(A, X, return_mask, origin):
+    """:func:`linear` for a few points in the common case (finite, every point clearly in front), or None."""
+    xmax = max(float(_max(X, None)), -float(_min(X, None)))
+    if not xmax < 1e300:
+        return None
+    if origin is not None:
+        X = X - origin
+        xmax += float(np.abs(origin).max())
+    p = X @ A[:2, :3].T
+    p += A[:2, 3]
+    zc = X @ A[2, :3]
+    a3 = A[2].tolist()
+    if not float(zc.min()) + a3[3] > ZERO_DEPTH_RTOL * ((abs(a3[0]) + abs(a3[1]) + abs(a3[2])) * xmax + abs(a3[3])):
+        return None
+    if not math.isfinite(float(p.sum())):
+        return None
+    return (p, np.ones(len(X), dtype=bool)) if return_mask else p
+
+
 def linear(A, X, return_mask, stacklevel, origin=None):
     """Pixels ``p = A[:2] (X, 1)`` and true depths ``zc = A[2] (X, 1)`` of every point, in one pass.
 
@@ -179,6 +229,10 @@ def linear(A, X, return_mask, stacklevel, origin=None):
         reports the points with ``zc <= 0``.
     """
     n = X.shape[0]
+    if n <= SMALL:
+        out = _linear_small(A, X, return_mask, origin)
+        if out is not None:
+            return out
     M, t = A[:, :3].T, A[:, 3:]
     p = np.empty((n, 2))
     zc = np.empty(n) if return_mask is True else None
@@ -224,7 +278,10 @@ def linear(A, X, return_mask, stacklevel, origin=None):
 
 def centroid(X):
     """Mean of the points X (N, 3): one BLAS pass; NaN or inf in X is reported as such."""
-    c = np.ones(len(X)) @ X  # a matrix-vector product: far faster than X.mean(axis=0) on (N, 3)
+    if len(X) <= SMALL:
+        c = np.add.reduce(X, 0)
+    else:
+        c = np.ones(len(X)) @ X  # a matrix-vector product: far faster than X.mean(axis=0) on (N, 3)
     c /= len(X)
     if not (math.isfinite(c[0]) and math.isfinite(c[1]) and math.isfinite(c[2])):
         check_finite(X, "X")

@@ -285,6 +285,37 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     return R
 
 
+def rotation_rows(R, name="R", atol=ROTATION_ATOL):
+    """One rotation matrix as nested lists of floats (rows), checked as :func:`as_rotation` checks it.
+
+    A float64 array or nested lists of floats go straight to plain-float checks
+    (a camera is made in microseconds); anything else through :func:`as_rotation`.
+    """
+    rows = None
+    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
+        rows = R.tolist()
+    elif type(R) is list and len(R) == 3 and all(type(r) is list and len(r) == 3 for r in R):
+        if all(type(x) is float for r in R for x in r):
+            rows = [list(r) for r in R]
+    if rows is None or not all(math.isfinite(x) for r in rows for x in r):
+        return as_rotation(R, name, atol, allow_batch=False).tolist()
+    _check_one_rotation(rows, name, atol)
+    return rows
+
+
+def vector_floats(v, name, n):
+    """A finite vector of `n` entries as a list of floats (float64 arrays and lists of floats directly)."""
+    if type(v) is np.ndarray and v.shape == (n,) and v.dtype == np.float64:
+        out = v.tolist()
+    elif type(v) is list and len(v) == n and all(type(x) is float for x in v):
+        out = list(v)
+    else:
+        return as_array(v, name, (n,), allow_batch=False).tolist()
+    if not all(math.isfinite(x) for x in out):
+        check_finite(np.asarray(out), name)
+    return out
+
+
 def _check_one_rotation(r, name, atol):
     """:func:`as_rotation` for one finite matrix given as nested lists: plain floats, no numpy calls."""
     big = max(abs(x) for row in r for x in row)
@@ -339,7 +370,7 @@ def focal_products(f, sx, sy):
     products = []
     for name, value in (("sx", sx), ("sy", sy)):
         prod = f * value
-        if not np.isfinite(prod) or prod == 0:
+        if not math.isfinite(prod) or prod == 0:
             raise ValueError(
                 f"f and {name} must have a product f {name} (an entry of W) that is finite and nonzero in "
                 f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {prod:g}"

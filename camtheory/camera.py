@@ -32,6 +32,8 @@ from camtheory._validate import (
     check_finite,
     check_result,
     focal_products,
+    rotation_rows,
+    vector_floats,
 )
 from camtheory.frames import object_to_camera
 
@@ -329,7 +331,7 @@ def decompose_projection_matrix(P):
 
 def _readonly(a):
     a = np.array(a, dtype=float)
-    a.setflags(write=False)
+    a.flags.writeable = False
     return a
 
 
@@ -370,25 +372,30 @@ class Camera:
     """
 
     def __init__(self, f, sx, sy, c0, r0, R, T):
-        W = intrinsic_matrix(f, sx, sy, c0, r0)
-        M = exterior_matrix(R, T)
-        # intrinsic_matrix has validated them; as_scalar only converts (e.g. a 0-d array or an int).
-        self._f, self._sx, self._sy = as_scalar(f, "f"), as_scalar(sx, "sx"), as_scalar(sy, "sy")
-        self._c0, self._r0 = as_scalar(c0, "c0"), as_scalar(r0, "r0")
-        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported by check_result
-            P = W @ M
-        check_result(P, "T", "P = W M")
-        W.setflags(write=False)
-        M.setflags(write=False)
-        P.setflags(write=False)
-        self._W, self._M, self._P = W, M, P
-        self._R, self._T = M[:, :3], M[:, 3]
-        # Per-camera constants of the kernels, computed once: the camera's own W, R, T are
-        # valid from here on and are not checked again by project.
-        self._pmax = float(np.abs(P).max())
-        self._rows = M.tolist()  # (r_i, t_i) as plain floats, for the model matrices
-        self._fsx, self._fsy = float(W[0, 0]), float(W[1, 1])
-        self._orthographic = self._linear_rows(self._sx, self._sy, self._c0, self._r0)
+        # Checked once, here; from then on the camera's own W, R, T are trusted by project.
+        f, sx, sy, c0, r0 = (as_scalar(v, n) for v, n in ((f, "f"), (sx, "sx"), (sy, "sy"), (c0, "c0"), (r0, "r0")))
+        for name, value in (("f", f), ("sx", sx), ("sy", sy)):
+            if value == 0:
+                raise ValueError(f"{name} must be nonzero: det W = f^2 sx sy would be 0, got {name} = 0")
+        fsx, fsy = focal_products(f, sx, sy)
+        rows = rotation_rows(R, "R")
+        T = vector_floats(T, "T", 3)
+        self._f, self._sx, self._sy, self._c0, self._r0, self._fsx, self._fsy = f, sx, sy, c0, r0, fsx, fsy
+        # M = [R T] and P = W M (eqs. 8-9) in plain floats: W's rows are (f sx, 0, c0), (0, f sy, r0), (0, 0, 1).
+        M = [r + [t] for r, t in zip(rows, T)]
+        P = [[fsx * a + c0 * c for a, c in zip(M[0], M[2])], [fsy * b + r0 * c for b, c in zip(M[1], M[2])], M[2]]
+        if not all(math.isfinite(x) for row in P for x in row):
+            with np.errstate(over="ignore", invalid="ignore"):
+                check_result(np.array(P), "T", "P = W M")  # raises
+        self._W = _readonly([[fsx, 0.0, c0], [0.0, fsy, r0], [0.0, 0.0, 1.0]])
+        self._M = _readonly(M)
+        self._P = _readonly(P)
+        self._R, self._T = self._M[:, :3], self._M[:, 3]
+        # Per-camera constants of the kernels, computed once.
+        self._pmax = max(abs(x) for row in P for x in row)
+        self._rows = M  # (r_i, t_i) as plain floats, for the model matrices
+        self._Prows = P
+        self._orthographic = self._linear_rows(sx, sy, c0, r0)
 
     def _linear_rows(self, a, b, c, r, zc=None):
         """Kernel rows ``[a r1, a tx + c], [b r2, b ty + r], [r3, tz]`` (3, 4), or None on overflow.
@@ -400,7 +407,7 @@ class Camera:
         (r11, r12, r13, tx), (r21, r22, r23, ty), (r31, r32, r33, tz) = self._rows
         rows = [[a * r11, a * r12, a * r13, a * tx + c], [b * r21, b * r22, b * r23, b * ty + r],
                 [r31, r32, r33, tz if zc is None else zc]]
-        if not all(math.isfinite(x) for row in rows for x in row):
+        if not math.isfinite(sum(rows[0]) + sum(rows[1])):  # (a NaN or inf entry makes the sum non-finite)
             return None
         return np.array(rows)
 
@@ -517,7 +524,9 @@ class Camera:
                     zbar = as_scalar(zbar, "zbar")
                 else:
                     Xbar = _kernels.centroid(X) if Xbar is None else as_array(Xbar, "Xbar", (3,), allow_batch=False)
-                    zbar = float(self._R[2] @ Xbar + self._T[2])
+                    x, y, z = Xbar.tolist()
+                    r31, r32, r33, tz = self._rows[2]
+                    zbar = r31 * x + r32 * y + r33 * z + tz
                 if not zbar > 0:
                     self._reference_depth(X, None if Xbar is not None else zbar, Xbar, model)  # raises
                 if model == "weak_perspective":
@@ -527,7 +536,8 @@ class Camera:
             return self._linear_rows(s * self._sx, s * self._sy, self._c0, self._r0), None
         Xbar = _kernels.centroid(X) if Xbar is None else as_array(Xbar, "Xbar", (3,), allow_batch=False)
         if model == "affine":
-            xc, yc, zc = (self._R @ Xbar + self._T).tolist()
+            x = Xbar.tolist()
+            xc, yc, zc = (r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + r[3] for r in self._rows)
             if not zc > 0:
                 return None, Xbar
             # Eq. 17 divided by zbar_c, acting on X - Xbar; row 3 then gives r3 (X - Xbar) + zbar_c = zc.
@@ -538,7 +548,7 @@ class Camera:
             return A, Xbar
         # Paraperspective: pbar = f(Xbar), J = (A - pbar r3) / dbar, P_para = [[J, pbar - J Xbar], [0, 1]].
         x = Xbar.tolist() + [1.0]
-        rows = self._P.tolist()  # [A a] in its first two rows, (r3, tz) in its last
+        rows = self._Prows  # [A a] in its first two rows, (r3, tz) in its last
         dbar = sum(pk * xk for pk, xk in zip(rows[2], x))
         if not dbar > 0:
             return None, Xbar
@@ -548,7 +558,7 @@ class Camera:
             J = [(row[j] - pbar * rows[2][j]) / dbar for j in range(3)]
             out.append(J + [pbar - (J[0] * x[0] + J[1] * x[1] + J[2] * x[2])])
         out.append(rows[2])
-        if not all(math.isfinite(v) for row in out for v in row):
+        if not math.isfinite(sum(out[0]) + sum(out[1])):
             return None, Xbar
         return np.array(out), None
 

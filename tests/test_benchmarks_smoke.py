@@ -401,3 +401,57 @@ def test_one_command_runs_the_suite(entry):
     out = subprocess.run(args, cwd=ROOT, capture_output=True, text=True, check=False)
     assert out.returncode == 0, out.stderr
     assert out.stdout.count("| rotations, batch of 8:") == len(rotations.DIRECTIONS)
+
+
+# -- issue 16: every model, per call, one rotation, the command line -------------------------------------
+
+
+def test_every_model_run_small():
+    from camtheory.camera import MODELS
+
+    rows, raw = projection.run_models(n=300, repeat=1)
+    assert len(rows) == 2 * len(MODELS)
+    assert {r.subject for r in rows} == {f"Camera.project {m}" for m in MODELS}
+    for row in rows:
+        assert row.target in (report.VS_OPENCV, report.VS_COPY)
+        assert row.speedup == pytest.approx(raw[row.reference] / raw[row.subject])
+
+
+def test_every_model_verify_catches_a_wrong_model(scene):
+    fns = projection.model_candidates(scene)
+    assert projection.verify_models(scene, fns) <= projection.PIXEL_ATOL
+    right = fns["Camera.project affine"]
+    fns["Camera.project affine"] = lambda: right() + 1e-3
+    with pytest.raises(RuntimeError, match="affine differs from its reference"):
+        projection.verify_models(scene, fns)
+
+
+def test_per_call_rows_compare_with_the_plain_expression(monkeypatch):
+    monkeypatch.setattr(projection, "CALLS", 3)
+    rows, raw = projection.run_per_call(repeat=1)
+    by = {r.subject: r for r in rows}
+    assert by["Camera.project perspective"].target is projection.VS_PLAIN
+    assert by["Camera(...)"].reference_s == projection.CAMERA_BUDGET_S
+    assert by["Camera(...)"].met is (raw["Camera(...)"]["Camera(...)"] <= 30e-6)
+
+
+def test_plain_expressions_are_the_models():
+    scene = projection.make_scene(8, seed=3)
+    from camtheory.camera import MODELS
+
+    for model in MODELS:
+        np.testing.assert_allclose(projection.plain_expression(scene["cam"], scene["X"], model)(),
+                                   scene["cam"].project(scene["X"], model), rtol=1e-12)
+
+
+def test_rotations_one_rotation_rows():
+    rows, raw = rotations.run(n=1, repeat=1)
+    assert all(r.section.startswith("rotations, one rotation: ") for r in rows)
+    assert all(r.target is rotations.VS_SCIPY_ONE for r in rows)
+    assert len(rows) == len(rotations.DIRECTIONS)
+
+
+def test_cli_row_compares_whole_processes():
+    rows, times = imports.run_cli(runs=1)
+    assert rows[0].subject == "camtheory --help" and rows[0].target is imports.VS_IMPORT_CAMTHEORY
+    assert rows[0].speedup == pytest.approx(times['python -c "import camtheory"'] / times["camtheory --help"])
