@@ -35,7 +35,6 @@ from camtheory._validate import (
     rotation_rows,
     vector_floats,
 )
-from camtheory.frames import object_to_camera
 
 __all__ = [
     "MODELS",
@@ -498,7 +497,9 @@ class Camera:
     # -- frames -------------------------------------------------------------
     def to_camera(self, X):
         """Camera-frame coordinates ``Xc = R X + T`` (eq. 1), shape (N, 3)."""
-        return object_to_camera(X, self._R, self._T)
+        # (camtheory.frames.object_to_camera, without checking the camera's own R and T again)
+        X = as_points(X, "X")
+        return check_result(X @ self._R.T + self._T, "X", "R X + T")
 
     def depth(self, X):
         """Depths ``zc = r3 X + tz`` of object points, shape (N,)."""
@@ -671,7 +672,16 @@ class Camera:
             If some points are not in front of the camera and `return_mask`
             is False. The linear models do not divide by the point's own
             depth, so they project points at ``zc = 0`` too (and count them
-            as not in front).
+            as not in front, as they do a depth within ``ZERO_DEPTH_RTOL``
+            of the size of the terms summed into it).
+
+        Notes
+        -----
+        The formulas are :func:`project_reference` (the model's matrix, then
+        eq. 9 or its linear form); this method computes the same pixels with
+        the kernels of the package, from constants the camera computed when
+        it was made, in one pass over X that gives the pixels and the depths
+        together.
         """
         if not (type(model) is str and model == "perspective" and zbar is None and s is None and Xbar is None):
             _check_references(model, zbar, s, Xbar)
