@@ -52,6 +52,16 @@ def best_of(candidates, repeat):
     return best
 
 
+def repeated(fn, calls):
+    """A callable that calls `fn` `calls` times: one round of a call too short to time alone."""
+
+    def many():
+        for _ in range(calls):
+            fn()
+
+    return many
+
+
 def median(values):
     """Median of a non-empty sequence of floats."""
     return statistics.median(values)

@@ -29,7 +29,7 @@ to rounding), so a fast but wrong path cannot win.
 import numpy as np
 
 from benchmarks import report
-from benchmarks._timing import best_of
+from benchmarks._timing import best_of, repeated
 
 
 def make_scene(n, seed=0):
@@ -329,21 +329,13 @@ def run_per_call(repeat=7, seed=0):
     scene = make_scene(FEW_POINTS, seed)
     rows, raw = [], {}
     for name, ours, ref_name, ref, target in per_call_candidates(scene):
-        fns = {name: _repeated(ours, CALLS)}
+        fns = {name: repeated(ours, CALLS)}
         if ref is not None:
             np.testing.assert_allclose(ours(), ref(), rtol=1e-12)  # the same pixels, or the ratio means nothing
-            fns[ref_name] = _repeated(ref, CALLS)
+            fns[ref_name] = repeated(ref, CALLS)
         times = {k: v / CALLS for k, v in best_of(fns, repeat).items()}
         raw[name] = times
         ref_s = times.get(ref_name, CAMERA_BUDGET_S)
         rows.append(report.Row(f"per call, {FEW_POINTS} points", name, times[name], ref_name, ref_s, target,
                                extra={"fn": ours}))
     return rows, raw
-
-
-def _repeated(fn, calls):
-    def many():
-        for _ in range(calls):
-            fn()
-
-    return many

@@ -31,7 +31,7 @@ by being wrong.
 import numpy as np
 
 from benchmarks import report
-from benchmarks._timing import best_of
+from benchmarks._timing import best_of, repeated
 
 #: Largest accepted difference between camtheory and scipy (entries of size O(1)).
 ATOL = 1e-10
@@ -212,7 +212,7 @@ def run(n=100_000, repeat=7, seed=0):
         verify(ours, theirs, direction)
         fns = {our_name: ours, their_name: theirs}
         if calls > 1:
-            fns = {k: _repeated(f, calls) for k, f in fns.items()}
+            fns = {k: repeated(f, calls) for k, f in fns.items()}
         times = {k: v / calls for k, v in best_of(fns, repeat).items()}
         raw[direction] = times
         rows.append(
@@ -227,11 +227,3 @@ def run(n=100_000, repeat=7, seed=0):
             )
         )
     return rows, raw
-
-
-def _repeated(fn, calls):
-    def many():
-        for _ in range(calls):
-            fn()
-
-    return many

@@ -205,16 +205,6 @@ def axis_angle_to_quaternion(v, theta, shape):
 # ------------------------------------------------------------------------------- quaternions
 
 
-def quaternion_to_matrix_one(q):
-    """The notes' matrix (3, 3) of one unit quaternion q (4 floats)."""
-    q0, q1, q2, q3 = q
-    return np.array([
-        [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-        [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
-        [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
-    ])
-
-
 def matrix_to_quaternion(R):
     """Shepperd's method on blocks of validated rotations R (..., 3, 3); unit q (..., 4) with q0 >= 0.
 

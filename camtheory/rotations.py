@@ -408,7 +408,7 @@ def quaternion_to_matrix(q):
     """
     one = _kernels.floats(q, 4)
     if one is not None and (one := _kernels.unit_floats(one)) is not None:
-        return _kernels.quaternion_to_matrix_one(one)
+        return quaternion_to_matrix_reference(one)  # for one rotation the formula itself is the fast path
     q = _as_quaternion(q)
     q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     rows = [

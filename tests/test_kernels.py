@@ -336,9 +336,9 @@ def test_a_broken_batch_kernel_is_caught(monkeypatch):
 
 
 def test_a_broken_single_rotation_kernel_is_caught(monkeypatch):
-    q = quaternion_inputs(np.random.default_rng(0), n=20)
-    _broken(monkeypatch, _kernels_rotations, "quaternion_to_matrix_one", lambda R: R.T)
-    assert quaternion_matrix_error(q) > 0.1
+    axis, theta = axis_angle_inputs(np.random.default_rng(0), n=20)
+    _broken(monkeypatch, _kernels_rotations, "axis_angle_to_matrix_one", lambda R: R.T)
+    assert axis_angle_matrix_error(axis, theta) > 0.1
 
 
 def test_a_slightly_wrong_kernel_is_caught(monkeypatch):
