@@ -39,21 +39,22 @@ RANK_RTOL = 1e-13
 # ---------------------------------------------------------------------------------- perspective
 
 
-def _perspective_blocks(P, X, xlimit):
-    """The block loop of :func:`perspective`: pixels, lambda and reductions gathered on the way.
+def _perspective_blocks(P, X, xlimit, keep_lam):
+    """The block loop of :func:`perspective`: pixels and the reductions gathered on the way.
 
     Returns None as soon as a block has a coordinate above `xlimit` in size or a
     non-finite one (NaN fails the comparison), before the product could overflow;
-    otherwise ``(p, lam, xmax, lmin, lmax, finite)`` with ``finite`` False when
-    the sum of some block of p is not finite (a NaN or inf in p, or, rarely, an
-    overflowing sum of finite pixels: the caller then checks exactly).
+    otherwise ``(p, lam, xmax, lmin, finite)`` with ``lam`` None unless
+    `keep_lam`, and ``finite`` False when the sum of some block of p is not
+    finite (a NaN or inf in p, or, rarely, an overflowing sum of finite pixels:
+    the caller then checks exactly).
     """
     n = X.shape[0]
     A, t = P[:, :3].T, P[:, 3:]
     p = np.empty((n, 2))
-    lam = np.empty(n)
+    lam = np.empty(n) if keep_lam else None
     H = np.empty((3, min(n, BLOCK)))
-    xmax, lmin, lmax, finite = 0.0, math.inf, -math.inf, True
+    xmax, lmin, finite = 0.0, math.inf, True
     # One BLAS call writes h = P (X, 1)^T as contiguous rows (3, b) (through its transposed
     # view), then 1-D passes; no (N, 4) copy of X. Zero depths are reported by screen_depths,
     # hence no division warnings here.
@@ -61,21 +62,21 @@ def _perspective_blocks(P, X, xlimit):
         for a in range(0, n, BLOCK):
             Xb = X[a : a + BLOCK]
             b = a + len(Xb)
-            xb = max(float(Xb.max()), -float(Xb.min()))
+            xb = max(float(_max(Xb, None)), -float(_min(Xb, None)))
             if not xb <= xlimit:
                 return None
             xmax = max(xmax, xb)
             h = H[:, : len(Xb)]
             np.matmul(Xb, A, out=h.T)
             h += t
-            lb = lam[a:b]
-            lb[:] = h[2]
-            lmin, lmax = min(lmin, float(lb.min())), max(lmax, float(lb.max()))
+            lmin = min(lmin, float(_min(h[2])))
+            if keep_lam:
+                lam[a:b] = h[2]
             pb = p[a:b]
             np.divide(h[0], h[2], out=pb[:, 0])
             np.divide(h[1], h[2], out=pb[:, 1])
             finite = finite and math.isfinite(float(pb.sum()))
-    return p, lam, xmax, lmin, lmax, finite
+    return p, lam, xmax, lmin, finite
 
 
 def _perspective_small(P, X, pmax, return_mask):
@@ -115,7 +116,7 @@ def perspective(P, X, return_mask, stacklevel, pmax=None):
     out = None
     if pmax >= 1.0 / LARGE:
         # Fast path: no rescaling while max(|X|, 1) * max|P| stays below LARGE.
-        out = _perspective_blocks(P, X, LARGE / pmax if pmax <= LARGE else -1.0)
+        out = _perspective_blocks(P, X, LARGE / pmax if pmax <= LARGE else -1.0, return_mask)
     if out is None:
         check_finite(X, "X")
         xmax = max(float(X.max()), -float(X.min()))
@@ -125,8 +126,8 @@ def perspective(P, X, return_mask, stacklevel, pmax=None):
         if xmax > 1.0:
             e = exponent(xmax)
             X, P = np.ldexp(X, -e), np.column_stack([P[:, :3], np.ldexp(P[:, 3], -e)])
-        out = _perspective_blocks(P, X, math.inf)
-    p, lam, xmax, lmin, lmax, finite = out
+        out = _perspective_blocks(P, X, math.inf, return_mask)
+    p, lam, xmax, lmin, finite = out
     # Bound on the terms summed into lambda, the scale of its rounding error: first one bound
     # for the whole batch, which is cheap and clears almost every point ...
     p3 = P[2].tolist()
@@ -134,7 +135,9 @@ def perspective(P, X, return_mask, stacklevel, pmax=None):
     if return_mask is False and lmin > tol:
         in_front = None  # every point clearly in front and no mask wanted: nothing more to do
     else:
-        if not (lmin > tol or lmax < -tol) and np.any(np.abs(lam) <= tol):
+        if lam is None:  # (not kept by the loop: some depth is small, a rare case worth a second pass)
+            lam = X @ P[2, :3] + P[2, 3]
+        if not (lmin > tol or float(lam.max()) < -tol) and np.any(np.abs(lam) <= tol):
             # ... then, if some point is under it, the bound of each point's own terms.
             tol = ZERO_DEPTH_RTOL * (np.abs(X) @ np.abs(P[2, :3]) + abs(p3[3]))
         in_front = screen_depths(lam, tol, return_mask, stacklevel + 1)
