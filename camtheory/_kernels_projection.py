@@ -280,15 +280,19 @@ def linear(A, X, return_mask, stacklevel, origin=None):
 
 
 def centroid(X):
-    """Mean of the points X (N, 3): one BLAS pass; NaN or inf in X is reported as such."""
-    if len(X) <= SMALL:
-        c = np.add.reduce(X, 0)
-    else:
-        c = np.ones(len(X)) @ X  # a matrix-vector product: far faster than X.mean(axis=0) on (N, 3)
-    c /= len(X)
+    """Mean of the points X (N, 3), in one streaming pass; NaN or inf in X is reported as such."""
+    # X.sum(axis=0) on an (N, 3) array runs an inner loop of length 3 per point (about 40 times
+    # the time of X.max()). Read as rows of 256 points, (N / 256, 768), the reduction streams over
+    # long contiguous rows instead, and the 256 partial sums are added at the end.
+    n = len(X)
+    m = n - n % 256
+    c = np.add.reduce(X[m:], 0)
+    if m:
+        c += np.add.reduce(X[:m].reshape(-1, 768), 0).reshape(256, 3).sum(axis=0)
+    c /= n
     if not (math.isfinite(c[0]) and math.isfinite(c[1]) and math.isfinite(c[2])):
         check_finite(X, "X")
         # Finite points whose sum overflowed: the mean of the points scaled down (exactly).
         e = exponent(max(float(X.max()), -float(X.min())))
-        c = np.ldexp(np.ones(len(X)) @ np.ldexp(X, -e) / len(X), e)
+        c = np.ldexp(centroid(np.ldexp(X, -e)), e)
     return c
