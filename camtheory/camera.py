@@ -122,7 +122,7 @@ def exterior_matrix(R, T):
 def project_homogeneous(P, X, return_mask=False):
     """Project points with a 3x4 matrix: ``lambda (c, r, 1) = P (X, 1)`` (eq. 9).
 
-    The formula as the book writes it is :func:`project_homogeneous_reference`;
+    The formula as the book writes it is ``project_homogeneous_reference``;
     this function computes the same pixels with a blocked kernel and adds the
     checks and the depth rules.
 
@@ -677,7 +677,7 @@ class Camera:
 
         Notes
         -----
-        The formulas are :func:`project_reference` (the model's matrix, then
+        The formulas are ``project_reference`` (the model's matrix, then
         eq. 9 or its linear form); this method computes the same pixels with
         the kernels of the package, from constants the camera computed when
         it was made, in one pass over X that gives the pixels and the depths

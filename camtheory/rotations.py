@@ -317,7 +317,7 @@ def axis_angle_to_matrix(axis, theta):
 
     Notes
     -----
-    The formula as the book writes it is :func:`axis_angle_to_matrix_reference`.
+    The formula as the book writes it is ``axis_angle_to_matrix_reference``.
     The kernel computes the matrix from ``u = tan(theta / 4)`` (one
     trigonometric call) and the unnormalised quaternion ``(1 - u^2, 2 u w)``,
     which keeps tiny angles accurate and the result orthogonal to rounding.
@@ -332,12 +332,15 @@ def axis_angle_to_matrix(axis, theta):
 
 
 def axis_angle_to_matrix_reference(w, theta):
-    """Rodrigues' formula: ``R = cos(theta) I + (1 - cos(theta)) w w^T + sin(theta) [w]_x``.
+    """Rodrigues' formula, ``R = cos(theta) I + sin(theta) [w]_x + (1 - cos(theta)) w w^T``.
 
     One unit axis w (3,) and one angle theta.
     """
-    w_x = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])  # [w]_x v = w x v
-    return np.cos(theta) * np.eye(3) + (1 - np.cos(theta)) * np.outer(w, w) + np.sin(theta) * w_x
+    w_x = np.array([[0, -w[2], w[1]],
+                    [w[2], 0, -w[0]],
+                    [-w[1], w[0], 0]])  # the cross-product matrix: w_x @ v = w x v
+    I = np.eye(3)
+    return np.cos(theta) * I + np.sin(theta) * w_x + (1 - np.cos(theta)) * np.outer(w, w)
 
 
 def matrix_to_axis_angle(R):
@@ -445,7 +448,7 @@ def matrix_to_quaternion(R):
 
     Notes
     -----
-    Shepperd's method (:func:`matrix_to_quaternion_reference`): of
+    Shepperd's method (``matrix_to_quaternion_reference``): of
     ``4 q0^2 = 1 + tr R`` and ``4 qi^2 = 1 + 2 Rii - tr R`` the largest is
     picked, and the other components come from sums and differences of
     off-diagonal entries, so nothing divides by a small number.
