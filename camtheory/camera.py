@@ -184,7 +184,7 @@ def project_homogeneous_reference(P, X):
 
 
 def project_linear_reference(P, X):
-    """A linear model, eqs. 13, 15, 17: ``(c, r) = P[:2] (x, y, z, 1) / p34``, one depth for all points.
+    """A linear model (eqs. 13, 15, 17): ``(c, r) = P[:2] (x, y, z, 1) / p34``, one depth for all.
 
     P (3, 4) with last row ``(0, 0, 0, p34)``, X (N, 3); returns the pixels (N, 2).
     """

@@ -205,7 +205,7 @@ def euler_to_matrix(omega, phi, kappa):
 
 
 def euler_to_matrix_reference(omega, phi, kappa):
-    """The notes' ``R = Rx(omega) Ry(phi) Rz(kappa)``, three frame rotations multiplied (one rotation)."""
+    """The notes' ``R = Rx(omega) Ry(phi) Rz(kappa)``: three frame rotations multiplied."""
     cw, sw = np.cos(omega), np.sin(omega)
     cp, sp = np.cos(phi), np.sin(phi)
     ck, sk = np.cos(kappa), np.sin(kappa)
@@ -426,9 +426,9 @@ def quaternion_to_matrix_reference(q):
     """The notes' rotation matrix of one unit quaternion ``q = (q0, q1, q2, q3)``."""
     q0, q1, q2, q3 = q
     return np.array([
-        [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-        [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
-        [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
+        [q0**2 + q1**2 - q2**2 - q3**2, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
+        [2 * (q2 * q1 + q0 * q3), q0**2 - q1**2 + q2**2 - q3**2, 2 * (q2 * q3 - q0 * q1)],
+        [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0**2 - q1**2 - q2**2 + q3**2],
     ])
 
 
@@ -506,7 +506,7 @@ def axis_angle_to_quaternion(axis, theta):
 
 
 def axis_angle_to_quaternion_reference(w, theta):
-    """The notes' ``q = (cos(theta/2), w sin(theta/2))`` of one unit axis w (3,) and angle theta."""
+    """The notes' ``q = (cos(theta/2), w sin(theta/2))``, one unit axis w (3,) and angle theta."""
     return np.concatenate([[np.cos(theta / 2)], np.sin(theta / 2) * np.asarray(w)])
 
 
@@ -647,10 +647,11 @@ def slerp(q0, q1, t):
 
 
 def slerp_reference(q0, q1, t):
-    """``(sin((1 - t) Omega) q0 + sin(t Omega) q1) / sin(Omega)``, Omega the angle between unit q0 and q1.
+    """Slerp, ``(sin((1 - t) Omega) q0 + sin(t Omega) q1) / sin(Omega)``.
 
-    One pair of quaternions, ``q1`` flipped to ``-q1`` first when ``q0 . q1 < 0``
-    (the short way round); Omega must not be 0.
+    Omega is the angle between the unit quaternions q0 and q1 (one pair),
+    ``q1`` flipped to ``-q1`` first when ``q0 . q1 < 0`` (the short way
+    round); Omega must not be 0.
     """
     q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
     if q0 @ q1 < 0:
