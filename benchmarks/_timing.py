@@ -52,6 +52,33 @@ def best_of(candidates, repeat):
     return best
 
 
+def best_single_call(candidates, calls):
+    """Best time of one call of each candidate over `calls` rounds, interleaved, garbage collector off.
+
+    For calls of microseconds: the rounds are as short as the calls, so a burst of load on a
+    shared machine spoils a few of them, not all, and every candidate has the same chance
+    of a clean round whatever its length (rounds of many calls would favour the shorter one).
+    """
+    if not (isinstance(calls, int) and calls >= 1):
+        raise ValueError(f"calls must be an integer >= 1, got {calls!r}")
+    best = {name: float("inf") for name in candidates}
+    clock = time.perf_counter
+    gc_was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for _ in range(calls):
+            for name, fn in candidates.items():
+                t0 = clock()
+                fn()
+                t = clock() - t0
+                if t < best[name]:
+                    best[name] = t
+    finally:
+        if gc_was_enabled:
+            gc.enable()
+    return best
+
+
 def repeated(fn, calls):
     """A callable that calls `fn` `calls` times: one round of a call too short to time alone."""
 

@@ -29,7 +29,7 @@ to rounding), so a fast but wrong path cannot win.
 import numpy as np
 
 from benchmarks import report
-from benchmarks._timing import best_of, repeated
+from benchmarks._timing import best_of, best_single_call
 
 
 def make_scene(n, seed=0):
@@ -325,15 +325,15 @@ def per_call_candidates(scene):
 
 
 def run_per_call(repeat=7, seed=0):
-    """Per-call times on :data:`FEW_POINTS` points (each round :data:`CALLS` calls); return (rows, raw)."""
+    """Per-call times on :data:`FEW_POINTS` points (best single call of ``CALLS * repeat``); return (rows, raw)."""
     scene = make_scene(FEW_POINTS, seed)
     rows, raw = [], {}
     for name, ours, ref_name, ref, target in per_call_candidates(scene):
-        fns = {name: repeated(ours, CALLS)}
+        fns = {name: ours}
         if ref is not None:
             np.testing.assert_allclose(ours(), ref(), rtol=1e-12)  # the same pixels, or the ratio means nothing
-            fns[ref_name] = repeated(ref, CALLS)
-        times = {k: v / CALLS for k, v in best_of(fns, repeat).items()}
+            fns[ref_name] = ref
+        times = best_single_call(fns, CALLS * repeat)
         raw[name] = times
         ref_s = times.get(ref_name, CAMERA_BUDGET_S)
         rows.append(report.Row(f"per call, {FEW_POINTS} points", name, times[name], ref_name, ref_s, target,

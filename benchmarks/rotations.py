@@ -19,8 +19,8 @@ slerp                  ``slerp(q0, q1, t)``                            ``r0 * Ro
 
 Sizes: a batch of n, or, for n = 1, one rotation given without a batch axis
 (``q`` of shape (4,), ``R`` of shape (3, 3), ``theta`` a float), the way a
-user converts a single pose; one call is then too short to time alone, so
-each round times :data:`SINGLE_CALLS` calls.
+user converts a single pose; one call then takes microseconds, and the
+figure is the best single call of ``SINGLE_CALLS * repeat`` (interleaved).
 
 The notes' Euler matrix ``Rx(omega) Ry(phi) Rz(kappa)`` is built from
 passive (frame) rotations, hence the ``inv()`` on the scipy side.
@@ -31,7 +31,7 @@ by being wrong.
 import numpy as np
 
 from benchmarks import report
-from benchmarks._timing import best_of, repeated
+from benchmarks._timing import best_of, best_single_call
 
 #: Largest accepted difference between camtheory and scipy (entries of size O(1)).
 ATOL = 1e-10
@@ -211,9 +211,7 @@ def run(n=100_000, repeat=7, seed=0):
         our_name, ours, their_name, theirs = candidates(batch, direction)
         verify(ours, theirs, direction)
         fns = {our_name: ours, their_name: theirs}
-        if calls > 1:
-            fns = {k: repeated(f, calls) for k, f in fns.items()}
-        times = {k: v / calls for k, v in best_of(fns, repeat).items()}
+        times = best_single_call(fns, calls * repeat) if calls > 1 else best_of(fns, repeat)
         raw[direction] = times
         rows.append(
             report.Row(

@@ -158,19 +158,19 @@ def check_projection_rank(P, name="P"):
         raise ValueError(
             f"{name} must have a nonzero last row (it gives the depth lambda of every point), got {rows[2]}"
         )
-    sizes = [max(abs(x) for x in row) for row in rows]
+    sizes = [max(map(abs, row)) for row in rows]
     if not all(sizes):
         raise ValueError(f"{name} must have rank 3 (a camera), got a zero row {sizes.index(0.0)}")
     # The rank does not change when rows (pixel units) or the last column (the unit of X) are
     # scaled: equilibrate both, so that a large translation does not pass for a small minor.
     B = [[x / size for x in row] for row, size in zip(rows, sizes)]
-    left, last = max(abs(x) for row in B for x in row[:3]), max(abs(row[3]) for row in B)
+    left, last = max(max(map(abs, row[:3])) for row in B), max(abs(row[3]) for row in B)
     if left == 0:
         raise ValueError(f"{name} must have rank 3 (a camera), got a zero left 3x3 block (rank 1)")
     if last > 0:
         for row in B:
             row[3] *= left / last
-    B = [[x / max(abs(y) for y in row) for x in row] for row in B]  # rows at unit size again
+    B = [[x / m for x in row] for row, m in ((row, max(map(abs, row))) for row in B)]  # rows at unit size again
     minors = [det3([[row[j] for j in cols] for row in B]) for cols in ((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2))]
     # Hadamard: no minor exceeds the product of the row norms; rounding alone leaves about 1e-16 of it.
     relative = max(abs(m) for m in minors) / math.prod(math.hypot(*row) for row in B)
