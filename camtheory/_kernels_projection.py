@@ -240,6 +240,12 @@ def linear(A, X, return_mask, stacklevel, origin=None):
     p = np.empty((n, 2))
     zc = np.empty(n) if return_mask is True else None
     H = np.empty((3, min(n, BLOCK)))
+    # X - origin goes into one buffer reused by every block (a fresh block-sized temporary would
+    # be fresh memory, page faults included, each time).
+    Xo = np.empty((min(n, BLOCK), 3)) if origin is not None else None
+    # (N, 3) minus a (3,) row runs an inner loop of length 3 per point; as rows of 256 points
+    # minus the origin repeated 256 times, the loop streams.
+    wide = np.tile(origin, 256) if origin is not None else None
     zmin, xmax, finite = math.inf, 0.0, True
     for a in range(0, n, BLOCK):
         Xb = X[a : a + BLOCK]
@@ -250,7 +256,12 @@ def linear(A, X, return_mask, stacklevel, origin=None):
             check_finite(X, "X")
         xmax = max(xmax, xb)
         if origin is not None:
-            Xb = Xb - origin
+            xo = Xo[: len(Xb)]
+            if len(Xb) % 256 == 0:
+                np.subtract(Xb.reshape(-1, 768), wide, out=xo.reshape(-1, 768))
+            else:
+                np.subtract(Xb, origin, out=xo)
+            Xb = xo
         np.matmul(Xb, M, out=h.T)
         h += t
         pb = p[a : a + len(Xb)].T
