@@ -17,6 +17,7 @@ converted: ``True`` read as 1.0, ``"2"`` read as 2.0 or ``1 + 1j`` losing its
 imaginary part would each be a silent wrong answer.
 """
 
+import math
 import numbers
 
 import numpy as np
@@ -107,6 +108,10 @@ def as_float_array(a, name, allow_bool=False):
 
 def check_finite(arr, name):
     """Raise ValueError if `arr` holds NaN or infinity."""
+    # A NaN or an infinity makes the sum non-finite: one reduction and no boolean temporary in
+    # the common case. (A non-finite sum of finite entries, an overflow, goes to the exact test.)
+    if type(arr) is np.ndarray and arr.dtype == np.float64 and math.isfinite(arr.sum()):
+        return arr
     if not np.all(np.isfinite(arr)):
         bad = int(np.size(arr) - np.count_nonzero(np.isfinite(arr)))
         raise ValueError(f"{name} must be finite, got {bad} NaN or infinite value(s)")
@@ -182,6 +187,9 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
         finiteness itself on the way (with :func:`check_finite`, for the same
         error), such as the blocked projection.
     """
+    if type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2 and X.shape[1] == dim and len(X):
+        # The common case, a float64 array of points: nothing to convert.
+        return check_finite(X, name) if finite else X
     arr = as_float_array(X, name)
     if arr.ndim == 1 and arr.shape == (dim,):
         arr = arr[None, :]
@@ -194,6 +202,16 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
 
 def as_scalar(x, name, nonzero=False, positive=False):
     """Return `x` as a finite Python float, optionally required to be nonzero or positive."""
+    if type(x) is float or (type(x) is int and -(2**53) <= x <= 2**53):
+        # Plain Python numbers (bool is a subclass of int, not int itself): no array needed.
+        val = float(x)
+        if not math.isfinite(val):
+            raise ValueError(f"{name} must be finite, got 1 NaN or infinite value(s)")
+        if positive and not val > 0:
+            raise ValueError(f"{name} must be positive, got {val}")
+        if nonzero and val == 0:
+            raise ValueError(f"{name} must be nonzero, got {val}")
+        return val
     arr = as_float_array(x, name)
     if arr.shape != ():
         raise ValueError(f"{name} must be a scalar, got shape {arr.shape}")
@@ -246,6 +264,9 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     The matrix is not silently orthogonalised.
     """
     R = as_array(R, name, (3, 3), allow_batch=allow_batch)
+    if R.shape == (3, 3):
+        _check_one_rotation(R.tolist(), name, atol)
+        return R
     # Entries of a rotation are at most 1 in size; larger ones are refused before R^T R, which
     # would overflow (to inf, or to NaN, which compares False with any tolerance).
     big = float(np.abs(R).max(initial=0.0))
@@ -262,6 +283,58 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     if np.any(det < 0):
         raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {float(np.min(det)):.6g} (a reflection)")
     return R
+
+
+def rotation_rows(R, name="R", atol=ROTATION_ATOL):
+    """One rotation matrix as nested lists of floats (rows), checked as :func:`as_rotation` checks it.
+
+    A float64 array or nested lists of floats go straight to plain-float checks
+    (a camera is made in microseconds); anything else through :func:`as_rotation`.
+    """
+    rows = None
+    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
+        rows = R.tolist()
+    elif type(R) is list and len(R) == 3 and all(type(r) is list and len(r) == 3 for r in R):
+        if all(type(x) is float for r in R for x in r):
+            rows = [list(r) for r in R]
+    if rows is None or not all(math.isfinite(x) for r in rows for x in r):
+        return as_rotation(R, name, atol, allow_batch=False).tolist()
+    _check_one_rotation(rows, name, atol)
+    return rows
+
+
+def vector_floats(v, name, n):
+    """A finite vector of `n` entries as a list of floats (float64 arrays and lists of floats directly)."""
+    if type(v) is np.ndarray and v.shape == (n,) and v.dtype == np.float64:
+        out = v.tolist()
+    elif type(v) is list and len(v) == n and all(type(x) is float for x in v):
+        out = list(v)
+    else:
+        return as_array(v, name, (n,), allow_batch=False).tolist()
+    if not all(math.isfinite(x) for x in out):
+        check_finite(np.asarray(out), name)
+    return out
+
+
+def _check_one_rotation(r, name, atol):
+    """:func:`as_rotation` for one finite matrix given as nested lists: plain floats, no numpy calls."""
+    big = max(abs(x) for row in r for x in row)
+    if big > 2.0:
+        raise ValueError(
+            f"{name} must be orthonormal (R^T R = I to within {atol:g}), got an entry of size {big:.3g} (> 1)"
+        )
+    err = 0.0
+    for j in range(3):
+        for k in range(j, 3):
+            g = r[0][j] * r[0][k] + r[1][j] * r[1][k] + r[2][j] * r[2][k] - (j == k)
+            err = max(err, abs(g))
+    if not err <= atol:
+        raise ValueError(f"{name} must be orthonormal (R^T R = I to within {atol:g}), got a deviation of {err:.3g}")
+    det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+           - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+           + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
+    if det < 0:
+        raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {det:.6g} (a reflection)")
 
 
 def broadcast_shapes(shapes, what="shapes"):
@@ -297,7 +370,7 @@ def focal_products(f, sx, sy):
     products = []
     for name, value in (("sx", sx), ("sy", sy)):
         prod = f * value
-        if not np.isfinite(prod) or prod == 0:
+        if not math.isfinite(prod) or prod == 0:
             raise ValueError(
                 f"f and {name} must have a product f {name} (an entry of W) that is finite and nonzero in "
                 f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {prod:g}"
