@@ -21,5 +21,6 @@ parts:
       - file: book/notation
       - file: book/conventions
       - file: book/errata
+      - file: book/ledger
       - file: book/api
       - file: book/references
