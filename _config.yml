@@ -34,6 +34,7 @@ sphinx:
   local_extensions:
     camtheory_sphinx: book/_ext
     interactive_views: book/_ext
+    equation_numbers: book/_ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

@@ -458,7 +458,7 @@ def test_chasles_agrees_with_numeric_conic_cross_ratio(rng):
 def test_thin_lens_and_pinhole_agree_with_numeric_pinhole(rng):
     F = rng.uniform(10, 100)
     zo = rng.uniform(2 * F, 100 * F, size=10)
-    zi = evaluate(pinhole.image_distance(), {C.f: F, pinhole.zo: zo})
+    zi = evaluate(pinhole.image_distance(), {pinhole.f_lens: F, pinhole.zo: zo})
     np.testing.assert_allclose(zi, num_pinhole.thin_lens_image_distance(F, zo), rtol=1e-13)
     Xc = np.column_stack([rng.normal(size=10), rng.normal(size=10), rng.uniform(1, 5, size=10)])
     vals = {C.f: F, C.xc: Xc[:, 0], C.yc: Xc[:, 1], C.zc: Xc[:, 2]}

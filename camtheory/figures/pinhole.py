@@ -260,11 +260,12 @@ CYCLE_RAYS = ("#E69F00", "#000000", "#56B4E9")
 
 
 def thin_lens_figure(focal_lengths_mm=(8.0, 25.0, 50.0), zo_range_m=(0.1, 100.0)):
-    """Image distance of a thin lens against object distance, and its excess over f.
+    """Image distance of a thin lens against object distance, and its excess over the focal length.
 
+    The lens's focal length is written f_lens throughout (the pinhole model's f is the image distance zi).
     Left: ``zi`` (mm) against ``zo`` (m, log scale) for each focal length,
     with the focal length as a dashed asymptote. Right: the relative excess
-    ``(zi - f) / f = f / (zo - f)`` against ``zo / f`` (log-log), the error
+    ``(zi - f_lens) / f_lens = f_lens / (zo - f_lens)`` against ``zo / f_lens`` (log-log), the error
     made by taking the pinhole's image distance equal to the focal length;
     the 1 % and 5 % levels are marked.
 
@@ -289,25 +290,26 @@ def thin_lens_figure(focal_lengths_mm=(8.0, 25.0, 50.0), zo_range_m=(0.1, 100.0)
     if not hi > lo:
         raise ValueError(f"zo_range_m must be (low, high) with high > low, got {zo_range_m!r}")
     zo_mm = np.geomspace(lo, hi, 400) * 1000.0
-    ratio = np.geomspace(2.0, 1e4, 400)  # zo / f
+    ratio = np.geomspace(2.0, 1e4, 400)  # zo / f_lens
     with style():
         fig, (ax1, ax2) = new_figure(1, 2, height=3.8)
         for k, fmm in enumerate(focal):
             zo = zo_mm[zo_mm > 1.05 * fmm]
             zi = pinhole.thin_lens_image_distance(fmm, zo)
-            line, = ax1.plot(zo / 1000.0, zi, label=f"f = {fmm:g} mm")
+            line, = ax1.plot(zo / 1000.0, zi, label=f"$f_\\mathrm{{lens}}$ = {fmm:g} mm")
             ax1.axhline(fmm, color=line.get_color(), ls="--", lw=1)
         ax1.set_xscale("log")
         ax1.set_ylim(0, 2.2 * focal.max())
-        ax1.legend(title="dashed: $z_i = f$")
-        label(ax1, "object distance $z_o$ (m)", "image distance $z_i$ (mm)", "Image distance falls to f")
+        ax1.legend(title="dashed: $z_i = f_\\mathrm{lens}$")
+        label(ax1, "object distance $z_o$ (m)", "image distance $z_i$ (mm)", "Image distance falls to $f_\\mathrm{lens}$")
         excess = pinhole.image_distance_excess(1.0, ratio)
         ax2.loglog(ratio, 100 * excess, color=COLORS["error"])
         for level in (5, 1):
             ax2.axhline(level, color=COLORS["guide"], ls=":", lw=1)
-            zo_level = 1 + 100 / level  # f / (zo - f) = level %
+            zo_level = 1 + 100 / level  # f_lens / (zo - f_lens) = level %
             ax2.plot(zo_level, level, "o", color="black", ms=4)
-            ax2.annotate(f"{level} % at $z_o = {zo_level:.0f}\\,f$", (zo_level, level), xytext=(8, 6),
+            ax2.annotate(f"{level} % at $z_o = {zo_level:.0f}\\,f_\\mathrm{{lens}}$", (zo_level, level), xytext=(8, 6),
                          textcoords="offset points")
-        label(ax2, "$z_o / f$", "$(z_i - f)/f$ (%)", "Excess of $z_i$ over $f$")
+        label(ax2, "$z_o / f_\\mathrm{lens}$", "$(z_i - f_\\mathrm{lens})/f_\\mathrm{lens}$ (%)",
+              "Excess of $z_i$ over $f_\\mathrm{lens}$")
     return fig

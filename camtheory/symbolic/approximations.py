@@ -136,9 +136,11 @@ def _orth():
 
 
 def orthographic():
-    """Orthographic projection: divide eq. 10 by z_c and set f / z_c = 1 (eqs. 14-15).
+    """Orthographic projection (eqs. 14-15): weak perspective over zbar_c, its constant f / zbar_c taken as 1.
 
-    With the factor f / z_c equal to 1 the image coordinates are the camera
+    (The notes divide eq. 10 by z_c and put f / z_c = 1, which for every point
+    would mean z_c = f; only the one constant factor of weak perspective can be
+    given a value.) With that factor equal to 1 the image coordinates are the camera
     coordinates themselves, u = x_c and v = y_c: the rays are parallel to the
     optical axis and the image has the size of the object (before the pixel
     scaling s_x, s_y). The result equals the weak-perspective matrix divided

@@ -3,8 +3,8 @@
 The image of a point is where its ray through the centre of projection meets
 the image plane: the plane z_c = -f behind the centre for the physical
 pinhole (inverted image), the plane z_c = +f in front of it for the
-computer-vision model. The thin-lens equation 1/f = 1/z_o + 1/z_i relates the
-focal length f of a lens to the image distance z_i, which is what the
+computer-vision model. The thin-lens equation 1/f_lens = 1/z_o + 1/z_i relates
+the focal length f_lens of a lens to the image distance z_i, which is what the
 pinhole model's "f" really is.
 """
 
@@ -14,9 +14,11 @@ import sympy as sp
 
 from ._core import assert_equal, assert_true, eq, f, u, v, xc, yc, zc
 
-__all__ = ["pinhole", "check_pinhole", "thin_lens", "check_thin_lens", "zo", "zi", "image_distance"]
+__all__ = ["pinhole", "check_pinhole", "thin_lens", "check_thin_lens", "zo", "zi", "f_lens", "image_distance"]
 
 zo = sp.Symbol("z_o", positive=True)
+#: The focal length of a thin lens: not the pinhole model's f, which is the image distance z_i.
+f_lens = sp.Symbol(r"f_\mathrm{lens}", positive=True)
 zi = sp.Symbol("z_i", real=True)
 _k = sp.Symbol("k", real=True)  # ray parameter
 
@@ -68,58 +70,57 @@ def check_pinhole():
 
 @lru_cache(maxsize=None)
 def image_distance():
-    """z_i solved from the thin-lens equation 1/f = 1/z_o + 1/z_i: f z_o / (z_o - f)."""
-    sol = sp.solve(sp.Eq(1 / f, 1 / zo + 1 / zi), zi)
+    """z_i solved from the thin-lens equation 1/f_lens = 1/z_o + 1/z_i: f_lens z_o / (z_o - f_lens)."""
+    sol = sp.solve(sp.Eq(1 / f_lens, 1 / zo + 1 / zi), zi)
     assert_true(len(sol) == 1, f"the thin-lens equation should have one solution for z_i, got {sol}")
     return sol[0]
 
 
 def thin_lens():
-    """The image distance of a thin lens and how close it is to the focal length.
+    """The image distance of a thin lens and how close it is to the lens's focal length f_lens.
 
-    Solving 1/f = 1/z_o + 1/z_i for the image distance gives
-    z_i = f z_o / (z_o - f). The excess over the focal length is
-    z_i - f = f^2 / (z_o - f), so (z_i - f) / f = f / (z_o - f), which is
-    f / z_o + (f / z_o)^2 + ... for a far object: the image distance tends to
-    f, and is within 1 % of it once the object is 100 focal lengths away.
+    The lens's focal length is its own symbol, ``f_lens``, not the pinhole model's f (which is the image
+    distance z_i). Solving 1/f_lens = 1/z_o + 1/z_i for the image distance gives
+    z_i = f_lens z_o / (z_o - f_lens). The excess over the focal length is z_i - f_lens = f_lens^2 / (z_o - f_lens),
+    so (z_i - f_lens) / f_lens = f_lens / (z_o - f_lens), which is f_lens / z_o + (f_lens / z_o)^2 + ... for a
+    far object (a series in 1/z_o about z_o = infinity): the image distance tends to f_lens, and is within 1 %
+    of it once the object is 100 focal lengths away.
 
     Returns
     -------
     dict of str to sympy objects
-        ``"lens"``: the thin-lens equation; ``"z_i"``: Eq(z_i, f z_o / (z_o - f));
-        ``"excess"``: Eq((z_i - f)/f, f / (z_o - f)); ``"rho"``: Eq(rho, f / z_o);
-        ``"series"``: Eq((z_i - f)/f, series in rho); ``"limit"``: Eq(lim z_i, f).
+        ``"lens"``: the thin-lens equation; ``"z_i"``: Eq(z_i, f_lens z_o / (z_o - f_lens));
+        ``"excess"``: Eq((z_i - f_lens)/f_lens, f_lens / (z_o - f_lens));
+        ``"series"``: Eq((z_i - f_lens)/f_lens, its series in 1/z_o); ``"limit"``: Eq(lim z_i, f_lens).
     """
     zi_expr = image_distance()
-    rho = sp.Symbol("rho", positive=True)  # f / z_o
-    excess = sp.cancel((zi_expr - f) / f)
-    series = sp.series(excess.subs(zo, f / rho), rho, 0, 4)
+    excess = sp.cancel((zi_expr - f_lens) / f_lens)
+    series = sp.series(excess, zo, sp.oo, 4)
     # Displayed in the forms proved by check_thin_lens (sympy's own normal form puts f - z_o first).
     return {
-        "lens": eq(1 / f, 1 / zo + 1 / zi),
-        "z_i": eq(zi, sp.Mul(f * zo, sp.Pow(zo - f, -1), evaluate=False)),
-        "excess": eq((zi - f) / f, sp.Mul(f, sp.Pow(zo - f, -1), evaluate=False)),
-        "rho": eq(rho, f / zo),
-        "series": eq((zi - f) / f, series),
+        "lens": eq(1 / f_lens, 1 / zo + 1 / zi),
+        "z_i": eq(zi, sp.Mul(f_lens * zo, sp.Pow(zo - f_lens, -1), evaluate=False)),
+        "excess": eq((zi - f_lens) / f_lens, sp.Mul(f_lens, sp.Pow(zo - f_lens, -1), evaluate=False)),
+        "series": eq((zi - f_lens) / f_lens, series),
         "limit": eq(sp.Limit(zi, zo, sp.oo), sp.limit(zi_expr, zo, sp.oo)),
     }
 
 
 @lru_cache(maxsize=None)  # a proof is deterministic: run it once per process
 def check_thin_lens():
-    """Prove z_i = f z_o / (z_o - f), (z_i - f)/f = f/(z_o - f) = f/z_o + O((f/z_o)^2), z_i -> f, and 1 % at z_o = 101 f.
+    """Prove z_i = f_lens z_o / (z_o - f_lens), its excess f_lens/(z_o - f_lens) = f_lens/z_o + O(1/z_o^2), z_i -> f_lens, and 1 % at z_o = 101 f_lens.
 
     Returns True; raises AssertionError naming the failed identity.
     """
+    F = f_lens
     zi_expr = image_distance()
-    assert_equal(zi_expr, f * zo / (zo - f), "thin-lens image distance")
-    assert_equal(1 / zo + 1 / zi_expr, 1 / f, "the solution satisfies the thin-lens equation")
-    assert_equal((zi_expr - f) / f, f / (zo - f), "relative excess of z_i over f")
-    rho = sp.Symbol("rho", positive=True)
-    series = sp.series(((zi_expr - f) / f).subs(zo, f / rho), rho, 0, 3).removeO()
-    assert_equal(series, rho + rho**2, "relative excess = f/z_o + (f/z_o)^2 + ...")
-    assert_equal(sp.limit(zi_expr, zo, sp.oo), f, "z_i -> f for a far object")
-    assert_equal(((zi_expr - f) / f).subs(zo, 101 * f), sp.Rational(1, 100), "1 % excess at z_o = 101 f")
+    assert_equal(zi_expr, F * zo / (zo - F), "thin-lens image distance")
+    assert_equal(1 / zo + 1 / zi_expr, 1 / F, "the solution satisfies the thin-lens equation")
+    assert_equal((zi_expr - F) / F, F / (zo - F), "relative excess of z_i over f_lens")
+    series = sp.series((zi_expr - F) / F, zo, sp.oo, 3).removeO()
+    assert_equal(series, F / zo + F**2 / zo**2, "relative excess = f_lens/z_o + (f_lens/z_o)^2 + ...")
+    assert_equal(sp.limit(zi_expr, zo, sp.oo), F, "z_i -> f_lens for a far object")
+    assert_equal(((zi_expr - F) / F).subs(zo, 101 * F), sp.Rational(1, 100), "1 % excess at z_o = 101 f_lens")
     # 50 mm lens focused at 5 m: z_i = 50.505... mm.
-    assert_equal(zi_expr.subs({f: 50, zo: 5000}), sp.Rational(5000, 99), "50 mm lens at 5 m")
+    assert_equal(zi_expr.subs({F: 50, zo: 5000}), sp.Rational(5000, 99), "50 mm lens at 5 m")
     return True

@@ -45,10 +45,10 @@ def _exact_rotation():
 def check_focal_length():
     """Prove z_i = f_L z_o / (z_o - f_L) exceeds the focal length for every finite object distance."""
     pinhole.check_thin_lens()
-    zi = pinhole.image_distance()
-    # z_i equals the focal length only for an object at infinity: z_i - f = f^2/(z_o - f) > 0.
-    assert_equal(zi - f, f**2 / (pinhole.zo - f), "z_i - f = f^2 / (z_o - f)")
-    assert_true(sp.solve(sp.Eq(zi, f), pinhole.zo) == [], "z_i = f has no finite solution z_o")
+    zi, fl = pinhole.image_distance(), pinhole.f_lens
+    # z_i equals the focal length only for an object at infinity: z_i - f_L = f_L^2/(z_o - f_L) > 0.
+    assert_equal(zi - fl, fl**2 / (pinhole.zo - fl), "z_i - f_L = f_L^2 / (z_o - f_L)")
+    assert_true(sp.solve(sp.Eq(zi, fl), pinhole.zo) == [], "z_i = f_L has no finite solution z_o")
     return True
 
 
@@ -252,20 +252,33 @@ def check_quaternion_sign():
 
 
 def check_conic_type_changes():
-    """Prove a homography can map the unit circle to a hyperbola (an exact example)."""
-    C = sp.diag(1, 1, -1)
-    # Sends the line x = -1/2, which cuts the circle, to infinity.
-    H = sp.Matrix([[1, 0, 0], [0, 1, 0], [1, 0, sp.Rational(1, 2)]])
+    """Prove a circle's image type is decided by the curve meeting the focal plane, not by the circle's plane.
+
+    The circle of radius 1 centred at (0, 1, d) in the plane y = 1 (a plane that meets the focal plane z_c = 0
+    for every d) is seen by u = x_c/z_c, v = y_c/z_c. In plane coordinates (p, q) = (x_c, z_c) it is
+    p^2 + (q - d)^2 = 1, and the plane-to-image homography maps (p, q, 1) to (p, 1, q). The image conic's 2x2
+    block has determinant d^2 - 1: an ellipse for d > 1 (the curve in front of the focal plane), a parabola
+    at d = 1 (the curve touches it) and a hyperbola for 0 < d < 1 (the curve crosses it).
+    """
+    d = sp.Symbol("d", positive=True)
+    C = sp.Matrix([[1, 0, 0], [0, 1, -d], [0, -d, d**2 - 1]])
+    H = sp.Matrix([[1, 0, 0], [0, 0, 1], [0, 1, 0]])
     Hi = H.inv()
     C2 = Hi.T * C * Hi
-    assert_true(C[:2, :2].det() > 0, "the circle is an ellipse: det of its 2x2 block > 0")
-    assert_true(C2[:2, :2].det() < 0, "its image is a hyperbola: det of the 2x2 block < 0")
-    assert_true(C2.det() != 0, "and still a non-degenerate conic")
+    block = sp.factor(C2[:2, :2].det())
+    assert_equal(block, d**2 - 1, "det of the image conic's 2x2 block")
+    t = sp.Symbol("t", real=True)
+    nearest = sp.minimum(d + sp.sin(t), t, sp.Interval(0, 2 * sp.pi))
+    assert_equal(nearest, d - 1, "nearest depth of the circle's points")
+    for value, kind, sign in ((2, "ellipse", 1), (1, "parabola", 0), (sp.Rational(1, 2), "hyperbola", -1)):
+        assert_true(sp.sign(block.subs(d, value)) == sign, f"d = {value}: the image is a {kind}")
+        assert_true(sp.sign(nearest.subs(d, value)) == sign, f"d = {value}: the curve's nearest depth has sign {sign}")
+        assert_true(C2.subs(d, value).det() != 0, f"d = {value}: the image is a non-degenerate conic")
     return True
 
 
 def check_ground_plane_needs_five_points():
-    """Show numerically that four collinear points keep their cross ratio on or off the ground, five coplanar do not."""
+    """Show numerically: four collinear points keep their cross ratio on or off the ground; five points tell a plane, if the camera translates."""
     import numpy as np
 
     from camtheory import Camera, invariants
@@ -284,6 +297,13 @@ def check_ground_plane_needs_five_points():
     on, off = ([five_point_invariants(c.project(X)) for c in views] for X in (floor, raised))
     assert_true(np.allclose(on[0], on[1], rtol=1e-9), "five floor points: both invariants equal in two views")
     assert_true(np.abs(off[0] - off[1]).max() > 0.05, "one point off the floor: the invariants change")
+    # ... but only because the camera translated: turned about its own centre (X_c' = Q X_c), the camera maps
+    # every point, on the floor or not, by the one homography W Q W^-1, so the invariants stay fixed for any five.
+    Q = euler_to_matrix(0.15, -0.25, 0.1)
+    turned = Camera(800, 1, 1, 320, 240, Q @ views[0].R, Q @ views[0].T)
+    assert_true(np.allclose(turned.center, views[0].center), "the turned camera has the same centre")
+    still = five_point_invariants(turned.project(raised))
+    assert_true(np.allclose(still, off[0], rtol=1e-9), "pure rotation: the off-floor set keeps its invariants too")
     # Four collinear points off the floor keep their cross ratio too, so four points cannot test the plane.
     t = np.array([0.0, 1.0, 1.7, 3.2])[:, None]
     line = np.array([0.0, 0.0, 0.2]) + t * np.array([0.3, 0.2, 0.5])

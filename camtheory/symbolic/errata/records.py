@@ -27,7 +27,7 @@ from .proofs import (
     check_weak_rule,
 )
 
-__all__ = ["KINDS", "Erratum", "ERRATA"]
+__all__ = ["KINDS", "Erratum", "ERRATA", "WRONG_PHRASES"]
 
 KINDS = ("error", "inconsistency", "ambiguity")
 
@@ -407,12 +407,18 @@ ERRATA = (
         section="Perspective Projection Invariants",
         equation="",
         notes=r"3-D conics project to 2-D conics, though a circle may no longer be a circle.",
-        correct=r"The image of a conic is a conic, but its type can change: an ellipse (or circle) can become a "
-                r"parabola or a hyperbola when its plane meets the camera's focal plane, i.e. when part of the curve "
-                r"lies behind the camera. If the conic's plane passes through the centre of projection, the image "
-                r"degenerates to a line segment.",
+        correct=r"The image of a conic is a conic, but its type can change. An ellipse (or circle) images as an "
+                r"ellipse when the whole curve lies in front of the camera's focal plane (the plane through the centre "
+                r"of projection parallel to the image plane), as a parabola when the curve touches that plane, and as a "
+                r"hyperbola when the curve crosses it, part of it lying behind the camera. It is the curve that must "
+                r"meet the focal plane, not the plane the curve lies in: a circle on a tilted floor, whose plane meets "
+                r"the focal plane, still images as an ellipse. If the conic's plane passes through the centre of "
+                r"projection, the image degenerates to a line segment.",
         explanation=r"A homography $H$ maps a conic $C$ to $H^{-T} C H^{-1}$; the sign of the determinant of its "
-                    r"$2\times 2$ block, which decides ellipse versus hyperbola, is not preserved.",
+                    r"$2\times 2$ block decides ellipse ($+$), parabola (0) or hyperbola ($-$). For the unit circle "
+                    r"centred at $(0, 1, d)$ in the plane $y_c = 1$, which meets the focal plane $z_c = 0$ for every "
+                    r"$d$, that determinant is $d^2 - 1$, and the circle's nearest depth is $d - 1$: the two have the "
+                    r"same sign.",
         check=check_conic_type_changes,
         kind="ambiguity",
     ),
@@ -425,11 +431,15 @@ ERRATA = (
         correct=r"The cross ratio of four collinear points is the same in every view whether or not the points lie on "
                 r"the ground, so it cannot tell the ground from anything else. A plane test needs five points, no three "
                 r"collinear: the two pencil cross ratios they define (from the first point and from the second) stay "
-                r"constant over the frames when the five points are coplanar, and change when one leaves the plane.",
+                r"constant over the frames when the five points are coplanar, and change when one leaves the plane, "
+                r"provided the camera translates between the frames. Under a pure rotation of the camera about its "
+                r"centre every point moves by one and the same homography, so the values stay constant for any five "
+                r"points and the test says nothing.",
         explanation=r"Four collinear points in space and their images are related by a 1-D projective map in every "
                     r"view, which preserves the cross ratio. Five coplanar points and their images are related by a "
                     r"homography of the plane, which preserves both pencil cross ratios; a point off the plane breaks "
-                    r"that homography.",
+                    r"that homography when the centre of projection moves (parallax). A camera turned about its centre, "
+                    r"$X_c' = Q X_c$, maps the whole image by $W Q W^{-1}$, plane or no plane.",
         check=check_ground_plane_needs_five_points,
         kind="ambiguity",
     ),
@@ -462,3 +472,59 @@ ERRATA = (
         kind="ambiguity",
     ),
 )
+
+#: For each erratum, regular expressions (case-insensitive, matched on text with its line breaks joined) of the
+#: wrong statement it corrects. No page of the book, exercise source or docstring may state one as the book's own
+#: claim: tests/test_no_contradiction.py fails on a hit, except in a sentence that reports what "the notes" say.
+WRONG_PHRASES = {
+    "focal-length": (r"\bf\$? is the (camera'?s? |lens'?s? )?focal length", r"(?<![“\"'])\bfocus length",
+                     r"\$f\$,? the (lens'?s? |camera'?s? )?focal length"),
+    "weak-perspective-rule": (r"distance between the point and the (centre|center|centroid)",
+                              r"/ ?20[^.]{0,80}\b(guarantees?|ensures?)\b[^.]{0,40}\bpixels?\b"),
+    "orthographic-telephoto": (r"(long|large) (f|focal length)[^.]{0,30}\b(gives|means|yields|is) orthographic",
+                               r"telephoto (lens )?(gives|makes|is) (an )?orthographic"),
+    "paraperspective-direction": (r"para-?perspective (projection )?(projects|rays|lines|is)[^.]{0,60}parallel to "
+                                  r"the optical axis",),
+    "two-lambdas": (r"(eq\.|equation) 5 is (just |simply )?(a |the )?rewrit\w* of (eq\.|equation) 3",
+                    r"same \$?\\lambda\$? (as|in) (eq\.|equation) 3"),
+    "det-wr": (r"for \$?P\$? to be a projection matrix,? \$?\\det",
+               r"every projection matrix has[^.]{0,30}(invertible|nonzero determinant)"),
+    "eq10-point-dependent": (r"(eq\.|equation) 10 is (a|the) (constant )?projection matrix",
+                             r"matrix of (eq\.|equation) 10 is the same for (all|every) points?"),
+    "eq13-zbar": (r"\\bar\{?z\}?_c\s*=\s*\\mathbf\{r\}_3\s*\\mathbf\{X\}\s*\+\s*t_z",),
+    "orthographic-f-over-zc": (r"\b(set|sets|setting|apply|applying|approximated by)\s+\$?(\\frac\{f\}\{z_c\}|f\s*/\s*z_c)"
+                               r"\$?\s*(=|\\approx|equal to)\s*1",),
+    "eq17-coordinates": (r"P_\{?\\mathrm\{affine\}\}?\$? (multiplies|acts on|is applied to) \$?\(x, y, z, 1\)",),
+    "taylor-r3-transpose": (r"\\mathbf\{X\}\}?\s*\\mathbf\{r\}_3\^(\\top|T|\{T\}|\{\\top\})",
+                            r"\bT\s*\\mathbf\{r\}_3\^(\\top|T|\{T\}|\{\\top\})"),
+    "affine-is-not-taylor": (r"affine camera\b[^.]{0,40}\b(is|as) (the |a )?first[- ]order (taylor )?(expansion|approximation)",
+                             r"(eq\.|equation) 17 is the first[- ]order",
+                             r"\bits (matrix )?\$?M\$? is the jacobian",
+                             r"first[- ]order (taylor )?(expansion|approximation)[^.]{0,30}\bis (eq\.|equation) 17"),
+    "M-parameter-count": (r"M_\{?2\s*\\times\s*3\}?\$? has (3|three) (independent )?parameters",
+                          r"weak[- ]perspective \$?M\$? has (3|three) (independent )?parameters"),
+    "euler-frame-vs-point": (r"R_x\(\\omega\)\s*=\s*\\mathrm\{Rod\}\(\s*\\mathbf\{e\}_x\s*,\s*\\omega",
+                             r"representations[^.]{0,40}\binterchangeabl"),
+    "euler-order": (r"once[- ]rotated y[^.]*R_X\(\\omega\)\s*R_Y\(\\phi\)\s*R_Z",
+                    r"about (its|the) moving axes x, (then )?y, (then )?z[^.]{0,40}R_x\(\\omega\)\s*R_y"),
+    "pan-tilt-swing": (r"pan, tilt,? and swing", r"\\omega\$? (is|as) (the )?pan\b"),
+    "quaternion-sign": (r"\b(a|one) unique (unit )?quaternion\b", r"each rotation has (exactly )?one (unit )?quaternion"),
+    "orthonormal-det": (r"(every|any) orthonormal matrix is a rotation", r"orthonormal,? (hence|so|therefore) a rotation"),
+    "interior-parameters": (r"(five|5) interior parameters (can be|are) (recovered|estimated|determined)",
+                            r"images determine all (five|5) interior"),
+    "camera-position": (r"\$?T\$? is the (position|location) of the camera",
+                        r"\$?T\$? is the camera'?s? (position|location|centre|center)",
+                        r"t_z\$? (determine|give) the (position|location) of the camera"),
+    "lines-through-centre": (r"(every|all|any) (3-?d )?lines? (projects?|are projected|images?) (on)?to "
+                             r"(a )?(2-?d )?lines?\b(?![^.]*(except|unless|centre|center))",),
+    "conic-type": (r"when its plane meets the (camera'?s? )?focal plane",
+                   r"(image|projection) of an? (circle|ellipse) is always an ellipse",
+                   r"conics? keeps? (its|their) (type|kind)"),
+    "ground-plane-five-points": (r"four (collinear )?points[^.]{0,60}\b(detect|tell|identify|find)\w*\b[^.]{0,30}"
+                                 r"\b(ground|floor)\b",
+                                 r"(not on|off) the (plane|floor)(?![^.]*translat)[^.]{0,120}\bdrift"),
+    "cross-ratio-signed": (r"unsigned (lengths|distances)[^.]{0,40}\b(invariant|preserved)",
+                           r"cross[- ]ratio[^.]{0,30}absolute values? of (the )?(lengths|distances)"),
+    "chasles-distinct": (r"(any|every) (other )?point \$?P\$? (on|of) the (conic|ellipse)"
+                         r"(?![^.]*(distinct|differ|other than|except))",),
+}

@@ -1,0 +1,50 @@
+"""One equation numbering: the notes' own numbers on the notes' equations (issue 14, item 7).
+
+An equation labelled ``eq-N`` (N a whole number) is equation N of the source notes; it is shown, and referred
+to by ``{eq}``, as ``(N)``, the number the captions and the text use ("eq. 17"). Every other numbered equation
+is the book's own and is numbered ``(chapter.k)``, k counting only the book's own equations of that chapter, so
+the two kinds never share a number. Sphinx numbers displayed math like figures (``math_numfig``); the numbers are
+rewritten once Sphinx has assigned them (event ``env-updated``), and both the equation's label and every
+reference to it are read from that table.
+"""
+
+import re
+
+NOTES_LABEL = re.compile(r"^equation-eq-(\d+)$")
+
+
+def notes_numbering(numbers):
+    """Renumber one page's displayed equations.
+
+    Parameters
+    ----------
+    numbers : dict of str to tuple of int
+        Sphinx's numbers of the page's equations, node id -> (section numbers..., counter), in page order.
+
+    Returns
+    -------
+    dict of str to tuple of int
+        ``equation-eq-N`` -> (N,); any other id -> (chapter, k), k = 1, 2, ... over the page's other equations
+        (an equation of an unnumbered page, whose Sphinx number has no chapter, keeps (k,)).
+    """
+    out, counter = {}, {}
+    for node_id, number in numbers.items():
+        m = NOTES_LABEL.match(node_id)
+        if m:
+            out[node_id] = (int(m.group(1)),)
+            continue
+        chapter = tuple(number[:1]) if len(number) > 1 else ()
+        counter[chapter] = counter.get(chapter, 0) + 1
+        out[node_id] = (*chapter, counter[chapter])
+    return out
+
+
+def _renumber(app, env):
+    for docname, figtypes in env.toc_fignumbers.items():
+        if "displaymath" in figtypes:
+            figtypes["displaymath"] = notes_numbering(figtypes["displaymath"])
+
+
+def setup(app):
+    app.connect("env-updated", _renumber)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}

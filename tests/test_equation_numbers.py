@@ -1,0 +1,43 @@
+"""One equation numbering (issue 14): the notes' equations carry the notes' numbers, the book's own are (chapter.k)."""
+
+import importlib.util
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+LABEL = re.compile(r"^\$\$\s*\((eq-[A-Za-z0-9-]+)\)\s*$", re.MULTILINE)
+
+
+def _ext():
+    spec = importlib.util.spec_from_file_location("equation_numbers", ROOT / "book" / "_ext" / "equation_numbers.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_notes_equations_get_the_notes_numbers_and_the_rest_count_by_chapter():
+    ext = _ext()
+    sphinx = {"equation-eq-weak-uv": (4, 1), "equation-eq-11": (4, 2), "equation-eq-12": (4, 3),
+              "equation-eq-orth-uv": (4, 4), "equation-eq-scaled-orth": (4, 5)}
+    assert ext.notes_numbering(sphinx) == {"equation-eq-weak-uv": (4, 1), "equation-eq-11": (11,),
+                                           "equation-eq-12": (12,), "equation-eq-orth-uv": (4, 2),
+                                           "equation-eq-scaled-orth": (4, 3)}
+
+
+def test_an_unnumbered_page_keeps_a_plain_counter():
+    ext = _ext()
+    assert ext.notes_numbering({"equation-eq-opengl": (1,), "equation-x": (2,)}) == {
+        "equation-eq-opengl": (1,), "equation-x": (2,)}
+
+
+def test_labels_that_look_like_notes_numbers_are_the_notes_equations():
+    assert _ext().NOTES_LABEL.match("equation-eq-17") and not _ext().NOTES_LABEL.match("equation-eq-17b")
+
+
+def test_every_numbered_equation_of_the_notes_is_labelled_once_in_the_book():
+    labels = []
+    for page in sorted((ROOT / "book").glob("*.md")):
+        labels += LABEL.findall(page.read_text())
+    notes = [int(m.group(1)) for m in map(re.compile(r"^eq-(\d+)$").match, labels) if m]
+    assert sorted(notes) == list(range(1, 18)), "each of the notes' eqs. 1-17 needs exactly one label eq-N"
+    assert len(labels) == len(set(labels)), "an equation label is used twice"
