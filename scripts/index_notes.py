@@ -37,7 +37,8 @@ CLAIM_WORDS = (
     "depends?", "determine", "allow", "assumes?", "linear", "non-linear", "remains?", "defined", "represents?",
     "classified", "follows", "orthogonal", "normalized", "efficient", "preferred", "smooth", "important",
     "can", "may", "must", "derive", "rewritten", "expressed", "parameterized", "chosen", "useful",
-    "theorem", "function", "only", "no longer", "not", "include", "specify", "constant", "scales",
+    "theorem", "function", "only", "no longer", "not", "include", "specify", "constant", "scales", "relate",
+    "produces",
 )
 _CLAIM_RE = re.compile(r"(?<![\w\\])(" + "|".join(CLAIM_WORDS) + r")(?!\w)", re.IGNORECASE)
 #: A relation inside inline math makes a sentence contain an equation.

@@ -213,4 +213,6 @@ def test_ledger_page_is_current_and_lists_every_record():
     assert generated == gen.generated_ledger_section(), "book/ledger.md is stale: run scripts/generate_errata_page.py"
     for r in L.ledger():
         assert f"`{r.locations[0]}`" in generated
-    assert "| where in the notes | claim | verdict | decided by |" in generated
+    assert "| chapter | checked by code | erratum | definition | not checkable | records |" in generated
+    for num in L.CHAPTER_PAGES:
+        assert f"(ledger-chapter-{num})=" in generated

@@ -3,12 +3,14 @@
 For every erratum, the phrases of the wrong statement it corrects (``WRONG_PHRASES`` in
 camtheory/symbolic/errata/records.py) are searched in the book's pages, the exercise sources, the docstrings of
 the package and the ledger's and errata's own texts; a hit fails, naming the place. A sentence that reports what
-"the notes" say is not the book's claim and is skipped. The errata page and the ledger page are not searched as
+"the notes" say is not the book's claim and is skipped. The generated notebooks and the grader's strings (misconceptions, hints) are searched too, since students read
+them. The errata page and the ledger page are not searched as
 pages: they quote the notes on purpose, and what they say in the book's own words (each erratum's correction and
 explanation, each ledger claim) is searched field by field.
 """
 
 import ast
+import json
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -55,6 +57,14 @@ def _texts():
             yield f"book/{page.name}", page.read_text(encoding="utf-8")
     for src in sorted((ROOT / "exercises" / "src").glob("*.md")):
         yield f"exercises/src/{src.name}", src.read_text(encoding="utf-8")
+    for nb in sorted((ROOT / "exercises").glob("*.ipynb")):
+        cells = json.loads(nb.read_text(encoding="utf-8"))["cells"]
+        yield f"exercises/{nb.name}", "\n\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "markdown")
+    # What the grader tells a student (misconceptions, hints) is read like a page: every string of the task files.
+    for py in sorted((ROOT / "tests" / "grading").glob("tasks_*.py")) + sorted((ROOT / "camtheory" / "grading").rglob("*.py")):
+        strings = [n.value for n in ast.walk(ast.parse(py.read_text(encoding="utf-8")))
+                   if isinstance(n, ast.Constant) and isinstance(n.value, str) and " " in n.value]
+        yield f"{py.relative_to(ROOT)}", "\n\n".join(strings)
     for py in sorted((ROOT / "camtheory").rglob("*.py")):
         if py.name in ("records.py", "notes_index.py", "pins.py") and "symbolic" in py.parts:
             continue  # data: searched field by field below
@@ -125,4 +135,6 @@ def test_the_corpus_covers_book_exercises_and_docstrings():
     assert any(w.startswith("book/05_affine") for w in wheres)
     assert any(w.startswith("exercises/src/ch5_affine") for w in wheres)
     assert any(w.startswith("camtheory/affine.py:") for w in wheres)
+    assert any(w.startswith("exercises/ch5_affine.ipynb") for w in wheres)
+    assert any(w.startswith("tests/grading/tasks_ch5_affine.py") for w in wheres)
     assert not any(w.startswith("book/errata") for w in wheres)

@@ -3,9 +3,10 @@
 An equation labelled ``eq-N`` (N a whole number) is equation N of the source notes; it is shown, and referred
 to by ``{eq}``, as ``(N)``, the number the captions and the text use ("eq. 17"). Every other numbered equation
 is the book's own and is numbered ``(chapter.k)``, k counting only the book's own equations of that chapter, so
-the two kinds never share a number. Sphinx numbers displayed math like figures (``math_numfig``); the numbers are
-rewritten once Sphinx has assigned them (event ``env-updated``), and both the equation's label and every
-reference to it are read from that table.
+the two kinds never share a number. Sphinx numbers displayed math like figures (``math_numfig``), in
+``env.toc_fignumbers``, when it emits ``env-get-updated`` (the toctree collector's handler); the numbers are
+rewritten by a later handler of that event, and both the equation's label and every reference to it are read
+from that table when the pages are written.
 """
 
 import re
@@ -43,8 +44,10 @@ def _renumber(app, env):
     for docname, figtypes in env.toc_fignumbers.items():
         if "displaymath" in figtypes:
             figtypes["displaymath"] = notes_numbering(figtypes["displaymath"])
+    return []  # no document needs re-reading
 
 
 def setup(app):
-    app.connect("env-updated", _renumber)
+    # after the toctree collector (priority 500), which assigns the numbers
+    app.connect("env-get-updated", _renumber, priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -22,7 +22,7 @@ from .pins import PINNED
 from .records import ERRATUM_LOCATIONS, RECORDS, VERDICTS, Record
 
 __all__ = [
-    "Record", "VERDICTS", "CHAPTERS", "ledger", "uncovered", "errata", "entries", "chapter_of", "verdict_counts", "resolve_check",
+    "Record", "VERDICTS", "CHAPTERS", "CHAPTER_PAGES", "ledger", "uncovered", "errata", "entries", "chapter_of", "verdict_counts", "resolve_check",
     "run_check", "ledger_markdown", "TOTAL_UNITS", "PINNED",
 ]
 
@@ -30,15 +30,19 @@ __all__ = [
 CHAPTERS = (
     (1, "The pinhole camera", "Camera Projection Models"),
     (4, "Approximations of perspective", "Weak Perspective Projection"),
-    (2, "Frames and the collinearity equations", "Perspective projection geometry"),
+    (2, "Frames and the projection process", "Perspective projection geometry"),
     (3, "Homogeneous coordinates and the projection matrix", "Homogeneous Coordinate System"),
     (4, "Approximations of perspective", "Weak Perspective Camera Model"),
-    (5, "The affine camera", "Affine Camera Model"),
+    (5, "The affine camera and non-perspective cameras", "Affine Camera Model"),
     (6, "Rotations", "Rotation Matrix Representation: Euler angles"),
     (3, "Homogeneous coordinates and the projection matrix", "Interior Camera Parameters"),
     (7, "Perspective invariants", "Perspective Projection Invariants"),
     (0, "References", "References"),
 )
+
+#: The book page of each chapter number, for links.
+CHAPTER_PAGES = {1: "01_pinhole", 2: "02_frames", 3: "03_projection_matrix", 4: "04_approximations",
+                 5: "05_affine", 6: "06_rotations", 7: "07_invariants"}
 
 _ERRATUM_BY_ID = {e.id: e for e in ERRATA}
 
@@ -168,21 +172,27 @@ _VERDICT_WORDS = {
 
 def _decided_by(record, numbers):
     if record.verdict == "erratum":
-        return f"{{ref}}`E{numbers[record.id]} <erratum-{record.id}>` (its proof)"
+        return f"see {{ref}}`erratum E{numbers[record.id]} <erratum-{record.id}>` and its proof"
     if not record.check:
-        return "(a definition)" if record.verdict == "definition" else "(an opinion or a claim about practice)"
-    return f"`{record.check}`"
+        return "nothing to prove" if record.verdict == "definition" else "an opinion or a remark about practice"
+    if "::" in record.check:
+        path, name = record.check.split("::")
+        return f"used by the code, see `{name}` in `{path}`" if record.verdict == "definition" else \
+            f"decided by the test `{name}` in `{path}`"
+    return f"decided by `{record.check}()`"
 
 
-def _cell(text):
-    return text.replace("|", "\\|").replace("\n", " ")
+def _item(record, numbers):
+    where = ", ".join(f"`{loc}`" for loc in record.locations)
+    claim = record.claim.replace("\n", " ")
+    return f"- {where}: {claim} **{_VERDICT_WORDS[record.verdict]}**; {_decided_by(record, numbers)}."
 
 
 def ledger_markdown(heading_level=2):
-    """The ledger as MyST markdown: a summary table of verdicts by chapter, then one table per chapter.
+    """The ledger as MyST markdown: a table of verdict counts by chapter, then the records of each chapter.
 
-    Each row gives the locations in the notes, the claim, the verdict and what decides it. Returns the text
-    (no page title).
+    Each record is one list item: its locations in the notes, the claim, the verdict in words and what decides
+    it. Returns the text (no page title).
     """
     if not (isinstance(heading_level, int) and 1 <= heading_level <= 5):
         raise ValueError(f"heading_level must be an integer from 1 to 5, got {heading_level!r}")
@@ -193,20 +203,23 @@ def ledger_markdown(heading_level=2):
         groups.setdefault(chapter_of(r.locations[0]), []).append(r)
     ordered = sorted(groups.items(), key=lambda kv: (kv[0][0] == 0, kv[0][0]))
     head = "| chapter | " + " | ".join(_VERDICT_WORDS[v] for v in VERDICTS) + " | records |"
-    rows = [head, "|---|" + "---|" * (len(VERDICTS) + 1)]
+    rows = [head, "|---|" + "---:|" * (len(VERDICTS) + 1)]
     for (num, title), recs in ordered:
         counts = verdict_counts(recs)
-        name = f"{num}. {title}" if num else title
+        name = f"[{num}. {title}](#ledger-chapter-{num})" if num else f"[{title}](#ledger-chapter-0)"
         rows.append(f"| {name} | " + " | ".join(str(counts[v]) for v in VERDICTS) + f" | {len(recs)} |")
     total = verdict_counts()
     rows.append("| **all** | " + " | ".join(f"**{total[v]}**" for v in VERDICTS) + f" | **{len(ledger())}** |")
     parts = ["\n".join(rows)]
     for (num, title), recs in ordered:
-        name = f"Chapter {num}: {title}" if num else title
-        block = [f"(ledger-chapter-{num})=", f"{hashes} {name}", "",
-                 "| where in the notes | claim | verdict | decided by |", "|---|---|---|---|"]
-        for r in recs:
-            where = "; ".join(f"`{loc}`" for loc in r.locations)
-            block.append(f"| {_cell(where)} | {_cell(r.claim)} | {_VERDICT_WORDS[r.verdict]} | {_cell(_decided_by(r, numbers))} |")
+        counts = verdict_counts(recs)
+        summary = ", ".join(f"{counts[v]} {_VERDICT_WORDS[v]}" for v in VERDICTS if counts[v])
+        if num:
+            lead = f"Taught in {{doc}}`{CHAPTER_PAGES[num]}`. {len(recs)} records: {summary}."
+            name = f"Chapter {num}: {title}"
+        else:
+            lead, name = f"{len(recs)} record: {summary}.", title
+        block = [f"(ledger-chapter-{num})=", f"{hashes} {name}", "", lead, ""]
+        block += [_item(r, numbers) for r in recs]
         parts.append("\n".join(block))
     return "\n\n".join(parts) + "\n"

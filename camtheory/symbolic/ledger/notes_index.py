@@ -9,6 +9,7 @@ TOTAL_UNITS = 210
 
 ENTRIES = (
     ('Camera Projection Models', 'heading', 'e23155ded0d0f6881a190dd260f6ab85e7e451c4715deae9500b1dbaff4144ae', (), False),
+    ('Camera Projection Models s1', 'sentence', '8bd5edf080d2b10d3ba085914192636d546878ca8c090be3579db705223670f3', ('relate',), False),
     ('Camera Projection Models s2', 'sentence', 'ad74c4ff1a467dabc6feb3f72bd0486f428c718a87f9b1302aedbd5ab9e7a817', ('include',), False),
     ("The Pinhole Camera Model (cont'd)", 'heading', '8d106b2fca27cdaf98a2647476b6cf177296f397210fa62f50840c958528c9ca', (), False),
     ('The Pinhole Camera Model', 'heading', '41d754d15ef4507ff254c201476a7b1a21003af4579711a68b232691e281d829', (), False),
@@ -181,6 +182,7 @@ ENTRIES = (
     ('Quaternion Representation of \\mathbf{R} s6', 'sentence', '9d7a1901b6bb9a82da824dbdf16c56f54241cf6aa43bcacfd8f872b2cbbed9f2', ('is', 'smooth'), False),
     ("R's Orthnormality", 'heading', '6ab431024a60f08ee855b9fed28bca2f8458b6b43f98b99512f6e72b26af474a', (), False),
     ("R's Orthnormality s1", 'sentence', 'f6467e72ca38cd21c35ee557a97f1e16c0435d3a9ccf11bbdc4ec0d39ba34422', ('is', 'means', 'are', 'normalized', 'orthogonal'), False),
+    ("R's Orthnormality s2", 'sentence', '67a2ccd0a46275a0978404e716a521182bf22c829ea72207d4d79f5d2db4e26d', ('produces',), False),
     ("R's Orthnormality d1", 'display', '8707b62f9b234d1b38b25949ade8e886814f92685e49a684f03c964cdd0a9abc', (), True),
     ('Interior Camera Parameters', 'heading', 'ef4b0d28caa6f062a4880d310129067b99ca4cf67eaefd30a682a13b40616d35', (), False),
     ('Interior Camera Parameters s1', 'sentence', 'd7a41a4b05bd94ec117e941862a2e550cbb23c518d01be8a18da047bc742057d', ('parameters', 'are', 'referred'), False),

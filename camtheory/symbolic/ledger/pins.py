@@ -4,6 +4,7 @@ then update its pin here (by hand: the pin is the reviewer's signature, not gene
 
 PINNED = {
     'Camera Projection Models': 'e23155ded0d0',
+    'Camera Projection Models s1': '8bd5edf080d2',
     'Camera Projection Models s2': 'ad74c4ff1a46',
     "The Pinhole Camera Model (cont'd)": '8d106b2fca27',
     'The Pinhole Camera Model': '41d754d15ef4',
@@ -175,6 +176,7 @@ PINNED = {
     'Quaternion Representation of \\mathbf{R} s5': '53bdca9ef09a',
     'Quaternion Representation of \\mathbf{R} s6': '9d7a1901b6bb',
     "R's Orthnormality": '6ab431024a60',
+    "R's Orthnormality s2": '67a2ccd0a462',
     "R's Orthnormality s1": 'f6467e72ca38',
     "R's Orthnormality d1": '8707b62f9b23',
     'Interior Camera Parameters': 'ef4b0d28caa6',

@@ -141,6 +141,8 @@ ERRATUM_LOCATIONS = {
 RECORDS = (
     # ---- opening and the pinhole camera (chapter 1)
     _r("Camera Projection Models", "Heading: the notes are about camera projection models.", "definition"),
+    _r("Camera Projection Models s1", "Scope: a camera projection model relates an image point to the coordinates of "
+       "the 3-D point it shows.", "definition"),
     _r("Camera Projection Models s2", "Scope: the models covered are full perspective, weak perspective, affine and "
        "orthographic projection (the notes mention scaled orthographic and para-perspective later; camtheory has all six).",
        "definition", "tests/test_camera.py::test_models_constant"),
@@ -320,7 +322,7 @@ RECORDS = (
     _r(f"{QR} s6", "Quaternions are widely used and interpolate smoothly (slerp).", "checked",
        "tests/test_rotations.py::test_slerp_shortest_path_constant_speed"),
     _r(ORTHO, "Heading: orthonormality of $R$.", "definition"),
-    _r(f"{ORTHO} d1", r"For a rotation, $R^T = R^{-1}$.", "checked", EUL),
+    _r((f"{ORTHO} s2", f"{ORTHO} d1"), r"For a rotation, $R^T = R^{-1}$.", "checked", EUL),
     # ---- invariants (chapter 7)
     _r(PPI, "Heading: perspective invariants.", "definition"),
     _r((f"{PPI} s1", f"{PPI} s2"), "Perspective projection does not preserve distances and angles.", "checked",
