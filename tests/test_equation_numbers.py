@@ -24,10 +24,10 @@ def test_notes_equations_get_the_notes_numbers_and_the_rest_count_by_chapter():
                                            "equation-eq-scaled-orth": (4, 3)}
 
 
-def test_an_unnumbered_page_keeps_a_plain_counter():
+def test_a_page_outside_the_chapters_numbers_by_its_initial_never_like_the_notes():
     ext = _ext()
-    assert ext.notes_numbering({"equation-eq-opengl": (1,), "equation-x": (2,)}) == {
-        "equation-eq-opengl": (1,), "equation-x": (2,)}
+    assert ext.notes_numbering({"equation-eq-opengl": (1,), "equation-x": (2,)}, "book/conventions") == {
+        "equation-eq-opengl": ("C", 1), "equation-x": ("C", 2)}
 
 
 def test_labels_that_look_like_notes_numbers_are_the_notes_equations():

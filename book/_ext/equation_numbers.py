@@ -3,7 +3,8 @@
 An equation labelled ``eq-N`` (N a whole number) is equation N of the source notes; it is shown, and referred
 to by ``{eq}``, as ``(N)``, the number the captions and the text use ("eq. 17"). Every other numbered equation
 is the book's own and is numbered ``(chapter.k)``, k counting only the book's own equations of that chapter, so
-the two kinds never share a number. Sphinx numbers displayed math like figures (``math_numfig``), in
+the two kinds never share a number (on a page outside the chapters, such as the conventions, the page's initial
+stands for the chapter: (C.1)). Sphinx numbers displayed math like figures (``math_numfig``), in
 ``env.toc_fignumbers``, when it emits ``env-get-updated`` (the toctree collector's handler); the numbers are
 rewritten by a later handler of that event, and both the equation's label and every reference to it are read
 from that table when the pages are written.
@@ -14,27 +15,30 @@ import re
 NOTES_LABEL = re.compile(r"^equation-eq-(\d+)$")
 
 
-def notes_numbering(numbers):
+def notes_numbering(numbers, page="page"):
     """Renumber one page's displayed equations.
 
     Parameters
     ----------
     numbers : dict of str to tuple of int
         Sphinx's numbers of the page's equations, node id -> (section numbers..., counter), in page order.
+    page : str
+        The page's name: on a page outside the numbered chapters its first letter, upper case, stands for the
+        chapter, so that its equations (C.1), (C.2), ... cannot be taken for the notes' (1), (2), ...
 
     Returns
     -------
-    dict of str to tuple of int
-        ``equation-eq-N`` -> (N,); any other id -> (chapter, k), k = 1, 2, ... over the page's other equations
-        (an equation of an unnumbered page, whose Sphinx number has no chapter, keeps (k,)).
+    dict of str to tuple
+        ``equation-eq-N`` -> (N,); any other id -> (chapter, k), k = 1, 2, ... over the page's other equations.
     """
     out, counter = {}, {}
+    letter = (page.rsplit("/", 1)[-1].lstrip("0123456789_") or "x")[0].upper()
     for node_id, number in numbers.items():
         m = NOTES_LABEL.match(node_id)
         if m:
             out[node_id] = (int(m.group(1)),)
             continue
-        chapter = tuple(number[:1]) if len(number) > 1 else ()
+        chapter = tuple(number[:1]) if len(number) > 1 else (letter,)
         counter[chapter] = counter.get(chapter, 0) + 1
         out[node_id] = (*chapter, counter[chapter])
     return out
@@ -43,7 +47,7 @@ def notes_numbering(numbers):
 def _renumber(app, env):
     for docname, figtypes in env.toc_fignumbers.items():
         if "displaymath" in figtypes:
-            figtypes["displaymath"] = notes_numbering(figtypes["displaymath"])
+            figtypes["displaymath"] = notes_numbering(figtypes["displaymath"], docname)
     return []  # no document needs re-reading
 
 
