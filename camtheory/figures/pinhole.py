@@ -200,7 +200,7 @@ def thin_lens_diagram_figure(f=1.0, zo=3.0, h=0.6):
     Parameters
     ----------
     f : float
-        Focal length.
+        Focal length of the lens (f_lens in the figure's labels; the pinhole model's f is zi).
     zo : float
         Object distance, larger than `f` (a real image).
     h : float
@@ -249,8 +249,8 @@ def thin_lens_diagram_figure(f=1.0, zo=3.0, h=0.6):
         ax.set_xlim(-zo * 1.12, zi * 1.12 + 0.1 * zo)
         ax.set_ylim(-1.4 * lens_h, 1.25 * lens_h)
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3, fontsize=9, frameon=False)
-        label(ax, "distance along the optical axis (units of f)", "height",
-              f"Thin lens, $f = {f:g}$: $1/f = 1/z_o + 1/z_i$")
+        label(ax, "distance along the optical axis (units of $f_\\mathrm{lens}$)", "height",
+              f"Thin lens, $f_\\mathrm{{lens}} = {f:g}$: $1/f_\\mathrm{{lens}} = 1/z_o + 1/z_i$")
         ax.grid(False)
     return fig
 
