@@ -171,9 +171,11 @@ RECORDS = (
     _r(f"{OP} s1", r"Orthographic projection is $u = x_c$, $v = y_c$: rays parallel to the optical axis.", "checked",
        ORTH),
     _r(f"{OP} s3", "Naming: this model is called orthographic projection.", "definition"),
-    _r(f"{OP} s4", "Orthographic projection is also a special case of scaled orthographic projection (scale 1) and of "
-       "para-perspective projection (centroid on the optical axis, unit scale).", "checked",
-       "tests/test_approximations.py::test_scaled_orthographic_special_cases"),
+    _r(f"{OP} s4", "Orthographic projection is a special case of scaled orthographic projection: scale $s = 1$.",
+       "checked", SORTH),
+    _r(f"{OP} s4", "Orthographic projection is also a special case of para-perspective: with the centroid on the optical "
+       "axis para-perspective is weak perspective, and weak perspective with $f/\\bar z_c = 1$ is orthographic.",
+       "checked", PARA, suffix="-paraperspective"),
     _r(f"{OP} s5", "Scaled orthographic projection multiplies the orthographic image by one constant scale $s$.",
        "checked", SORTH),
     _r(f"{OP} s6", "Para-perspective projection projects along parallel lines (then scales).", "checked", PARA),
@@ -271,7 +273,8 @@ RECORDS = (
     _r("eq. 17", r"Eq. 17: $P_{\mathrm{affine}}$ read off eq. 16.", "checked", EQ17),
     _r(f"{AFF} [2] d1", r"Perspective as a function: $(c, r) = f(X)$, the quotient of $W R X + W T$ by its third row.",
        "checked", TAY),
-    _r(TAYH, "Heading: the first-order Taylor expansion about the centroid.", "checked", TAY),
+    _r(TAYH, "Heading: the first-order Taylor expansion about the centroid (the notes spell it “Talyor”).", "checked",
+       TAY),
     _r(f"{TAYH} d1", "The expansion's final closed form $[I_2, -(\\bar c, \\bar r)^T][[\\mathbf{w}_1; \\mathbf{w}_2]R; "
        "\\mathbf{r}_3]/(\\mathbf{r}_3\\bar X + \\mathbf{w}_3 T)$ is the Jacobian of perspective at the centroid.",
        "checked", TAY),
