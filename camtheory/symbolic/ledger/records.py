@@ -156,7 +156,8 @@ RECORDS = (
        "definition"),
     _r(f"{CV} d1", r"With the image plane in front of the centre, $u = f x_c/z_c$, $v = f y_c/z_c$ (no sign flip).",
        "checked", PIN),
-    _r(f"{CV} s1", r"The factor $f/z_c$ is called the isotropic scaling: one scale for both image axes.", "checked",
+    _r(f"{CV} s1", r"Naming: the factor $f/z_c$ is called the isotropic scaling, one scale for both image axes.",
+       "definition",
        "tests/test_pinhole.py::test_image_scales_with_f_and_inversely_with_depth"),
     _r(f"{CV} s2", "Full perspective projection is not linear in the 3-D coordinates (it divides by the depth).",
        "checked", "tests/test_pinhole.py::test_image_scales_with_f_and_inversely_with_depth"),
@@ -240,8 +241,8 @@ RECORDS = (
     _r((f"{FPP} d1", f"{FPP} d2", f"{FPP} s2", "eq. 10"), r"Eq. 10: eq. 9 rewritten with $z_c = \mathbf{r}_3 X + t_z$ "
        "in the last column; multiplying out gives eq. 9 back.", "checked", HOM),
     _r("Interior Camera Parameters", "Heading: interior (intrinsic) parameters.", "definition"),
-    _r("Interior Camera Parameters s2", "The interior parameters do not change when the camera moves: $W$ does not "
-       "depend on $R$, $T$.", "checked", "tests/test_camera.py::test_decomposition_exposes_interior_parameters"),
+    _r("Interior Camera Parameters s2", "The interior parameters do not change when the camera moves: that is what "
+       "sets them apart from the exterior ones ($W$ holds no entry of $R$ or $T$).", "definition"),
     _r("Exterior Camera Parameters", "Heading: exterior (extrinsic) parameters.", "definition"),
     _r("Exterior Camera Parameters s1", r"Naming: the Euler angles and $t_x, t_y, t_z$ are the exterior parameters.",
        "definition", "tests/test_camera.py::test_from_euler_uses_the_notes_frame_rotations"),
