@@ -13,7 +13,10 @@ Which pages are walked
     Every ``.html`` file under ``HTML_DIR`` except
 
     * files under folders whose name starts with ``_`` (``_static``, ``_sources``, ``_images``, ...): assets;
-    * ``interactive/``: the vtk.js exports, checked inside the pages that embed them;
+    * ``interactive/``: the vtk.js exports, checked inside the pages that embed them, and each also opened
+      on its own (as a reader's "open frame in new tab" does; :meth:`BookChecker.check_view_alone`): it
+      must load, draw, log no error and neither request nor name (``src``/``href`` in its DOM) anything
+      outside 127.0.0.1;
     * the Sphinx helpers ``genindex.html``, ``search.html`` and ``py-modindex.html`` (generated lists and a
       JavaScript search form, no authored content); links to them are still checked;
     * redirect stubs (a ``<meta http-equiv="refresh">`` and nothing else, like the root ``index.html`` that
@@ -236,6 +239,12 @@ def discover_pages(html_dir):
         else:
             pages.append(rel)
     return pages, redirects
+
+
+def discover_views(html_dir):
+    """The interactive 3-D views of a built book (``interactive/*.html``), relative paths, sorted."""
+    root = Path(html_dir) / INTERACTIVE_DIR
+    return sorted(p.relative_to(html_dir).as_posix() for p in root.glob("*.html")) if root.is_dir() else []
 
 
 def screenshot_name(page):
@@ -868,6 +877,16 @@ _JS_MOTION_FRAMES = r"""() => Array.from(document.querySelectorAll('div.animatio
   return img.src.length + ':' + h;
 })"""
 
+# Every URL that an element of the document (head included) names in src or href and that is not on this
+# server: a view opened on its own must not name one, whether or not the browser fetches it at once (icons).
+_JS_EXTERNAL_REFS = r"""() => Array.from(document.querySelectorAll('[src], [href]')).map(el => {
+  const raw = el.getAttribute('src') || el.getAttribute('href') || '';
+  let url;
+  try { url = new URL(raw, document.baseURI); } catch (e) { return null; }
+  if (!/^(https?|wss?|ftp):$/.test(url.protocol) || url.origin === location.origin) return null;
+  return el.tagName.toLowerCase() + (el.getAttribute('rel') ? '[rel=' + el.getAttribute('rel') + ']' : '') + ' ' + raw;
+}).filter(Boolean)"""
+
 _JS_LARGEST_CANVAS = r"""() => {
   let best = -1, area = 0;
   document.querySelectorAll('canvas').forEach((c, i) => {
@@ -1241,6 +1260,10 @@ class BookChecker:
         if frame is None:
             result.fail("view", f"3-D view {label}: the iframe has no document")
             return
+        self._check_view_canvas(page, frame, label, result)
+
+    def _check_view_canvas(self, page, frame, label, result):
+        """The view in `frame` (an iframe's document or a page's main frame) draws into its canvas."""
         try:
             frame.wait_for_load_state("load")
             frame.wait_for_selector("canvas", state="attached", timeout=self.opt.view_timeout * 1000)
@@ -1262,6 +1285,44 @@ class BookChecker:
         detail = (f"{stats['colours']} colour(s), {stats['pixels'] - stats['dominant']} of {stats['pixels']} "
                   f"pixels off the dominant one" if stats else "no screenshot of the canvas")
         result.fail("view", f"3-D view {label} drew nothing within {self.opt.view_timeout:g} s ({detail})")
+
+    def check_view_alone(self, rel):
+        """Open the 3-D view `rel` (``interactive/NAME.html``) on its own and return its PageResult.
+
+        Checks ``load``, ``console``, ``request`` and ``offline`` as for a page (every request that leaves
+        127.0.0.1 is recorded and aborted), ``offline`` also for any element of its DOM whose ``src`` or
+        ``href`` names another host (an icon link the browser may fetch later), and ``view``: it draws.
+        """
+        start = time.monotonic()
+        result = PageResult(page=rel, url=f"{self.origin}/{rel}")
+        self.current = result
+        finished, failed_urls = [], set()
+        self._inflight = set()
+        page = self.context.new_page()
+        page.set_default_timeout(self.opt.timeout * 1000)
+        self._attach(page, result, finished, failed_urls)
+        try:
+            response = page.goto(result.url, wait_until="load")
+            result.status = response.status if response else None
+            if result.status != 200:
+                result.fail("load", f"HTTP status {result.status}")
+            else:
+                result.interactive_views = 1
+                self._check_view_canvas(page, page.main_frame, rel, result)
+                self._wait_quiet(page)
+                for ref in page.evaluate(_JS_EXTERNAL_REFS):
+                    result.fail("offline", f"the view names a URL outside the book's server: {ref[:200]}")
+        except Exception as exc:
+            result.fail("load", f"check aborted: {type(exc).__name__}: {str(exc).splitlines()[0][:300]}")
+        finally:
+            for request in finished:
+                with contextlib.suppress(Exception):
+                    result.transfer_bytes += max(request.sizes()["responseBodySize"], 0)
+            result.requests = len(finished)
+            page.close()
+            self.current = None
+        result.seconds = round(time.monotonic() - start, 2)
+        return result
 
     # After all pages -------------------------------------------------------------------------------------
     def anchors_of(self, rel):
@@ -1294,7 +1355,7 @@ def _navigation_warnings(checker, pages, html_dir):
             if nav and target:
                 in_nav.add(target[0])
     warnings = [Problem("navigation", f"{p} is not linked from any navigation bar") for p in pages
-                if p not in in_nav]
+                if p not in in_nav and not p.startswith(f"{INTERACTIVE_DIR}/")]
     views = Path(html_dir) / INTERACTIVE_DIR
     for path in sorted(views.glob("*.html")) if views.is_dir() else []:
         rel = path.relative_to(html_dir).as_posix()
@@ -1332,7 +1393,9 @@ def run(html_dir, screenshots_dir, report_path, options, pages=None, log=print):
     html_dir, screenshots_dir, report_path = Path(html_dir), Path(screenshots_dir), Path(report_path)
     options = argparse.Namespace(**{**vars(parse_args([])), **vars(options)})  # defaults for what is not given
     found, redirects = discover_pages(html_dir)
-    pages = found if pages is None else list(pages)
+    # Every interactive view is also opened on its own, after the pages (a reader may open it in a tab).
+    pages = found + discover_views(html_dir) if pages is None else list(pages)
+    found = found + discover_views(html_dir)
     screenshots_dir.mkdir(parents=True, exist_ok=True)
     for old in screenshots_dir.glob("*.png"):
         old.unlink()
@@ -1348,10 +1411,11 @@ def run(html_dir, screenshots_dir, report_path, options, pages=None, log=print):
                 checker = BookChecker(html_dir, screenshots_dir, origin, context, options)
                 results = []
                 for rel in pages:
-                    result = checker.check_page(rel)
+                    view = rel.startswith(f"{INTERACTIVE_DIR}/")
+                    result = checker.check_view_alone(rel) if view else checker.check_page(rel)
                     results.append(result)
-                    log(f"  {rel}: {format_bytes(result.transfer_bytes)}, {len(result.problems)} problem(s), "
-                        f"{result.seconds:.1f} s")
+                    log(f"  {rel}{' (view, alone)' if view else ''}: {format_bytes(result.transfer_bytes)}, "
+                        f"{len(result.problems)} problem(s), {result.seconds:.1f} s")
                 outside = checker.finish_links(results, redirects)
                 # A request that left while no page was being checked fails the run all the same.
                 outside += [Problem("offline", f"request outside the book's server between pages: {url[:200]}")

@@ -72,6 +72,9 @@ def test_discover_pages_skips_assets_helpers_views_and_redirect_stubs(tmp_path):
     pages, redirects = bc.discover_pages(tmp_path)
     assert pages == ["book/deep/two.html", "book/intro.html", "moved.html"]
     assert redirects == {"index.html": "book/intro.html"}
+    # The views are walked too, each on its own, after the pages.
+    assert bc.discover_views(tmp_path) == ["interactive/view.html"]
+    assert bc.discover_views(tmp_path / "book") == []
 
 
 def test_parse_static_collects_ids_and_named_anchors(tmp_path):
@@ -258,6 +261,9 @@ needs_chromium = pytest.mark.skipif(not Path(bc.CHROMIUM).is_file(), reason="nee
 PAGES = ["good.html", "bad_math.html", "bad_image.html", "bad_link.html", "bad_console.html",
          "bad_offline.html", "bad_view.html", "bad_dark.html", "bad_size.html", "orphan.html",
          "bad_axe.html", "bad_keyboard.html", "bad_motion.html", "bad_speech.html", "bad_alt.html", "bad_mml.html"]
+#: The interactive views of the synthetic book, each also opened on its own after the pages.
+VIEWS = ["interactive/blank.html", "interactive/drawn.html", "interactive/phones_home.html",
+         "interactive/unused.html"]
 
 _HEAD = """<!doctype html><html lang="en" data-theme="light"><head><meta charset="utf-8"><title>{title}</title>
 <style>
@@ -316,6 +322,11 @@ def make_site(root):
     write(root / "interactive" / "drawn.html", _WEBGL.format(draw=_DRAW))
     write(root / "interactive" / "blank.html", _WEBGL.format(draw=""))
     write(root / "interactive" / "unused.html", _WEBGL.format(draw=_DRAW))
+    # A view that draws but, like vtk.js's viewer, links its icons from another host: harmless inside a
+    # frame, fetched when a reader opens the view in a tab of its own.
+    write(root / "interactive" / "phones_home.html", _WEBGL.format(draw=_DRAW + """
+const icon = document.createElement('link'); icon.rel = 'icon';
+icon.href = 'https://example.invalid/favicon-16x16.png'; document.head.appendChild(icon);"""))
     nav = " ".join(f'<a href="{p}">{p}</a>' for p in PAGES if p != "orphan.html")
     write(root / "index.html", '<meta http-equiv="refresh" content="0; url=good.html">')
 
@@ -338,6 +349,8 @@ def make_site(root):
 {figure.format(id="transparent", src="transparent.png", alt=alt, cap="Transparent bars on a light backdrop.")}
 <iframe src="interactive/drawn.html" width="220" height="170" title="A blue rectangle" loading="lazy"
   aria-describedby="fig-opaque" tabindex="-1"></iframe>
+<iframe src="interactive/phones_home.html" width="220" height="170" title="Another blue rectangle"
+  loading="lazy" aria-describedby="fig-opaque" tabindex="-1"></iframe>
 {animation(autoplay=False)}
 <p><a href="#equation-col">eq. 1</a>, <a href="bad_link.html#kept">kept</a>, <a href="good.html#top">top</a>,
 <a href="_static/notes.txt">notes</a>, <a href="./">home</a>, <a href="https://example.org/">outside</a>.</p>""")
@@ -407,7 +420,8 @@ def _checks(report, name):
 @needs_chromium
 def test_every_page_is_walked_and_the_report_is_written(site_report):
     html, root, report = site_report
-    assert [p["page"] for p in report["pages"]] == sorted(PAGES)
+    # The pages, then each interactive view opened on its own.
+    assert [p["page"] for p in report["pages"]] == sorted(PAGES) + VIEWS
     assert report["redirects"] == {"index.html": "good.html"}
     assert report["problems_outside_pages"] == []
     assert not report["ok"]
@@ -421,7 +435,7 @@ def test_a_good_page_passes_every_check(site_report):
     assert good["problems"] == []
     assert good["warnings"] == []
     assert good["status"] == 200
-    assert (good["math"], good["images"], good["interactive_views"]) == (2, 3, 1)  # 1: the animation
+    assert (good["math"], good["images"], good["interactive_views"]) == (2, 3, 2)  # 1 image: the animation
     assert good["math_typeset"] >= 2
     assert good["math_spoken"] == good["math_typeset"] and good["math_compared"] == 2
     assert good["axe"] == {"light": {}, "dark": {}}
@@ -435,10 +449,12 @@ def test_transfer_size_counts_every_response_body(site_report):
     html, _, report = site_report
     good = _page_of(report, "good.html")
     own = sum((html / rel).stat().st_size for rel in
-              ("good.html", "_images/opaque.png", "_images/transparent.png", "interactive/drawn.html"))
+              ("good.html", "_images/opaque.png", "_images/transparent.png", "interactive/drawn.html",
+               "interactive/phones_home.html"))
     mathjax = (MATHJAX / "tex-chtml.js").stat().st_size
     assert good["transfer_bytes"] >= own + mathjax
-    assert good["interactive_bytes"] == (html / "interactive/drawn.html").stat().st_size
+    assert good["interactive_bytes"] == sum((html / f"interactive/{n}.html").stat().st_size
+                                            for n in ("drawn", "phones_home"))
     assert good["largest"][0]["path"] == "/_static/mathjax/tex-chtml.js"
 
 
@@ -458,6 +474,11 @@ def test_transfer_size_counts_every_response_body(site_report):
     ("bad_speech.html", {"math-speech"}),
     ("bad_alt.html", {"alt"}),
     ("bad_mml.html", {"math-speech"}),
+    # Each view opened on its own: the one that names an icon on another host fails, a blank one draws nothing.
+    ("interactive/phones_home.html", {"offline"}),
+    ("interactive/blank.html", {"view"}),
+    ("interactive/drawn.html", set()),
+    ("interactive/unused.html", set()),
 ])
 def test_each_defect_is_found_and_nothing_else(site_report, page, expected):
     _, _, report = site_report
@@ -485,9 +506,10 @@ def test_problem_messages_say_what_is_wrong(site_report):
     assert "does not say what the TeX says" in messages["bad_mml.html"] and "missing" in messages["bad_mml.html"]
     assert "shorter than a sentence" in messages["bad_alt.html"] and "first words" in messages["bad_alt.html"]
     assert "no static fallback" in messages["bad_view.html"] and "no title" in messages["bad_view.html"]
-    assert sorted(r["url"] for r in report["external_requests"]) == [
+    assert sorted(r["url"] for r in report["external_requests"] if r["page"] == "bad_offline.html") == [
         "https://example.invalid/remote.png", "wss://example.invalid/socket"]
-    assert {r["page"] for r in report["external_requests"]} == {"bad_offline.html"}
+    assert {r["page"] for r in report["external_requests"]} - {"interactive/phones_home.html"} == {"bad_offline.html"}
+    assert "example.invalid/favicon-16x16.png" in messages["interactive/phones_home.html"]
 
 
 @needs_chromium

@@ -24,6 +24,7 @@ Importing this module imports pyvista and switches it to off-screen rendering.
 import io
 import json
 import os
+import re
 import zipfile
 from pathlib import Path
 
@@ -506,7 +507,7 @@ def vtkjs_scene(pl):
     return buf.getvalue()
 
 
-def export_html(pl, name, directory=None):
+def export_html(pl, name, directory=None, title=None):
     """Write the scene as a self-contained, offline vtk.js page.
 
     Parameters
@@ -518,11 +519,13 @@ def export_html(pl, name, directory=None):
         Default :data:`INTERACTIVE_DIR` if set, else
         :func:`~camtheory.figures._style.interactive_dir` (while the book is
         built: its ``book/_generated/interactive``).
+    title : str, optional
+        The page's ``<title>`` (what a browser tab shows when the view is opened on its own).
 
     Returns
     -------
     pathlib.Path
-        The written ``NAME.html``.
+        The written ``NAME.html``: it requests nothing from the network (:func:`offline_html`).
     """
     from trame_vtk.tools.vtksz2html import write_html
 
@@ -534,9 +537,54 @@ def export_html(pl, name, directory=None):
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{name}.html"
     data = vtkjs_scene(pl)
+    out = io.StringIO()
+    write_html(data, out)
+    html = offline_html(out.getvalue(), title=title or f"Interactive 3-D view: {name.replace('_', ' ')}")
     tmp = path.with_suffix(".html.tmp")
     # Several builds may run at once: write aside, then rename atomically.
-    with open(tmp, "w", encoding="utf-8") as out:
-        write_html(data, out)
+    tmp.write_text(html, encoding="utf-8")
     os.replace(tmp, path)
     return path
+
+
+#: The icons that vtk.js's viewer links into the page it runs in (fetched from kitware.github.io when the
+#: view is opened on its own, e.g. in a new tab), and what they become: an empty inline icon.
+_VTKJS_ICON = "https://kitware.github.io/vtk-js/icon/favicon-${e}x${e}.png"
+#: URLs that vtk.js's bundle names but never requests: its licence comments, the base it parses relative
+#: paths against, a reference in a comment. Any other URL in an exported view makes :func:`offline_html` fail.
+INERT_URLS = frozenset({
+    "http://www.kitware.com/Copyright.htm", "http://any",
+    "https://karthikkaranth.me/blog/generating-random-points-in-a-sphere/#better-choice-of-spherical-coordinates",
+})
+_URL = re.compile(r"https?://[^\s\"'`<>()\\]*")
+
+
+def network_urls(html):
+    """The URLs in an HTML page that could reach the network: every http(s) URL but :data:`INERT_URLS`."""
+    return sorted({u for u in _URL.findall(html) if u.rstrip(".,;") not in INERT_URLS})
+
+
+def offline_html(html, title):
+    """Make a vtk.js export work on its own, offline: no icon from the network, a title and a language.
+
+    vtk.js adds ``<link rel="icon">`` elements pointing to kitware.github.io to the page it runs in; opened
+    in a frame of a book page the browser ignores them, opened on its own it fetches them. They become an
+    empty ``data:`` icon, and the page gets its own (so that the browser does not ask for ``/favicon.ico``
+    either), a ``<title>`` and ``lang="en"``.
+
+    Raises
+    ------
+    ValueError
+        If the page still names a URL outside :data:`INERT_URLS` (a new vtk.js that fetches something).
+    """
+    from html import escape
+
+    html = html.replace(_VTKJS_ICON, "data:,")
+    head = f'<title>{escape(title)}</title>\n    <link rel="icon" href="data:,">\n'
+    html = re.sub(r"<head>\s*", lambda m: m.group(0) + head + "    ", html, count=1)
+    html = re.sub(r"<html(?![^>]*\blang=)", '<html lang="en"', html, count=1)
+    left = network_urls(html)
+    if left:
+        raise ValueError(f"the exported view would fetch from the network: expected no URL outside INERT_URLS, "
+                         f"got {left[:5]}")
+    return html

@@ -482,3 +482,28 @@ def interactive_dir():
     """
     named = os.environ.get(INTERACTIVE_DIR_ENV)
     return Path(named) if named else Path.cwd() / "interactive"
+
+
+def new_animation(fig, update, n_frames, interval=120):
+    """A :class:`matplotlib.animation.FuncAnimation` of `fig` over frames ``0 .. n_frames - 1``.
+
+    ``update(k)`` redraws the figure for frame k (it is called once with 0 first, so the figure shows frame 0
+    when the player opens). The animation is not played here: a book page turns it into a paused,
+    offline player with :func:`animation_html` (every frame is written into the page, so keep the figure
+    small and the frames few: the book's budget is 2 MB a player).
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        With ``n_frames`` frames; ``anim.n_frames`` says how many.
+    """
+    from matplotlib.animation import FuncAnimation
+
+    n_frames = int(n_frames)
+    if n_frames < 2:
+        raise ValueError(f"n_frames must be at least 2, got {n_frames!r}")
+    update(0)
+    anim = FuncAnimation(fig, update, frames=n_frames, interval=interval, blit=False, repeat=False,
+                         cache_frame_data=False)
+    anim.n_frames = n_frames
+    return anim

@@ -487,3 +487,139 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
             ax.set_axis_off()
             ax.set_title(titles[m], fontsize=11)
     return fig
+
+
+# ----------------------------------------------------------------------------- animations
+
+
+def dolly_zoom_distances(n_frames=24, near=1.8, far=150.0):
+    """Camera distances (to the box's front face) of :func:`dolly_zoom_animation`, geometric from near to far."""
+    near = as_scalar(near, "near", positive=True)
+    far = as_scalar(far, "far", positive=True)
+    if not far > near:
+        raise ValueError(f"far must be larger than near, got near = {near}, far = {far}")
+    return np.geomspace(near, far, int(n_frames))
+
+
+def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.25, 0.12), f_near=0.8):
+    """A dolly zoom: the camera backs away from a box while its focal length grows, so the front face keeps
+    its image; the back face grows towards it, and full perspective turns into weak perspective.
+
+    The camera (R = I) looks at a cube of side `size` whose front face is at depth ``d`` and lateral
+    position `lateral`; ``f = f_near * d / near`` keeps ``f / d`` and hence the front face's image fixed.
+    Left: the perspective image (blue) and the weak-perspective image (orange, dashed) of the cube.
+    Right: the largest difference between them (px) against the distance, with the current frame marked.
+    Both come from :meth:`camtheory.camera.Camera.project`.
+
+    Parameters
+    ----------
+    n_frames : int
+        Frames (camera distances :func:`dolly_zoom_distances`).
+    near, far : float
+        First and last distance of the camera from the front face.
+    size : float
+        Side of the cube.
+    lateral : (float, float)
+        ``(x_c, y_c)`` of the cube's centre (fixed while the camera backs away along its optical axis).
+    f_near : float
+        Focal length at the nearest distance.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``n_frames`` frames of a two-panel figure.
+    """
+    from ._style import new_animation
+
+    d = dolly_zoom_distances(n_frames, near, far)
+    size = as_scalar(size, "size", positive=True)
+    X0, edges = box(size, size, size)
+    rows, cols = IMAGE_SHAPE
+
+    def images(dist):
+        f = f_near * dist / near
+        zbar = dist + size / 2
+        cam = default_camera(T=(lateral[0], lateral[1], zbar), omega=0.0, phi=0.0, kappa=0.0, f=f)
+        return cam.project(X0), cam.project(X0, "weak_perspective"), f, zbar
+
+    errors = np.array([np.linalg.norm(a - b, axis=1).max() for a, b, _, _ in map(images, d)])
+    with style():
+        fig, (ax, axe) = new_figure(1, 2, width=7.6, height=3.5, width_ratios=[1.25, 1])
+        full = draw_wireframe(ax, images(d[0])[0], edges, COLORS["perspective"], lw=2, label="full perspective")
+        weak = draw_wireframe(ax, images(d[0])[1], edges, COLORS["weak"], lw=2, ls="--", label="weak perspective")
+        image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
+        ax.legend(loc="lower left", fontsize=10)
+        axe.loglog(d, errors, color="black", lw=1.6)
+        (marker,) = axe.plot([d[0]], [errors[0]], "o", color=COLORS["error"], ms=8)
+        axe.axhline(1.0, color=COLORS["guide"], ls=":", lw=1.2)
+        axe.text(d[0], 1.15, "1 pixel", fontsize=10, color=COLORS["guide"])
+        label(axe, "camera distance d", "largest difference (px)", "Full minus weak")
+
+    def set_wire(lines, p):
+        for line, (i, j) in zip(lines, edges):
+            line.set_data([p[i, 0], p[j, 0]], [p[i, 1], p[j, 1]])
+
+    def update(k):
+        p_full, p_weak, f, zbar = images(d[k])
+        set_wire(full, p_full)
+        set_wire(weak, p_weak)
+        marker.set_data([d[k]], [errors[k]])
+        ax.set_title(f"d = {d[k]:.1f}, f = {f:.2f}: depth spread $dz/\\bar z$ = {size / 2 / zbar:.3f}",
+                     fontsize=11)
+        return []
+
+    return new_animation(fig, update, len(d))
+
+
+def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0.4):
+    """Weak perspective's error growing with the depth spread: one box stretched in depth, frame by frame.
+
+    A box of side `size` at ``zbar = 5`` (R = I, centroid off the axis by `offset`) gets the relative
+    half-depth ``dz / zbar`` from 0.01 to `max_spread`. Left: its full perspective image (blue), its weak
+    perspective image (orange, dashed) and the error of each corner (vermillion arrows from the weak to
+    the true image). Right: the largest error over a lattice filling the box (:func:`weak_errors`) against
+    ``dz / zbar``, the rule's threshold ``dz = zbar / 20`` and the current frame.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``n_frames`` frames of a two-panel figure.
+    """
+    from ._style import new_animation
+
+    max_spread = as_scalar(max_spread, "max_spread", positive=True)
+    rel = np.linspace(0.01, max_spread, int(n_frames))
+    cam = aligned_camera(offset)
+    px, _ = weak_errors(rel, offset, size)
+    rows, cols = IMAGE_SHAPE
+    X, edges = spread_box(rel[0], size)
+    with style():
+        fig, (ax, axe) = new_figure(1, 2, width=7.6, height=3.5, width_ratios=[1.25, 1])
+        full = draw_wireframe(ax, cam.project(X), edges, COLORS["perspective"], lw=2, label="full perspective")
+        weak = draw_wireframe(ax, cam.project(X, "weak_perspective"), edges, COLORS["weak"], lw=2, ls="--",
+                              label="weak perspective")
+        arrows = ax.quiver(np.zeros(8), np.zeros(8), np.zeros(8), np.zeros(8), color=COLORS["error"],
+                           angles="xy", scale_units="xy", scale=1, width=0.008, zorder=4, label="error")
+        image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
+        ax.legend(loc="lower left", fontsize=10)
+        axe.plot(rel, px, color="black", lw=1.6)
+        (marker,) = axe.plot([rel[0]], [px[0]], "o", color=COLORS["error"], ms=8)
+        axe.axvline(1 / 20, color=COLORS["guide"], ls="--", lw=1.2)
+        axe.text(1 / 20 + 0.008, 0.92, "$dz = \\bar z/20$", transform=axe.get_xaxis_transform(), fontsize=10)
+        axe.set_xlim(0, max_spread * 1.02)
+        axe.set_ylim(0, px.max() * 1.08)
+        label(axe, "relative depth spread $dz/\\bar z$", "largest error (px)", "Error against depth spread")
+
+    def update(k):
+        Xk, _ = spread_box(rel[k], size)
+        p_full, p_weak = cam.project(Xk), cam.project(Xk, "weak_perspective")
+        for lines, p in ((full, p_full), (weak, p_weak)):
+            for line, (i, j) in zip(lines, edges):
+                line.set_data([p[i, 0], p[j, 0]], [p[i, 1], p[j, 1]])
+        arrows.set_offsets(p_weak)
+        arrows.set_UVC(*(p_full - p_weak).T)
+        marker.set_data([rel[k]], [px[k]])
+        ax.set_title(f"$dz/\\bar z$ = {rel[k]:.2f}: largest error {px[k]:.0f} px", fontsize=11)
+        return []
+
+    return new_animation(fig, update, len(rel))

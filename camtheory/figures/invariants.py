@@ -44,6 +44,8 @@ __all__ = [
     "ground_plane_figure",
     "edge_points",
     "ellipse_detection_figure",
+    "cross_ratio_views",
+    "cross_ratio_animation",
 ]
 
 #: Viewpoints (eye positions in the object frame, z up) of the three views of a floor circle.
@@ -745,3 +747,89 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
         label(ax2, "cross ratio of PA, PB, PC, PD", "number of edge points", "One value for the ellipse")
         fig.suptitle("Ellipse detection: points of the same ellipse share the cross ratio of A, B, C, D")
     return fig
+
+
+# ----------------------------------------------------------------------------- animations
+
+
+#: Positions of the four points A, B, C, D on the floor line y = 1 of :func:`cross_ratio_animation` (x).
+CROSS_RATIO_POINTS = (-1.2, -0.3, 0.5, 1.6)
+
+
+def cross_ratio_views(n_frames=24, t=CROSS_RATIO_POINTS):
+    """Four floor points on a line photographed by a camera that circles and climbs around them.
+
+    Returns
+    -------
+    dict
+        ``"X"`` (4, 3) the points A, B, C, D; ``"p"`` (n_frames, 4, 2) their images;
+        ``"cross_ratio"`` (n_frames,) :func:`camtheory.invariants.cross_ratio` of each image;
+        ``"simple_ratio"`` (n_frames,) the image's AB / BC; ``"true"`` the cross ratio of the 3-D points.
+    """
+    n = int(n_frames)
+    if n < 2:
+        raise ValueError(f"n_frames must be at least 2, got {n_frames!r}")
+    t = as_array(t, "t", (4,), allow_batch=False)
+    X = np.column_stack([t, np.ones(4), np.zeros(4)])
+    s = np.linspace(0.0, 1.0, n)
+    az = np.radians(-120.0 + 95.0 * s)
+    eyes = np.column_stack([3.2 * np.cos(az), 1.0 + 3.2 * np.sin(az), 1.0 + 1.8 * s])
+    targets = np.column_stack([0.25 * np.sin(2 * np.pi * s), np.ones(n), np.zeros(n)])
+    p = np.array([look_at_camera(e, g).project(X) for e, g in zip(eyes, targets)])
+    cr = np.asarray(inv.cross_ratio(p[:, 0], p[:, 1], p[:, 2], p[:, 3]))
+    ab = np.linalg.norm(p[:, 1] - p[:, 0], axis=1)
+    bc = np.linalg.norm(p[:, 2] - p[:, 1], axis=1)
+    return {"X": X, "p": p, "cross_ratio": cr, "simple_ratio": ab / bc,
+            "true": float(inv.cross_ratio(*X))}
+
+
+def cross_ratio_animation(n_frames=24, t=CROSS_RATIO_POINTS):
+    """A cross ratio that stays put while the camera moves (data of :func:`cross_ratio_views`).
+
+    Left: the image of the four collinear floor points A, B, C, D as the camera circles and climbs; their
+    spacing changes from frame to frame. Right: over the frames, the cross ratio of the four image points
+    (solid) and the simple ratio AB / BC (dashed), with the current frame marked: the first stays on the
+    cross ratio of the points themselves (grey dotted), the second does not.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``n_frames`` frames of a two-panel figure.
+    """
+    from ._style import new_animation
+
+    d = cross_ratio_views(n_frames, t)
+    p = d["p"]
+    rows, cols = IMAGE_SHAPE
+    frames = np.arange(len(p))
+    with style():
+        fig, (ax, axr) = new_figure(1, 2, width=7.6, height=3.5, width_ratios=[1.25, 1])
+        image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
+        (line,) = ax.plot([], [], color=COLORS["guide"], lw=1.2)
+        (dots,) = ax.plot([], [], "o", color=COLORS["object"], ms=8)
+        names = [ax.text(0, 0, n, fontsize=12, color=COLORS["object"], ha="center", va="bottom")
+                 for n in "ABCD"]
+        axr.plot(frames, d["cross_ratio"], color="black", lw=2, label="cross ratio (A, B; C, D)")
+        axr.plot(frames, d["simple_ratio"], color=COLORS["image"], lw=2, ls="--", label="simple ratio AB / BC")
+        axr.axhline(d["true"], color=COLORS["guide"], ls=":", lw=1.2)
+        (m1,) = axr.plot([], [], "o", color="black", ms=8)
+        (m2,) = axr.plot([], [], "s", color=COLORS["image"], ms=8)
+        hi = max(d["simple_ratio"].max(), d["cross_ratio"].max())
+        axr.set_ylim(0, 1.45 * hi)
+        axr.legend(loc="upper center", fontsize=10)
+        label(axr, "frame", "ratio", "Over the frames")
+
+    def update(k):
+        q = p[k]
+        ext = np.array([q[0] - 0.25 * (q[3] - q[0]), q[3] + 0.25 * (q[3] - q[0])])
+        line.set_data(*ext.T)
+        dots.set_data(*q.T)
+        for txt, point in zip(names, q):
+            txt.set_position((point[0], point[1] - 14))
+        m1.set_data([k], [d["cross_ratio"][k]])
+        m2.set_data([k], [d["simple_ratio"][k]])
+        ax.set_title(f"frame {k + 1}: cross ratio {d['cross_ratio'][k]:.3f}, AB/BC {d['simple_ratio'][k]:.2f}",
+                     fontsize=11)
+        return []
+
+    return new_animation(fig, update, len(p), interval=150)

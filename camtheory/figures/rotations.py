@@ -36,6 +36,8 @@ __all__ = [
     "gimbal_lock_figure",
     "interpolation_paths",
     "interpolation_figure",
+    "gimbal_lock_animation",
+    "slerp_animation",
 ]
 
 #: Default Euler angles of the figures (radians): distinct enough that each step shows.
@@ -588,3 +590,125 @@ def interpolation_figure(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=4
         label(axr, "t", "angular speed (rad per unit t)", "Rotation speed along the way")
         fig.suptitle("Interpolating between two orientations: quaternion slerp vs Euler angles")
     return fig
+
+
+# ----------------------------------------------------------------------------- animations
+
+
+#: Euler angles (radians) of :func:`gimbal_lock_animation`: phi = 90 deg puts z'' on the first turn's axis.
+GIMBAL_ANGLES = (np.radians(40.0), np.pi / 2, np.radians(60.0))
+
+
+def _frame_axes3d(ax, title):
+    ax.set_proj_type("ortho")
+    ax.set_box_aspect((1, 1, 1), zoom=1.25)
+    for setlim in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        setlim(-1.0, 1.0)
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=11)
+
+
+def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GIMBAL_ANGLES[2], steps=8):
+    """An Euler sequence turning axis by axis, x, then y', then z'' (moving axes), into gimbal lock.
+
+    One frame is turned by `omega` about x, `phi` about its once-turned y' and `kappa` about its
+    twice-turned z'' (:func:`euler_frames` with ``moving_axes=True``), `steps` frames a turn. The object
+    frame is grey, the turned frame coloured (x red, y green, z blue), the axis of the current turn a thick
+    black line and the axis of the first turn (object x) a dashed grey line. The title reads the angle
+    between the first and the third turn's axes: with ``phi = 90 deg`` it falls to 0 as y' turns, and the
+    third turn spins the frame about the axis of the first: the angles have lost a direction.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``3 * steps + 1`` frames (the start, then `steps` per turn).
+    """
+    from ._style import new_animation
+
+    angles = _angles(omega, phi, kappa)
+    steps = int(steps)
+    if steps < 1:
+        raise ValueError(f"steps must be a positive integer, got {steps!r}")
+    names = ("$x$ by $\\omega$", "$y'$ by $\\phi$", "$z''$ by $\\kappa$")
+    with style():
+        fig, ax2d = new_figure(width=5.6, height=4.6)
+        ax = _replace_with_3d(fig, ax2d)
+
+    def update(k):
+        turn = 0 if k == 0 else (k - 1) // steps + 1  # 1, 2, 3: the turn under way
+        done = [1.0 if i + 1 < turn else (((k - 1) % steps + 1) / steps if i + 1 == turn else 0.0)
+                for i in range(3)]
+        partial = [a * t for a, t in zip(angles, done)]
+        frames, turn_axes = euler_frames(*partial, moving_axes=True)
+        B = frames[3]
+        ax.cla()
+        deg = [np.degrees(a) for a in partial]
+        state = (f"$\\omega$ = {deg[0]:.0f}°, $\\phi$ = {deg[1]:.0f}°, $\\kappa$ = {deg[2]:.0f}°")
+        # The axis the third turn would use now: the frame's own z after the first two turns.
+        z2 = rot.axis_angle_to_matrix(turn_axes[1], partial[1]) @ rot.axis_angle_to_matrix(
+            np.eye(3)[0], partial[0]) @ np.eye(3)[2]
+        gap = np.degrees(np.arccos(np.clip(abs(z2 @ np.eye(3)[0]), 0.0, 1.0)))
+        step = "start" if turn == 0 else f"turn {turn}: about {names[turn - 1]}"
+        with style():
+            _frame_axes3d(ax, f"{step}\n{state}\nangle between the axes of turns 1 and 3: {gap:.0f}°")
+            ax.view_init(elev=22, azim=35)
+            for i, name in enumerate("xyz"):
+                e = np.eye(3)[i]
+                _arrow3d(ax, e, COLORS["guide"], 1.0, length=1.3)
+                ax.text(*(1.45 * e), name, color=COLORS["guide"], fontsize=11, ha="center", va="center")
+            ax.plot(*np.array([-1.3 * np.eye(3)[0], 1.3 * np.eye(3)[0]]).T, color=COLORS["guide"], lw=1.4,
+                    ls="--")
+            if turn:
+                axis = turn_axes[turn - 1]
+                ax.plot(*np.array([-1.25 * axis, 1.25 * axis]).T, color="black", lw=3.0)
+            for i, name in enumerate("xyz"):
+                _arrow3d(ax, B[:, i], AXIS_COLORS[i], 2.6)
+                ax.text(*(1.15 * B[:, i]), f"${name}{_PRIMES[min(max(turn, 1), 3) - (1 if turn == 0 else 0)]}$",
+                        color=AXIS_COLORS[i], fontsize=13, ha="center", va="center", fontweight="bold")
+        return []
+
+    return new_animation(fig, update, 3 * steps + 1, interval=250)
+
+
+def slerp_animation(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=21):
+    """Slerp against Euler-angle interpolation in motion: two frames travel between the same orientations.
+
+    Left: the frame along quaternion slerp; right: along straight-line interpolation of the Euler angles
+    (:func:`interpolation_paths`). Each panel draws the moving frame (x red, y green, z blue), the path
+    its optical axis r3 (z) has traced so far on the unit sphere, and the start (square) and end (star).
+    The titles read the angle turned in the last step: constant for slerp, uneven for the Euler angles.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        `n` frames (t from 0 to 1).
+    """
+    from ._style import new_animation
+
+    d = interpolation_paths(e0, e1, n)
+    keys = (("R_slerp", "slerp", d["speed_slerp"]), ("R_euler", "Euler angles", d["speed_euler"]))
+    dt = d["t"][1] - d["t"][0]
+    with style():
+        fig, axes2d = new_figure(1, 2, width=7.6, height=3.7)
+        axes = [_replace_with_3d(fig, a) for a in axes2d]
+
+    def update(k):
+        for ax, (key, name, speed) in zip(axes, keys):
+            Rs = d[key]
+            ax.cla()
+            step = 0.0 if k == 0 else np.degrees(speed[k - 1] * dt)
+            with style():
+                _frame_axes3d(ax, f"{name}, t = {d['t'][k]:.2f}\nlast step turned {step:.1f}°")
+                ax.view_init(elev=24, azim=20)
+                _sphere_wireframe(ax, color="#DDDDDD")
+                z = Rs[:, 2, :]
+                ax.plot(*z[: k + 1].T, color="black", lw=2.2)
+                ax.plot(*z[: k + 1].T, "o", color="black", ms=3)
+                ax.plot(*z[0], "s", color="black", ms=7)
+                ax.plot(*z[-1], "*", color="black", ms=12)
+                for i in range(3):
+                    _arrow3d(ax, Rs[k, i], AXIS_COLORS[i], 2.4)
+                ax.text(*(1.18 * Rs[k, 2]), "$r_3$", color=AXIS_COLORS[2], fontsize=12, ha="center")
+        return []
+
+    return new_animation(fig, update, len(d["t"]), interval=150)
