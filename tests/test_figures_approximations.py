@@ -76,8 +76,16 @@ def test_projection_lines_follow_each_model_definition():
 
 def test_model_gallery_and_offaxis_figures():
     fig = fapprox.model_gallery_figure()
-    assert len(fig.axes) == 6
+    assert len(fig.axes) == 4
     assert len(fig.axes[0].get_lines()) == 12 and all(len(ax.get_lines()) == 24 for ax in fig.axes[1:])
+    # The second figure of the book: para-perspective and orthographic, each over the truth.
+    fig = fapprox.model_gallery_figure(models=fapprox.GALLERY_GROUPS[1])
+    assert [ax.get_title().split("\n")[0] for ax in fig.axes] == ["para-perspective", "orthographic (own scale)"]
+    assert all(len(ax.get_lines()) == 24 for ax in fig.axes)
+    with pytest.raises(ValueError, match="models"):
+        fapprox.model_gallery_figure(models=list(fapprox.MODEL_STYLE))  # six panels: too many
+    with pytest.raises(ValueError, match="models"):
+        fapprox.model_gallery_figure(models=("fisheye",))
     fig = fapprox.offaxis_error_figure()
     assert len(fig.axes[0].get_lines()) == 3
 

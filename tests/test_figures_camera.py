@@ -32,13 +32,21 @@ def test_homogeneous_ray_points_lie_on_one_ray():
 def test_parameter_effects_interior_changes_keep_the_image_affinely_related():
     cam = _objects.default_camera()
     fig = fcamera.parameter_effects_figure(cam)
-    assert len(fig.axes) == 6
+    assert len(fig.axes) == 3
     for ax in fig.axes:
         assert len(ax.get_lines()) == 24 and ax.get_title()
     # Changing c0 by 120 px shifts every projected corner by exactly 120 columns.
     base = np.vstack(_line_data(fig.axes[1])[:12])
     shifted = np.vstack(_line_data(fig.axes[1])[12:])
     assert np.allclose(shifted - base, [120.0, 0.0])
+    # The exterior changes are the other figure: t_x moves the box, and its shape changes with it.
+    fig = fcamera.parameter_effects_figure(cam, kind="exterior")
+    assert [ax.get_title() for ax in fig.axes] == ["R turned 20 deg about $z_c$", "$t_x$ + 0.5",
+                                                    "$t_z$ x 1.5 (farther)"]
+    moved = np.vstack(_line_data(fig.axes[1])[12:]) - np.vstack(_line_data(fig.axes[1])[:12])
+    assert np.ptp(moved[:, 0]) > 1.0  # not a rigid shift: the perspective changes
+    with pytest.raises(ValueError, match="kind"):
+        fcamera.parameter_effects_figure(cam, kind="both")
 
 
 def test_camera_image_figure_draws_twelve_edges():

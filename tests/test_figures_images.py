@@ -48,7 +48,7 @@ def test_model_images_outlines_are_the_models_projections():
 
 
 def test_model_images_figure_structure():
-    fig = F.model_images_figure(distances=(12.0,), output_width=60)
+    fig = F.model_images_figure(distance=12.0, output_width=60)
     assert isinstance(fig, Figure)
     axes = fig.axes
     assert len(axes) == 4

@@ -76,13 +76,14 @@ def test_euler_sequence_figure_structure():
     fig = fr.euler_sequence_figure()
     assert isinstance(fig, Figure)
     axes = fig.findobj(lambda a: hasattr(a, "name") and getattr(a, "name", None) == "3d")
-    assert len(axes) == 8
-    texts = _texts(fig)
-    assert sum("about $y'$" in t for t in texts) == 1
-    assert sum("about fixed $y$" in t for t in texts) == 1
-    # The verdicts: only the fixed-axes row reproduces R.
-    assert any("R_z R_y R_x \\neq R" in t for t in texts)
-    assert any("R_x R_y R_z = R" in t for t in texts)
+    assert len(axes) == 4
+    moving = _texts(fig)
+    fixed = _texts(fr.euler_sequence_figure(moving_axes=False))
+    assert sum("about $y'$" in t for t in moving) == 1 and not any("about fixed" in t for t in moving)
+    assert sum("about fixed $y$" in t for t in fixed) == 1
+    # The verdicts: only the fixed-axes sequence reproduces R.
+    assert any("R_z R_y R_x \\neq R" in t for t in moving)
+    assert any("R_x R_y R_z = R" in t for t in fixed)
 
 
 def test_euler_sequence_labels_do_not_coincide():
@@ -90,9 +91,10 @@ def test_euler_sequence_labels_do_not_coincide():
     # the turned axis lies along the object axis: at the start and about the axis of the first turn).
     from mpl_toolkits.mplot3d import proj3d
 
-    fig = fr.euler_sequence_figure()
-    fig.canvas.draw()
-    for ax in fig.findobj(lambda a: getattr(a, "name", None) == "3d"):
+    figs = [fr.euler_sequence_figure(), fr.euler_sequence_figure(moving_axes=False)]
+    for fig in figs:
+        fig.canvas.draw()
+    for ax in [a for fig in figs for a in fig.findobj(lambda a: getattr(a, "name", None) == "3d")]:
         pos = []
         for t in ax.texts:
             x, y, _ = proj3d.proj_transform(*t.get_position_3d(), ax.get_proj())

@@ -15,7 +15,7 @@ from matplotlib.ticker import NullFormatter
 from camtheory._validate import as_scalar
 
 from ._objects import default_camera, lattice
-from ._style import COLORS, ERROR_CMAP, label, new_figure, style
+from ._style import COLORS, ERROR_CMAP, FIG_WIDTH, label, new_figure, style
 
 
 def tilted_grid(n=9, size=2.4, tilt=1.0):
@@ -90,7 +90,7 @@ def error_field_figure(zbar=5.0, offset=(0.22, 0.12), n=9, size=1.6, tilt=0.8):
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.08 * (hi - lo).max()
     with style():
-        fig, axes = new_figure(1, 2, width=9.0, height=3.9)
+        fig, axes = new_figure(1, 2, width=FIG_WIDTH, height=3.47)
         for ax, d, e, name in ((axes[0], d_aff, e_aff, "affine, eq. 17"), (axes[1], d_para, e_para, "para-perspective")):
             q = ax.quiver(p[:, 0], p[:, 1], d[:, 0], d[:, 1], e, cmap=ERROR_CMAP, clim=(0, vmax), angles="xy",
                           scale_units="xy", scale=1.0 / gain, width=0.006)

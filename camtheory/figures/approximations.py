@@ -21,7 +21,7 @@ import numpy as np
 from camtheory._validate import as_scalar
 
 from ._objects import IMAGE_SHAPE, box, default_camera, draw_wireframe, lattice
-from ._style import COLORS, image_axes, label, new_figure, style
+from ._style import COLORS, FIG_WIDTH, image_axes, label, new_animation, new_figure, style
 
 #: Reference depth of the chapter's experiments (object centroid depth), scene units.
 ZBAR = 5.0
@@ -96,7 +96,7 @@ def depth_spread_figure(spreads=(0.02, 0.1, 0.3), offset=(0.12, 0.08), size=1.5)
     cam = aligned_camera(offset)
     rows, cols = IMAGE_SHAPE
     with style():
-        fig, axes = new_figure(1, len(spreads), width=9.0, height=3.3)
+        fig, axes = new_figure(1, len(spreads), width=FIG_WIDTH, height=2.93)
         for ax, rel in zip(np.atleast_1d(axes), spreads):
             X, edges = spread_box(rel, size)
             p_full = cam.project(X)
@@ -187,8 +187,15 @@ def weak_error_figure(offsets=((0.0, 0.0), (0.2, 0.15)), size=1.0):
     return fig
 
 
-def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=(0.35, -0.5, 0.15)):
-    """One box, every approximation: each image over the full perspective image (grey).
+#: The models of :func:`model_gallery_figure`, in the two figures of the book: the three that give one and
+#: the same image (with the truth), then the two that differ from it.
+GALLERY_GROUPS = (("perspective", "weak_perspective", "scaled_orthographic", "affine"),
+                  ("paraperspective", "orthographic"))
+
+
+def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=(0.35, -0.5, 0.15),
+                         models=GALLERY_GROUPS[0]):
+    """One box, the approximations: each image over the full perspective image (grey).
 
     The box is off the optical axis and turned, with depth spread
     ``rel_spread``. Weak perspective and scaled orthographic (with
@@ -198,11 +205,20 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
     axis; orthographic ignores depth altogether and images the box at its
     true size (``s = 1``), so it is drawn on its own, larger, scale.
 
+    Parameters
+    ----------
+    models : sequence of str
+        One to four of the keys of :data:`MODEL_STYLE` (one panel each; the book shows
+        :data:`GALLERY_GROUPS`, two figures).
+
     Returns
     -------
     matplotlib.figure.Figure
-        Six axes: perspective alone, then the five models.
+        One axes per model: two by two for four models, else one row.
     """
+    models = list(models)
+    if not 1 <= len(models) <= 4 or any(m not in MODEL_STYLE for m in models):
+        raise ValueError(f"models must be one to four of {sorted(MODEL_STYLE)}, got {models!r}")
     from camtheory.camera import Camera
     from camtheory.rotations import euler_to_matrix
 
@@ -211,10 +227,11 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
     X, edges = box(size, size, 2 * rel_spread * ZBAR)
     p_full = cam.project(X)
     rows, cols = IMAGE_SHAPE
-    models = ["perspective", "weak_perspective", "scaled_orthographic", "affine", "paraperspective", "orthographic"]
+    shape = (2, 2) if len(models) == 4 else (1, len(models))
     with style():
-        fig, axes = new_figure(2, 3, width=9.0, height=6.4)
-        for ax, model in zip(axes.ravel(), models):
+        fig, axes = new_figure(*shape, width=FIG_WIDTH if len(models) > 1 else 5.0,
+                               height=6.4 if shape[0] == 2 else 3.6)
+        for ax, model in zip(np.ravel(axes), models):
             color, name = MODEL_STYLE[model]
             p = cam.project(X, model)
             if model != "perspective":
@@ -232,8 +249,8 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
                 label(ax, "c (px)", "r (px)", f"{name} (own scale)\nmax error {err:.0f} px")
             else:
                 image_axes(ax, cols, rows, title=title, xlabel="c (px)", ylabel="r (px)")
-            ax.title.set_fontsize(10)
-        fig.suptitle(f"An off-axis box ($dz/\\bar z$ = {rel_spread:g}); grey dashed: full perspective")
+            ax.title.set_fontsize(10.5)
+        fig.suptitle(f"An off-axis box ($dz/\\bar z$ = {rel_spread:g}); grey dashed: full perspective", fontsize=11)
     return fig
 
 
@@ -481,7 +498,7 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
     images = [img[r0:r1, c0:c1] for img in images]
     aspect = (r1 - r0) / (c1 - c0)
     with style():
-        fig, axes = new_figure(1, len(models), width=9.0, height=9.0 / len(models) * aspect + 0.5)
+        fig, axes = new_figure(1, len(models), width=FIG_WIDTH, height=8.0 / len(models) * aspect + 0.5)
         for ax, m, img in zip(np.atleast_1d(axes), models, images):
             ax.imshow(img, interpolation="antialiased")
             ax.set_axis_off()
@@ -529,7 +546,6 @@ def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.
     matplotlib.animation.FuncAnimation
         ``n_frames`` frames of a two-panel figure.
     """
-    from ._style import new_animation
 
     d = dolly_zoom_distances(n_frames, near, far)
     size = as_scalar(size, "size", positive=True)
@@ -585,7 +601,6 @@ def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0
     matplotlib.animation.FuncAnimation
         ``n_frames`` frames of a two-panel figure.
     """
-    from ._style import new_animation
 
     max_spread = as_scalar(max_spread, "max_spread", positive=True)
     rel = np.linspace(0.01, max_spread, int(n_frames))

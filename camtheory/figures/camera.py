@@ -15,7 +15,7 @@ import numpy as np
 from camtheory._validate import as_scalar
 
 from ._objects import IMAGE_SHAPE, box, default_camera, draw_wireframe
-from ._style import COLORS, image_axes, label, new_figure, style
+from ._style import COLORS, FIG_WIDTH, image_axes, label, new_figure, style
 
 
 def homogeneous_ray_figure(u=0.6, lambdas=(0.5, 1.0, 2.0, 3.0)):
@@ -84,15 +84,15 @@ def _variants(cam):
     ]
 
 
-def parameter_effects_figure(camera=None, size=1.0):
-    """What the interior (W) and exterior (M) parameters do to the image.
+def parameter_effects_figure(camera=None, size=1.0, kind="interior"):
+    """What the interior (W) or the exterior (M) parameters do to the image.
 
-    Six panels, each the image of the same box by the baseline camera (grey,
-    dashed) and by a camera with one parameter changed (colour). Top row:
-    interior parameters, which act in the image plane only (a scaling, a
-    shift, a stretch) and never change which points are hidden or how the
-    box is foreshortened. Bottom row: exterior parameters, which move the
-    object relative to the camera and change the perspective itself.
+    Three panels, each the image of the same box by the baseline camera (grey,
+    dashed) and by a camera with one parameter changed (colour). ``kind="interior"``:
+    f, c0 and sy, which act in the image plane only (a scaling, a shift, a
+    stretch) and never change which points are hidden or how the box is
+    foreshortened. ``kind="exterior"``: a turn about z_c, t_x and t_z, which move
+    the object relative to the camera and change the perspective itself.
 
     Parameters
     ----------
@@ -100,26 +100,31 @@ def parameter_effects_figure(camera=None, size=1.0):
         Baseline; default :func:`~._objects.default_camera`.
     size : float
         Side of the box, centred on the object origin.
+    kind : {"interior", "exterior"}
+        Which parameters are changed.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Six axes; each has 12 baseline and 12 changed edges.
+        Three axes; each has 12 baseline and 12 changed edges.
     """
+    if kind not in ("interior", "exterior"):
+        raise ValueError(f"kind must be 'interior' or 'exterior', got {kind!r}")
     cam = default_camera() if camera is None else camera
     X, edges = box(size, size, size)
     base = cam.project(X)
     rows, cols = IMAGE_SHAPE
+    variants = [(t.split(": ", 1)[1], v) for t, v in _variants(cam) if t.startswith(kind)]
+    color = COLORS["image"] if kind == "interior" else COLORS["object"]
     with style():
-        fig, axes = new_figure(2, 3, width=9.0, height=5.6)
-        for ax, (title, variant) in zip(axes.ravel(), _variants(cam)):
+        fig, axes = new_figure(1, 3, width=FIG_WIDTH, height=2.9)
+        for ax, (title, variant) in zip(axes, variants):
             draw_wireframe(ax, base, edges, COLORS["guide"], lw=1.2, ls="--")
-            color = COLORS["image"] if title.startswith("interior") else COLORS["object"]
             draw_wireframe(ax, variant.project(X), edges, color, lw=1.8)
-            image_axes(ax, cols, rows, title=title.split(": ", 1)[1], xlabel="c (px)", ylabel="r (px)")
-            ax.title.set_fontsize(10)
-        fig.suptitle("Top row: interior parameters (W) change the image only.\n"
-                     "Bottom row: exterior parameters (M) move the object relative to the camera.", fontsize=11)
+            image_axes(ax, cols, rows, title=title, xlabel="c (px)", ylabel="r (px)")
+            ax.title.set_fontsize(10.5)
+        fig.suptitle("Interior parameters (W) change the image only" if kind == "interior" else
+                     "Exterior parameters (M) move the object relative to the camera", fontsize=11)
     return fig
 
 

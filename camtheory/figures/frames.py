@@ -200,10 +200,10 @@ def pixel_grid_figure(sx=4.0, sy=4.0, c0=6.5, r0=4.5, size=(12, 9), U=(0.55, 0.4
         ax.grid(False)
         # Pixel indices along the top and left edges.
         for k in range(cols):
-            ax.text((k + 0.5 - c0) / sx, vrows[0] - 0.04, str(k), ha="center", va="bottom", fontsize=8,
+            ax.text((k + 0.5 - c0) / sx, vrows[0] - 0.04, str(k), ha="center", va="bottom", fontsize=9.5,
                     color=COLORS["pixel"])
         for k in range(rows):
-            ax.text(ucols[0] - 0.04, (k + 0.5 - r0) / sy, str(k), ha="right", va="center", fontsize=8,
+            ax.text(ucols[0] - 0.04, (k + 0.5 - r0) / sy, str(k), ha="right", va="center", fontsize=9.5,
                     color=COLORS["pixel"])
         arrow = dict(arrowstyle="-|>", lw=2.2, mutation_scale=16)
         L = 0.45 * min(ucols[-1] - ucols[0], vrows[-1] - vrows[0])

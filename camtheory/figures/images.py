@@ -47,7 +47,7 @@ from camtheory.images.experiments import (  # noqa: F401 (the experiments, impor
 )
 from camtheory.invariants import inscribed_cross_ratio  # noqa: F401 (moved to chapter 7)
 
-from ._style import COLORS, image_axes, label, new_figure, style
+from ._style import COLORS, FIG_WIDTH, image_axes, label, new_figure, style
 
 __all__ = [
     "model_images_figure",
@@ -83,46 +83,43 @@ def _outline(ax, p, color, lw=1.6, ls="-", label_=None):
 # ----------------------------------------------------------------- image formation
 
 
-def model_images_figure(distances=(12.0, 1.6), output_width=300):
-    """The same tilted plane through four models, at a small (top) and a large (bottom) depth spread.
+def model_images_figure(distance=12.0, output_width=300):
+    """The same tilted plane through four models, from one distance (one depth spread).
 
     Perspective, weak and para-perspective share one window around their
     images (the 560 x 420 sensor's border is dashed where it shows); the
     perspective outline (dotted blue) is drawn over the approximations.
     The orthographic image has its own window: it has the object's metric
     size (``s_x`` pixels per unit) and lies at the object's metric offset
-    from the optical axis.
+    from the optical axis. The book shows two distances, two figures: a small
+    depth spread (12 units away) and a large one (1.6 units).
 
     Returns
     -------
     matplotlib.figure.Figure
-        ``2 x 4`` axes, each with one image.
+        Four axes in a row, each with one image.
     """
-    rows_data = [model_images(d, output_width) for d in distances]
+    data = model_images(distance, output_width)
     rows, cols = IMAGE_SHAPE
     with style():
-        fig, axes = new_figure(len(rows_data), 4, width=9.0, height=2.6 * len(rows_data) + 0.3)
-        axes = np.atleast_2d(axes)
-        for i, data in enumerate(rows_data):
-            for j, (model, name) in enumerate(GALLERY_MODELS):
-                ax = axes[i, j]
-                _grey(ax, data.images[model], data.windows[model])
-                ax.plot([-0.5, cols - 0.5, cols - 0.5, -0.5, -0.5], [-0.5, -0.5, rows - 0.5, rows - 0.5, -0.5],
-                        ls="--", lw=1.0, color=COLORS["guide"])
-                _outline(ax, data.outlines[model], _MODEL_COLORS[model], lw=1.4)
-                if model in ("weak_perspective", "paraperspective"):
-                    _outline(ax, data.outlines["perspective"], COLORS["perspective"], lw=1.0, ls=":")
-                err = np.abs(data.outlines[model] - data.outlines["perspective"]).max()
-                sub = "" if model == "perspective" else (
-                    f"corners off by {err:.0f} px" if model != "orthographic" else "own window, metric size")
-                ax.set_title(f"{name}\n{sub}" if sub else f"{name}\n$\\delta z/\\bar z$ = {data.spread:.2f}",
-                             fontsize=9.5)
-                ax.tick_params(labelsize=8)
-                if j == 0:
-                    ax.set_ylabel("r (px)", fontsize=9)
-                if i == len(rows_data) - 1:
-                    ax.set_xlabel("c (px)", fontsize=9)
-        fig.suptitle("One plane, four cameras: small depth spread (top), large depth spread (bottom)", fontsize=12)
+        fig, axes = new_figure(1, 4, width=FIG_WIDTH, height=2.9)
+        for j, (model, name) in enumerate(GALLERY_MODELS):
+            ax = axes[j]
+            _grey(ax, data.images[model], data.windows[model])
+            ax.plot([-0.5, cols - 0.5, cols - 0.5, -0.5, -0.5], [-0.5, -0.5, rows - 0.5, rows - 0.5, -0.5],
+                    ls="--", lw=1.0, color=COLORS["guide"])
+            _outline(ax, data.outlines[model], _MODEL_COLORS[model], lw=1.4)
+            if model in ("weak_perspective", "paraperspective"):
+                _outline(ax, data.outlines["perspective"], COLORS["perspective"], lw=1.0, ls=":")
+            err = np.abs(data.outlines[model] - data.outlines["perspective"]).max()
+            sub = f"$\\delta z/\\bar z$ = {data.spread:.2f}" if model == "perspective" else (
+                f"corners off {err:.0f} px" if model != "orthographic" else "own window")
+            ax.set_title(f"{name}\n{sub}", fontsize=10)
+            ax.tick_params(labelsize=9.5)
+            ax.set_xlabel("c (px)", fontsize=9.5)
+            if j == 0:
+                ax.set_ylabel("r (px)", fontsize=9.5)
+        fig.suptitle(f"One plane, four cameras, from {distance:g} units away", fontsize=11)
     return fig
 
 
@@ -147,7 +144,7 @@ def calibration_figure(exp=None, magnify=100.0):
     face = rig.face[cal.index]
     rows, cols = exp.image.shape
     with style():
-        fig, (ax, ax2) = new_figure(1, 2, width=9.0, height=3.9)
+        fig, (ax, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.47)
         _grey(ax, exp.image)
         ax.plot(cal.detected[:, 0], cal.detected[:, 1], "x", color=COLORS["guide"], ms=5, mew=1.0,
                 label="detected, not on the rig")
@@ -156,7 +153,7 @@ def calibration_figure(exp=None, magnify=100.0):
             ax.plot(cal.p[sel, 0], cal.p[sel, 1], "o", mfc="none", mec=FACE_COLORS[f], ms=6, mew=1.4,
                     label=f"matched, face {f}")
         ax.plot(q[:, 0], q[:, 1], "+", color=COLORS["image"], ms=6, mew=1.0, label="reprojected by estimated P")
-        ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
+        ax.legend(loc="lower right", fontsize=9.5, framealpha=0.9)
         label(ax, "c (px)", "r (px)", f"{len(cal.index)} of {len(rig.X)} rig corners found")
         res = cal.p - project_homogeneous(cal.P, cal.X)
         for f in range(len(rig.faces)):
@@ -192,7 +189,7 @@ def single_plane_figure(exp=None, plane=None):
     n = int(round(face.extent[0]))
     s = np.linspace(0, face.extent[0], 50)
     with style():
-        fig, (ax, ax2) = new_figure(1, 2, width=9.0, height=3.9, width_ratios=(1.35, 1.0))
+        fig, (ax, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.47, width_ratios=(1.35, 1.0))
         _grey(ax, exp.image)
         for k in range(n + 1):
             for line in (np.column_stack([np.full_like(s, k), s]), np.column_stack([s, np.full_like(s, k)])):
@@ -262,7 +259,7 @@ def ellipse_figure(exp=None):
     exp = ellipse_experiment() if exp is None else exp
     det = exp.detection
     with style():
-        fig, axes = new_figure(2, 2, width=9.0, height=4.3, width_ratios=(1.2, 1.0))
+        fig, axes = new_figure(2, 2, width=FIG_WIDTH, height=3.82, width_ratios=(1.2, 1.0))
         # The left column becomes one tall axes for the image.
         gs = axes[0, 0].get_subplotspec().get_gridspec()
         for a in axes[:, 0]:
@@ -289,7 +286,7 @@ def ellipse_figure(exp=None):
         lo, hi = det.edges.min(axis=0), det.edges.max(axis=0)
         ax.set_xlim(lo[0] - 30, hi[0] + 30)
         ax.set_ylim(hi[1] + 30, lo[1] - 0.75 * (hi[1] - lo[1]))
-        ax.legend(loc="upper center", fontsize=8.5, ncol=2, framealpha=0.95)
+        ax.legend(loc="upper center", fontsize=9.5, ncol=2, framealpha=0.95)
         label(ax, "c (px)", "r (px)", "Detected ellipse of a circle on a plane")
         deg = np.degrees
         ax_cr.plot(deg(exp.t_edges), exp.cr_edges, ".", ms=2.5, color=COLORS["weak"], label="edge pixels")
@@ -301,12 +298,12 @@ def ellipse_figure(exp=None):
         spread = np.percentile(exp.cr_edges, [1, 99])
         pad = 0.6 * (spread[1] - spread[0])
         ax_cr.set_ylim(spread[0] - 2.5 * pad, spread[1] + pad)  # room for the legend below the dots
-        ax_cr.legend(loc="lower center", fontsize=8.5, ncol=3, handlelength=1.2, columnspacing=0.8, markerscale=3)
+        ax_cr.legend(loc="lower center", fontsize=9.5, ncol=3, handlelength=1.2, columnspacing=0.8, markerscale=3)
         label(ax_cr, None, "cross ratio", "Chasles: the same from every P")
         for name, A, color in (("PA", exp.ABCD[0], COLORS["object"]), ("PC", exp.ABCD[2], COLORS["para"])):
             ax_d.plot(deg(exp.t_edges), np.linalg.norm(exp.P_edges - A, axis=1), ".", ms=2.5, color=color,
                       label=f"|{name}|")
-        ax_d.legend(loc="upper right", fontsize=8.5, markerscale=3)
+        ax_d.legend(loc="upper right", fontsize=9.5, markerscale=3)
         label(ax_d, "position of P on the ellipse (deg)", "length (px)")
         ax_d.set_xlim(0, 360)
     return fig
@@ -325,7 +322,7 @@ def ground_line_figure(data=None):
     """
     views, truth, spacing = ground_experiment() if data is None else data
     with style():
-        fig, axes = new_figure(1, len(views), width=9.0, height=4.1)
+        fig, axes = new_figure(1, len(views), width=FIG_WIDTH, height=3.64)
         for k, (ax, v) in enumerate(zip(np.atleast_1d(axes), views)):
             _grey(ax, v.image)
             ax.plot(v.points[:, 0], v.points[:, 1], "-", color=COLORS["image"], lw=1.2)

@@ -29,7 +29,7 @@ from camtheory.camera import Camera
 from camtheory.frames import look_at
 
 from ._objects import IMAGE_SHAPE
-from ._style import COLORS, CYCLE, image_axes, label, new_figure, style
+from ._style import COLORS, CYCLE, FIG_WIDTH, image_axes, label, new_animation, new_figure, style
 
 __all__ = [
     "look_at_camera",
@@ -190,7 +190,7 @@ def what_survives_figure(eye=(0.4, -2.7, 1.8), n_tiles=4):
         dev = max(dev, float(np.max(np.abs((p - p[0]) @ nrm))))
     tile = ticks[1] - ticks[0]
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=4.0, width_ratios=[1, 1.25])
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.56, width_ratios=[1, 1.25])
         for L in lines:
             ax1.plot(L[:, 0], L[:, 1], color=COLORS["object"], lw=1.2)
         ax1.plot(*np.vstack([circle, circle[:1]])[:, :2].T, color=COLORS["image"], lw=2)
@@ -313,7 +313,7 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
     X = circle_points(radius=radius, n=int(n))
     rows, cols = IMAGE_SHAPE
     with style():
-        fig, axes = new_figure(1, len(views), width=9.0, height=3.3)
+        fig, axes = new_figure(1, len(views), width=FIG_WIDTH, height=2.93)
         axes = np.atleast_1d(axes)
         for ax, eye in zip(axes, views):
             cam = look_at_camera(eye)
@@ -328,8 +328,8 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
             ax.plot(*centre_img, "x", color="black", ms=8, mew=2, label="image of the centre")
             ax.plot(*centre_conic, "+", color=COLORS["image"], ms=11, mew=2, label="centre of the ellipse")
             ax.set_title(f"eye at ({eye[0]:g}, {eye[1]:g}, {eye[2]:g})", fontsize=10)
-            _text_box(ax, f"max distance to the\nfitted conic: {res:.0e} px", fontsize=8.5)
-        axes[0].legend(loc="lower left", fontsize=8, framealpha=0.95)
+            _text_box(ax, f"max distance to the\nfitted conic: {res:.0e} px", fontsize=9.5)
+        axes[0].legend(loc="lower left", fontsize=9.5, framealpha=0.95)
         fig.suptitle("A circle photographed three times: always a conic, never with its centre in the middle")
     return fig
 
@@ -510,7 +510,7 @@ def chasles_figure(t_abcd=(0.3, 1.4, 2.6, 4.0), t_p=(5.2, 5.9, 2.0, 0.85), ellip
     ncols = 2 if n == 4 else min(n, 3)
     nrows = int(np.ceil(n / ncols))
     with style():
-        fig, axes = new_figure(nrows, ncols, width=8.5, height=3.0 * nrows + 0.5)
+        fig, axes = new_figure(nrows, ncols, width=FIG_WIDTH, height=(3.0 * nrows + 0.5) * 8 / 8.5)
         axes = np.atleast_1d(axes).ravel()
         for ax in axes[n:]:
             ax.set_visible(False)
@@ -612,21 +612,24 @@ def ground_plane_figure(n_frames=30, height=0.4):
     rows, cols = IMAGE_SHAPE
     frames = np.arange(len(p))
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=4.2, width_ratios=[1.45, 1])
-        image_axes(ax1, cols, rows, title=f"first (solid) and last (faint) frame,\ndetail of the {cols} x {rows} image")
-        for q, alpha in ((p[0], 1.0), (p[-1], 0.35)):
-            for k in (1, 2, 3, 4):
-                ext = q[0] + 1.15 * (q[k] - q[0])
-                ax1.plot([q[0, 0], ext[0]], [q[0, 1], ext[1]], color=COLORS["guide"], lw=0.9, alpha=alpha)
-            ax1.plot(*q[:5].T, "o", color=COLORS["object"], ms=6, alpha=alpha)
-            ax1.plot(*q[5], "^", color=COLORS["image"], ms=8, alpha=alpha)
-            ax1.plot([q[4, 0], q[5, 0]], [q[4, 1], q[5, 1]], color=COLORS["image"], lw=2, alpha=alpha)
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.73, width_ratios=[1.45, 1])
+        image_axes(ax1, cols, rows, title=f"frame 1 of {len(p)} (detail of the {cols} x {rows} image)")
+        q = p[0]
+        for k in (1, 2, 3, 4):  # the pencil from G1 through the floor points
+            ext = q[0] + 1.15 * (q[k] - q[0])
+            ax1.plot([q[0, 0], ext[0]], [q[0, 1], ext[1]], color=COLORS["guide"], lw=1.0)
+        ext = q[0] + 1.15 * (q[5] - q[0])  # ... and through H, which takes G5's place in the second set
+        ax1.plot([q[0, 0], ext[0]], [q[0, 1], ext[1]], color=COLORS["image"], lw=1.0, ls="--")
+        ax1.plot(*q[:5].T, "o", color=COLORS["object"], ms=7)
+        ax1.plot(*q[5], "^", color=COLORS["image"], ms=9)
+        ax1.plot([q[4, 0], q[5, 0]], [q[4, 1], q[5, 1]], color=COLORS["image"], lw=2)
         for k in range(5):
-            ax1.annotate(f"G{k + 1}", p[0, k], xytext=(5, 4), textcoords="offset points", fontsize=9,
+            ax1.annotate(f"G{k + 1}", q[k], xytext=(6, 4), textcoords="offset points", fontsize=10.5,
                          color=COLORS["object"])
-        ax1.annotate("H", p[0, 5], xytext=(7, 0), textcoords="offset points", fontsize=9, color=COLORS["image"],
+        ax1.annotate("H", q[5], xytext=(8, 0), textcoords="offset points", fontsize=10.5, color=COLORS["image"],
                      va="center")
-        # The points fill a small part of the frame: show that part, so the labels have room.
+        # The points fill a small part of the frame: show that part (the same for every frame), so the
+        # labels have room.
         lo, hi = p.reshape(-1, 2).min(axis=0), p.reshape(-1, 2).max(axis=0)
         pad = 0.12 * (hi - lo).max()
         ax1.set_xlim(lo[0] - pad, hi[0] + 2 * pad)
@@ -637,9 +640,9 @@ def ground_plane_figure(n_frames=30, height=0.4):
                      label=f"G1..G5, pencil from {centre}")
             ax2.plot(frames, d["mixed"][:, j], color=COLORS["image"], ls=ls, lw=2,
                      label=f"G1..G4 + H, pencil from {centre}")
-        ax2.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.17), ncol=1, frameon=False)
         label(ax2, "frame", "cross ratio", "Invariants over the frames")
-        fig.suptitle("Ground-plane test: only coplanar points keep their cross ratios as the camera moves")
+        fig.legend(*ax2.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=10)
+        fig.suptitle("Only coplanar points keep their cross ratios as the camera moves", fontsize=12)
     return fig
 
 
@@ -719,12 +722,12 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
     accepted = np.abs(tau - tau0) <= rtol * abs(tau0)
     kinds = kind[rest]
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=3.9, width_ratios=[1.25, 1])
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.47, width_ratios=[1.25, 1])
         ax1.plot(*pts[rest][~accepted].T, "o", color="#BBBBBB", ms=4, label="rejected")
         ax1.plot(*pts[rest][accepted].T, "o", color=COLORS["camera"], ms=5, label="same cross ratio")
         ax1.plot(*np.array([A, B, C, D]).T, "s", color="black", ms=7, label="hypothesis A, B, C, D")
         ax1.set_aspect("equal")
-        ax1.legend(loc="lower right", fontsize=8.5, framealpha=0.95)
+        ax1.legend(loc="lower right", fontsize=9.5, framealpha=0.95)
         hits = int(np.sum(accepted & (kinds == "target")))
         false = int(np.sum(accepted & (kinds != "target")))
         _text_box(ax1, f"accepted {hits} of {int(np.sum(kinds == 'target'))} target points\n"
@@ -741,9 +744,9 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
         ax2.axvspan(tau0 * (1 - rtol), tau0 * (1 + rtol), color=COLORS["camera"], alpha=0.12, lw=0,
                     label=f"accepted ($\\pm${100 * rtol:g} %)")
         ax2.set_xlim(lo, hi)
-        ax2.legend(fontsize=8.5, loc="upper left")
+        ax2.legend(fontsize=9.5, loc="upper left")
         _text_box(ax2, f"reference {tau0:.3f}\n{int(np.sum(~inside))} points outside this range",
-                  loc=(0.62, 0.98), fontsize=8.5)
+                  loc=(0.62, 0.98), fontsize=9.5)
         label(ax2, "cross ratio of PA, PB, PC, PD", "number of edge points", "One value for the ellipse")
         fig.suptitle("Ellipse detection: points of the same ellipse share the cross ratio of A, B, C, D")
     return fig
@@ -796,7 +799,6 @@ def cross_ratio_animation(n_frames=24, t=CROSS_RATIO_POINTS):
     matplotlib.animation.FuncAnimation
         ``n_frames`` frames of a two-panel figure.
     """
-    from ._style import new_animation
 
     d = cross_ratio_views(n_frames, t)
     p = d["p"]

@@ -25,7 +25,7 @@ from camtheory import rotations as rot
 from camtheory._validate import as_array, as_scalar
 from camtheory.rotations import euler_angular_velocity_jacobian  # noqa: F401 (moved to chapter 6)
 
-from ._style import COLORS, label, new_figure, style
+from ._style import COLORS, FIG_WIDTH, label, new_animation, new_figure, style
 
 __all__ = [
     "active_passive_figure",
@@ -266,53 +266,53 @@ def _euler_panel(ax, frames, turn_axes, angles, k):
                 va="center", fontweight="bold")
 
 
-def euler_sequence_figure(omega=EULER_ANGLES[0], phi=EULER_ANGLES[1], kappa=EULER_ANGLES[2]):
-    """Small multiples: the three Euler turns about moving axes (top) and fixed axes (bottom).
+def euler_sequence_figure(omega=EULER_ANGLES[0], phi=EULER_ANGLES[1], kappa=EULER_ANGLES[2], moving_axes=True):
+    """Small multiples: the three Euler turns about moving axes, or about fixed axes.
 
-    Each row starts from the object frame (grey) and turns a frame by omega
-    about x, phi about y, kappa about z. Top row: about x, the once-rotated y'
-    and the twice-rotated z'' (how the notes describe R). Bottom row: about
-    the fixed x, y, z (what the notes' product ``R = Rx Ry Rz`` does). The
-    turn axis is drawn in black, the frame before the turn faint and the arcs
-    traced by the moving axis tips dashed. The two rows end in different
-    frames; only the bottom one has the rows of
-    ``euler_to_matrix(omega, phi, kappa)`` as its axes.
+    Four panels start from the object frame (grey) and turn a frame by omega
+    about x, phi about y, kappa about z. ``moving_axes=True``: about x, the
+    once-rotated y' and the twice-rotated z'' (how the notes describe R).
+    ``moving_axes=False``: about the fixed x, y, z (what the notes' product
+    ``R = Rx Ry Rz`` does). The turn axis is drawn in black, the frame before
+    the turn faint and the arcs traced by the moving axis tips dashed. The two
+    sequences end in different frames; only the fixed-axes one has the rows of
+    ``euler_to_matrix(omega, phi, kappa)`` as its axes (the title says which).
 
     Parameters
     ----------
     omega, phi, kappa : float
         Angles in radians.
+    moving_axes : bool
+        Which sequence (the book shows both, one figure each).
 
     Returns
     -------
     matplotlib.figure.Figure
-        Eight 3-D axes in two rows of four.
+        Four 3-D axes in two rows of two.
     """
     angles = _angles(omega, phi, kappa)
     deg = [f"{np.degrees(a):.0f}^\\circ" for a in angles]
     R = rot.euler_to_matrix(*angles)
-    titles = [
-        ["start", f"1. about $x$ by $\\omega = {deg[0]}$", f"2. about $y'$ by $\\phi = {deg[1]}$",
-         f"3. about $z''$ by $\\kappa = {deg[2]}$"],
-        ["start", "1. about fixed $x$ by $\\omega$", "2. about fixed $y$ by $\\phi$",
-         "3. about fixed $z$ by $\\kappa$"],
-    ]
-    rows = ("moving axes (the notes' words)", "fixed axes (the notes' formula $R = R_x R_y R_z$)")
+    if moving_axes:
+        titles = ["start", f"1. about $x$ by $\\omega = {deg[0]}$", f"2. about $y'$ by $\\phi = {deg[1]}$",
+                  f"3. about $z''$ by $\\kappa = {deg[2]}$"]
+        row = "Moving axes (the notes' words)"
+    else:
+        titles = ["start", f"1. about fixed $x$ by $\\omega = {deg[0]}$",
+                  f"2. about fixed $y$ by $\\phi = {deg[1]}$", f"3. about fixed $z$ by $\\kappa = {deg[2]}$"]
+        row = "Fixed axes (the notes' formula $R = R_x R_y R_z$)"
     with style():
-        fig = new_figure(width=9.0, height=6.0)[0]
+        fig = new_figure(width=6.4, height=6.4)[0]
         fig.clear()
-        subfigs = fig.subfigures(2, 1, hspace=0.02)
-        for i, moving in enumerate((True, False)):
-            frames, turn_axes = euler_frames(*angles, moving_axes=moving)
-            axes = subfigs[i].subplots(1, 4, subplot_kw={"projection": "3d"})
-            for k, ax in enumerate(axes):
-                _euler_panel(ax, frames, turn_axes, angles, k)
-                ax.set_title(titles[i][k], fontsize=12, pad=8)
-            match = np.allclose(frames[3].T, R)
-            verdict = ("final axes = rows of $R_x R_y R_z = R$" if match
-                       else "final axes = rows of $R_z R_y R_x \\neq R$")
-            subfigs[i].suptitle(f"{rows[i]}:  {verdict}", fontsize=13, x=0.02, ha="left",
-                                color=COLORS["camera"] if match else COLORS["error"])
+        frames, turn_axes = euler_frames(*angles, moving_axes=moving_axes)
+        axes = fig.subplots(2, 2, subplot_kw={"projection": "3d"}).ravel()
+        for k, ax in enumerate(axes):
+            _euler_panel(ax, frames, turn_axes, angles, k)
+            ax.set_title(titles[k], fontsize=12, pad=4)
+        match = np.allclose(frames[3].T, R)
+        verdict = ("final axes = rows of $R_x R_y R_z = R$" if match
+                   else "final axes = rows of $R_z R_y R_x \\neq R$")
+        fig.suptitle(f"{row}:\n{verdict}", fontsize=12, color=COLORS["camera"] if match else COLORS["error"])
     return fig
 
 
@@ -462,7 +462,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
     sv = np.array([np.linalg.svd(rot.euler_angular_velocity_jacobian(omega, p, kappa), compute_uv=False)
                    for p in phi_grid])
     with style():
-        fig, axes = new_figure(1, 3, width=9.0, height=3.6, width_ratios=[1, 1, 1.15])
+        fig, axes = new_figure(1, 3, width=FIG_WIDTH, height=3.2, width_ratios=[1, 1, 1.15])
         for ax2d, phi in zip(axes[:2], phis):
             ax = _replace_with_3d(fig, ax2d)
             _setup_sphere_axes(ax, f"$\\phi = {np.degrees(phi):.0f}^\\circ$", elev=28, azim=40)
@@ -472,7 +472,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
             ax.plot(*path_k.T, color=COLORS["weak"], lw=1.8, ls="--", label="vary $\\kappa$")
             z0 = rot.euler_to_matrix(omega, phi, kappa)[2]
             ax.scatter(*z0, color="black", s=18, depthshade=False)
-            ax.legend(loc="lower left", fontsize=8.5)
+            ax.legend(loc="lower left", fontsize=9.5)
         ax = axes[2]
         for k, ls in zip(range(3), ("-", "--", ":")):
             ax.plot(np.degrees(phi_grid), sv[:, k], color="black" if k < 2 else COLORS["error"], ls=ls,
@@ -482,9 +482,9 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
                 label="$|\\det J| = |\\cos\\phi|$")
         ax.set_xticks([-90, -45, 0, 45, 90])
         # Head room above the curves, so the legend covers none of them.
-        ax.set_ylim(-0.05, 1.95)
+        ax.set_ylim(-0.05, 2.3)
         ax.set_yticks([0.0, 0.5, 1.0, 1.5])
-        ax.legend(fontsize=8.5, loc="upper center", ncol=2)
+        ax.legend(fontsize=9.5, loc="upper center", ncol=2)
         label(ax, "$\\phi$ (degrees)", "singular values of $J$", "The Euler map loses a direction")
         fig.suptitle("Gimbal lock: the optical axis under a change of $\\omega$ or of $\\kappa$ alone")
     return fig
@@ -565,7 +565,7 @@ def interpolation_figure(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=4
     total_s = float(np.sum(d["speed_slerp"]) * (d["t"][1] - d["t"][0]))
     total_e = float(np.sum(d["speed_euler"]) * (d["t"][1] - d["t"][0]))
     with style():
-        fig, (axl, axr) = new_figure(1, 2, width=9.0, height=4.2, width_ratios=[1.1, 1])
+        fig, (axl, axr) = new_figure(1, 2, width=FIG_WIDTH, height=3.73, width_ratios=[1.1, 1])
         ax = _replace_with_3d(fig, axl)
         _setup_sphere_axes(ax, "path of the optical axis $\\mathbf{r}_3$", elev=24, azim=20)
         for key, color, name in (("R_slerp", COLORS["camera"], "slerp"), ("R_euler", COLORS["weak"], "Euler")):
@@ -623,7 +623,6 @@ def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GI
     matplotlib.animation.FuncAnimation
         ``3 * steps + 1`` frames (the start, then `steps` per turn).
     """
-    from ._style import new_animation
 
     angles = _angles(omega, phi, kappa)
     steps = int(steps)
@@ -683,7 +682,6 @@ def slerp_animation(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=21):
     matplotlib.animation.FuncAnimation
         `n` frames (t from 0 to 1).
     """
-    from ._style import new_animation
 
     d = interpolation_paths(e0, e1, n)
     keys = (("R_slerp", "slerp", d["speed_slerp"]), ("R_euler", "Euler angles", d["speed_euler"]))
