@@ -20,6 +20,7 @@ import importlib
 import inspect
 import io
 import re
+from html import escape
 
 import numpy as np
 import pytest
@@ -95,11 +96,17 @@ def test_player_opens_paused_on_the_first_frame(fn, players):
 
     anim, html = players(fn)
     script = re.sub(r'frames\[\d+\] = "data:[^"]*";', "", html.replace("\\\n", ""))
-    # Play is only ever called from its buttons: nothing in the set-up code starts it.
-    calls = re.findall(r"\.(play_animation|reverse_animation)\(\)", script)
-    onclick = re.findall(r'onclick="[^"]*\.(play_animation|reverse_animation)\(\)"', script)
-    assert len(calls) == len(onclick) == 2
-    assert 'default_mode="once"' not in script and re.search(r'value="once"[^>]*checked', script)
+    # The constructor shows frame 0 and starts no timer; the set-up code only builds the player; play runs
+    # from its buttons alone; "once" (no loop) is the mode ticked.
+    constructor = re.search(r"function Animation\(frames.*?\n  }\n", script, re.DOTALL).group(0)
+    assert "this.current_frame = 0;" in constructor and "this.set_frame(this.current_frame);" in constructor
+    assert not re.search(r"play_animation|reverse_animation|setInterval|setTimeout", constructor)
+    setup = re.search(r"setTimeout\(function\(\) \{(.*?)\}, 0\);", script, re.DOTALL).group(1)
+    assert re.fullmatch(r"\s*anim\w+ = new Animation\(frames, img_id, slider_id, [\d.]+,\s*loop_select_id\);\s*",
+                        setup)
+    assert "autoplay" not in script
+    assert re.search(r'value="once"[^>]*\s+checked>', script)
+    assert not re.search(r'value="(loop|reflect)"[^>]*\s+checked>', script)
     # The first frame of the player is the figure as update(0) leaves it.
     anim._func(0)
     first = mpimg.imread(io.BytesIO(_style.png_bytes(anim._fig)))
@@ -111,7 +118,7 @@ def test_player_opens_paused_on_the_first_frame(fn, players):
 @pytest.mark.parametrize("fn", ANIMATIONS)
 def test_player_has_alt_text_and_named_controls(fn, players):
     _, html = players(fn)
-    assert re.search(r'<img id="_anim_img\w+" alt="' + re.escape(ALT) + '">', html)
+    assert re.search(r'<img id="_anim_img\w+" alt="' + re.escape(escape(ALT)) + '">', html)
     assert 'aria-label="Frame"' in html
     for title in ("Play", "Pause", "Previous frame", "Next frame"):
         assert f'title="{title}"' in html

@@ -1,5 +1,7 @@
 """Figures for colour-blind eyes (issue 18): every matplotlib figure of camtheory.figures, checked three ways.
 
+Every ``*_figure`` and every ``*_animation`` (its figure, on the first frame) is checked.
+
 1. **Colours stay apart under colour-vision deficiency.** The colours a figure draws its data with (lines,
    markers, filled regions; colour-mapped data excepted, the book's colour map viridis is designed for this) are
    passed through the deuteranopia and protanopia simulations of Machado, Oliveira and Fernandes (2009, severity
@@ -227,7 +229,8 @@ def _figure_functions():
     for chapter in CHAPTERS:
         module = importlib.import_module(f"camtheory.figures.{chapter}")
         for name, fn in inspect.getmembers(module, inspect.isfunction):
-            if name.endswith("_figure") and fn.__module__ == module.__name__:
+            # Animations too: their figure (as the first frame shows it) is what the player's frames show.
+            if (name.endswith("_figure") or name.endswith("_animation")) and fn.__module__ == module.__name__:
                 yield pytest.param(fn, id=f"{chapter}.{name}",
                                    marks=[pytest.mark.skip(reason="a pyvista rendering: see the palette test")]
                                    if name in RENDERED else [])
@@ -239,7 +242,8 @@ def drawn():
 
     def draw(fn):
         if fn not in cache:
-            cache[fn] = fn()
+            drawn = fn()
+            cache[fn] = getattr(drawn, "_fig", drawn)  # an Animation: the figure of its frames
         return cache[fn]
 
     return draw
