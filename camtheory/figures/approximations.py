@@ -377,8 +377,8 @@ def projection_lines(model, Xc, centroid, f):
     raise ValueError(f"model must be 'perspective', 'orthographic' or 'paraperspective', got {model!r}")
 
 
-def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, window_size=(400, 560)):
-    """3-D scene of the projection lines of one or more models, seen from above.
+def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, window_size=(400, 560), view="top"):
+    """3-D scene of the projection lines of one or more models, seen from above or at a slant.
 
     The object is a box off the optical axis at depth `zbar`; each corner's
     projection line is drawn to the image plane ``z_c = f``, where the
@@ -389,9 +389,12 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     lines parallel to the ray through the centroid (grey) for
     para-perspective (again at true size; the model shrinks it by f / zbar).
 
-    The viewer looks down on the scene from above and behind, with the
-    optical axis running up the screen, so converging and parallel lines
-    read at a glance.
+    ``view="top"``: the viewer looks straight down on the x_c z_c plane (along
+    y_c, with a parallel projection: a plan), the optical axis running up the
+    screen and x_c to the right, so converging and parallel lines read at a
+    glance; the image plane is seen edge-on, as a line. ``view="oblique"``:
+    from above, behind and a little to the side, in perspective, so that the
+    images drawn on the image plane show (the interactive view starts there).
 
     Parameters
     ----------
@@ -403,6 +406,7 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     offset : float
         ``xbar_c / zbar`` of the centroid.
     window_size : tuple of int
+    view : {"top", "oblique"}
 
     Returns
     -------
@@ -410,6 +414,8 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     """
     from . import _scene
 
+    if view not in ("top", "oblique"):
+        raise ValueError(f"view must be 'top' or 'oblique', got {view!r}")
     models = (model,) if isinstance(model, str) else tuple(model)
     if not models:
         raise ValueError("model must name at least one model, got an empty sequence")
@@ -423,13 +429,20 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
         raise ValueError(f"zbar = {zbar} puts the box across the image plane z_c = f = {f}; use a larger zbar")
 
     pl = _scene.new_plotter(window_size=window_size)
-    # From above, behind and a little to the side: z_c runs up the screen, x_c to the right.
     focus = np.array([0.45 * centroid[0], 0.0, 0.5 * zbar])
-    _scene.set_view(pl, position=focus + np.array([0.3 * zbar, -1.9 * zbar, -1.5 * zbar]), focal_point=focus,
-                    up=(0.0, 0.0, 1.0), view_angle=20)
+    if view == "top":
+        # Straight down the y_c axis (y_c points down, away from this viewer), as a plan: z_c up the screen,
+        # x_c to the right.
+        _scene.set_view(pl, position=focus + np.array([0.0, -3.0 * zbar, 0.0]), focal_point=focus,
+                        up=(0.0, 0.0, 1.0), view_angle=20)
+        pl.enable_parallel_projection()
+    else:
+        # From above, behind and a little to the side: z_c runs up the screen, x_c to the right.
+        _scene.set_view(pl, position=focus + np.array([0.3 * zbar, -1.9 * zbar, -1.5 * zbar]), focal_point=focus,
+                        up=(0.0, 0.0, 1.0), view_angle=20)
     up, right = _scene.screen_up(pl), _scene.screen_right(pl)
     r = 0.006 * zbar
-    h = 0.055 * zbar
+    h = (0.1 if view == "top" else 0.07) * zbar
     # y_c points away from the viewer (down): only x_c and z_c are drawn.
     _scene.add_frame(pl, (0, 0, 0), np.diag([1.0, 0.0, 1.0]), length=(0.35 * zbar, 0.0, 0.6 * f), labels=("x_c", None, "z_c"),
                      color=COLORS["camera"], label_height=0.8 * h, radius=1.2 * r)
@@ -456,9 +469,12 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     _scene.add_rectangle(pl, center, (1, 0, 0), (0, 1, 0), half[0], half[1], COLORS["image"], opacity=0.15,
                          edge_radius=0.4 * r)
     _scene.add_label(pl, "z_c = f", (center[0] + half[0], 0.0, f), 0.8 * h, COLORS["image"],
-                     offset=2.6 * h * right - 0.3 * h * up)
-    # A tall window is limited by its width and can be magnified more than a wide one (limited by its height).
-    _scene.fit_view(pl, zoom=1.35 if window_size[1] > window_size[0] else 1.0, dolly=True)
+                     offset=1.2 * h * right - 1.0 * h * up)
+    if view == "top":
+        _scene.fit_view(pl, zoom=1.05)
+    else:
+        # A tall window is limited by its width and can be magnified more than a wide one (limited by its height).
+        _scene.fit_view(pl, zoom=1.35 if window_size[1] > window_size[0] else 1.0, dolly=True)
     return pl
 
 
@@ -490,7 +506,7 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
         images.append(_scene.render(pl))
         pl.close()
     if interactive:
-        pl = projection_rays_scene(("perspective", "orthographic"), window_size=(880, 560))
+        pl = projection_rays_scene(("perspective", "orthographic"), window_size=(880, 560), view="oblique")
         _scene.export_html(pl, interactive)
         pl.close()
     # One crop for all panels (the union of their contents), so that they keep the same scale.

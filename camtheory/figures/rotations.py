@@ -25,7 +25,7 @@ from camtheory import rotations as rot
 from camtheory._validate import as_array, as_scalar
 from camtheory.rotations import euler_angular_velocity_jacobian  # noqa: F401 (moved to chapter 6)
 
-from ._style import COLORS, FIG_WIDTH, label, new_animation, new_figure, style
+from ._style import COLORS, FIG_WIDTH, label, make_accessible, new_animation, new_figure, style
 
 __all__ = [
     "active_passive_figure",
@@ -365,10 +365,11 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
     L = max(1.3 * np.linalg.norm(v), 1.2 * abs(v @ w) + 0.3)
 
     pl = _scene.new_plotter(**({"window_size": window_size} if window_size else {}))
-    # Look at the circle from 35 degrees above its plane, facing the middle of the swept arc,
-    # with the rotation axis pointing up on the screen.
+    # Look down on the circle from 50 degrees above its plane, facing the middle of the swept arc, with the
+    # rotation axis pointing up on the screen: the swept angle opens towards the viewer instead of lying
+    # edge-on along the line of sight.
     mid = _sweep(w, perp / rho, [theta / 2])[0]
-    eye = 3.0 * L * (np.cos(np.radians(35)) * mid + np.sin(np.radians(35)) * w)
+    eye = 3.0 * L * (np.cos(np.radians(50)) * mid + np.sin(np.radians(50)) * w)
     _scene.set_view(pl, eye, 0.5 * along, up=w, view_angle=30)
     r = 0.012 * L
     # Object frame, faint and unlabelled (the axis, not the frame, is the subject).
@@ -376,18 +377,22 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
                      radius=0.35 * r, label_height=0.045 * L)
     # Axis.
     _scene.add_arrow(pl, (0, 0, 0), 1.15 * L * w, "black", radius=0.8 * r)
-    _scene.add_label(pl, "axis w", 1.2 * L * w, 0.07 * L)
+    _scene.add_label(pl, "axis w", 1.15 * L * w, 0.07 * L, offset=0.12 * L * _scene.screen_right(pl) + 0.02 * L * w)
     # The cone swept by v in a full turn, and the circle of its tip.
     full = _sweep(w, v, np.linspace(0.0, 2 * np.pi, 73))
     cone = pv.PolyData(np.vstack([np.zeros(3), full]),
                        faces=np.hstack([[3, 0, i + 1, i + 2] for i in range(len(full) - 1)]))
     pl.add_mesh(cone, color=COLORS["camera"], opacity=0.10, lighting=False)
     _scene.add_segments(pl, full[:-1], full[1:], COLORS["guide"], 0.35 * r, opacity=0.8)
-    # The swept arc and a few intermediate positions of v.
+    # The swept arc, the angle theta as a filled sector of the tip's circle, and a few intermediate
+    # positions of v.
     arc = _sweep(w, v, np.linspace(0.0, theta, 60))
     _scene.add_segments(pl, arc[:-1], arc[1:], COLORS["image"], 0.9 * r)
+    sector = pv.PolyData(np.vstack([along, arc]),
+                         faces=np.hstack([[3, 0, i + 1, i + 2] for i in range(len(arc) - 1)]))
+    pl.add_mesh(sector, color=COLORS["image"], opacity=0.22, lighting=False)
     for t in np.linspace(0.0, theta, 5)[1:-1]:
-        _scene.add_arrow(pl, (0, 0, 0), _sweep(w, v, [t])[0], COLORS["image"], radius=0.5 * r, opacity=0.35)
+        _scene.add_arrow(pl, (0, 0, 0), _sweep(w, v, [t])[0], COLORS["image"], radius=0.55 * r, opacity=0.6)
     # Centre of the circle on the axis, and the radii to the start and end tips.
     _scene.add_segments(pl, [along, along], [v, Rv], COLORS["guide"], 0.45 * r)
     _scene.add_points(pl, [along], "black", 1.6 * r)
@@ -396,7 +401,7 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
     h = 0.08 * L
     _scene.add_label(pl, "v", v, h, COLORS["camera"], offset=0.1 * L * perp / rho)
     _scene.add_label(pl, "R v", Rv, h, COLORS["image"], offset=0.1 * L * (Rv - along) / rho)
-    _scene.add_label(pl, "theta", along + 0.6 * rho * mid, 0.8 * h, COLORS["image"])
+    _scene.add_label(pl, "theta", along + 0.62 * rho * mid, 0.9 * h, "black")
     _scene.fit_view(pl, zoom=1.45)
     return pl
 
@@ -664,6 +669,7 @@ def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GI
                 _arrow3d(ax, B[:, i], AXIS_COLORS[i], 2.6)
                 ax.text(*(1.15 * B[:, i]), f"${name}{_PRIMES[min(max(turn, 1), 3) - (1 if turn == 0 else 0)]}$",
                         color=AXIS_COLORS[i], fontsize=13, ha="center", va="center", fontweight="bold")
+        make_accessible(fig)  # the texts are new in every frame: give them the book's contrast
         return []
 
     return new_animation(fig, update, 3 * steps + 1, interval=250)
@@ -707,6 +713,7 @@ def slerp_animation(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=21):
                 for i in range(3):
                     _arrow3d(ax, Rs[k, i], AXIS_COLORS[i], 2.4)
                 ax.text(*(1.18 * Rs[k, 2]), "$r_3$", color=AXIS_COLORS[2], fontsize=12, ha="center")
+        make_accessible(fig)  # the texts are new in every frame: give them the book's contrast
         return []
 
     return new_animation(fig, update, len(d["t"]), interval=150)
