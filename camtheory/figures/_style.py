@@ -503,6 +503,11 @@ def new_animation(fig, update, n_frames, interval=120):
     if n_frames < 2:
         raise ValueError(f"n_frames must be at least 2, got {n_frames!r}")
     update(0)
+    # Lay the figure out once, on its first frame, and keep that layout: every frame then has the same
+    # geometry (nothing jumps when a title changes length), and saving a frame draws once instead of
+    # twice (constrained layout draws to measure).
+    fig.canvas.draw()
+    fig.set_layout_engine("none")
     anim = FuncAnimation(fig, update, frames=n_frames, interval=interval, blit=False, repeat=False,
                          cache_frame_data=False)
     anim.n_frames = n_frames
