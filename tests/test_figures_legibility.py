@@ -13,7 +13,13 @@ reader can zoom). So a font of ``s`` points in a figure ``w`` inches wide at ``d
 there. A figure has at most :data:`MAX_PANELS` = 4 panels (axes, colour bars excepted): more do not
 read at the column width and are split into several figures.
 
-Rendered 3-D scenes (pyvista) carry their labels in the picture; their titles are checked here.
+Rendered 3-D scenes (pyvista) carry their labels in the picture, as 3-D text: ``_scene.label_heights``
+measures how tall each is drawn in the render, ``_scene.record_label_heights`` carries that into the figure
+(``fig.camtheory_scene_labels``, figure pixels). pyvista scales a label's glyphs so that the whole string
+has the label's height, from its lowest descender to its highest ascender, so the font size it amounts to
+depends on its letters (:func:`label_em`): "x" is one x-height tall (0.55 em), "centre" one capital height
+(0.73 em), "x_c" or "ray" an x-height and a descender (0.8 em), "plane" ascender to descender (1.17 em).
+That font size, seen at the column width, must be at least 9 pt as well.
 """
 
 import importlib
@@ -31,6 +37,9 @@ CSS_PX_PER_INCH = 96
 MIN_EFFECTIVE_PT = 9.0
 #: At most this many panels a figure.
 MAX_PANELS = 4
+
+#: pyvista renderings among the figures: their labels are 3-D text in the picture.
+RENDERED = {"image_planes_figure", "four_frames_figure", "projection_rays_figure", "axis_angle_figure"}
 
 CHAPTERS = ["pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "images"]
 
@@ -57,6 +66,22 @@ def _shown(text):
 def small_texts(fig, minimum=MIN_EFFECTIVE_PT, column_px=COLUMN_PX):
     """Texts of `fig` seen smaller than `minimum` points at the column width: list of (text, pt)."""
     return sorted({(text[:40], round(size, 1)) for size, text in effective_sizes(fig, column_px) if size < minimum - 0.005})
+
+
+def label_em(text):
+    """The height of the string `text` in em of its font (from DejaVu Sans and VTK's Arial-like vector font)."""
+    tall = any(ch.isupper() or ch.isdigit() or ch in "bdfhiklt=" for ch in text)  # up to cap height or more
+    low = any(ch in "gjpqy_," for ch in text)  # below the baseline
+    return {(True, True): 1.17, (True, False): 0.73, (False, True): 0.8, (False, False): 0.55}[(tall, low)]
+
+
+def small_scene_labels(fig, minimum=MIN_EFFECTIVE_PT, column_px=COLUMN_PX):
+    """3-D labels of a rendered scene in `fig` whose font size, seen at the column width, is under `minimum`
+    points: list of (text, pt)."""
+    width_px = fig.get_figwidth() * fig.dpi
+    pt_per_figure_px = min(column_px, width_px) / width_px * 72 / CSS_PX_PER_INCH
+    sizes = [(text, h * pt_per_figure_px / label_em(text)) for text, h in getattr(fig, "camtheory_scene_labels", [])]
+    return [(text, round(pt, 1)) for text, pt in sizes if pt < minimum - 0.005]
 
 
 def panels(fig):
@@ -122,3 +147,43 @@ def test_no_text_smaller_than_9_pt_at_the_column_width(fn, drawn):
 @pytest.mark.parametrize("fn", FIGURES)
 def test_at_most_four_panels(fn, drawn):
     assert len(panels(drawn(fn))) <= MAX_PANELS
+
+
+@pytest.mark.parametrize("fn", [p for p in FIGURES if p.id.split(".")[1] in RENDERED])
+def test_labels_of_rendered_scenes_read_at_the_column_width(fn, drawn):
+    fig = drawn(fn)
+    assert getattr(fig, "camtheory_scene_labels", [])  # the scene's labels were measured
+    assert small_scene_labels(fig) == []
+
+
+def test_the_circle_cone_scene_reads_at_the_column_width():
+    # Chapter 7 shows this scene through figures.scene_figure, not through a *_figure function.
+    from camtheory.figures import _scene, invariants
+
+    fig = _scene.scene_figure(invariants.projected_circle_scene())
+    assert fig.camtheory_scene_labels and small_scene_labels(fig) == []
+
+
+def test_scene_label_heights_follow_the_label_size(scene):
+    # A label twice as tall is drawn twice as tall; shown in a figure half as wide, it is printed half as tall.
+    pl = scene.new_plotter(window_size=(200, 150))
+    scene.set_view(pl, position=(0, 0, -10), focal_point=(0, 0, 0), up=(0, -1, 0))
+    scene.add_label(pl, "A", (0, 0, 0), 0.5)
+    scene.add_label(pl, "A", (1, 1, 0), 1.0)
+    (_, h1), (_, h2) = scene.label_heights(pl)
+    assert h2 == pytest.approx(2 * h1, rel=1e-6) and h1 > 1
+    img = scene.render(pl)
+    pl.close()
+    wide, narrow = scene.image_figure(img, width=8.0), scene.image_figure(img, width=4.0)
+    for fig in (wide, narrow):
+        scene.record_label_heights(fig, fig.axes[0], img.shape[1], [("A", h1)])
+    assert narrow.camtheory_scene_labels[0][1] == pytest.approx(wide.camtheory_scene_labels[0][1] / 2, rel=0.05)
+    # 200 px of scene shown 8 in wide: a 1-pt-tall label is flagged, a large one is not.
+    tiny = Figure(figsize=(8.0, 4.0), dpi=110)
+    tiny.camtheory_scene_labels = [("tiny", 2.0), ("large", 40.0)]
+    assert [t for t, _ in small_scene_labels(tiny)] == ["tiny"]
+    # The same height is a larger font for "x" (an x-height) than for "plane" (ascender to descender).
+    assert label_em("x") < label_em("x_c") < label_em("plane") and label_em("centre") == 0.73
+    both = Figure(figsize=(8.0, 4.0), dpi=110)
+    both.camtheory_scene_labels = [("x", 12.0), ("plane", 12.0)]
+    assert [t for t, _ in small_scene_labels(both)] == ["plane"]

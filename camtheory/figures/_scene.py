@@ -195,7 +195,51 @@ def add_label(pl, text, position, height, color="black", offset=(0.0, 0.0, 0.0))
     M[:3, :3] = np.column_stack([right, up, -d])
     M[:3, 3] = position
     mesh.transform(M, inplace=True)
+    # Kept so that the figure can say how large each label is printed (label_heights, for the legibility test).
+    if not hasattr(pl, "_camtheory_labels"):
+        pl._camtheory_labels = []
+    pl._camtheory_labels.append((str(text), np.asarray(mesh.points, dtype=float).copy()))
     return pl.add_mesh(mesh, color=color, lighting=False)
+
+
+def label_heights(pl):
+    """How tall each :func:`add_label` text is drawn in a render of `pl`, in pixels of :func:`render`'s image.
+
+    The labels face the viewer with their up along the screen's up, so a label's height is the vertical
+    extent of its projected glyphs.
+
+    Returns
+    -------
+    list of (str, float)
+        (text, height in image pixels), in the order the labels were added.
+    """
+    width, height = pl.window_size
+    cam = pl.camera
+    M = cam.GetCompositeProjectionTransformMatrix(width / height, -1.0, 1.0)
+    P = np.array([[M.GetElement(i, j) for j in range(4)] for i in range(4)])
+    found = []
+    for text, points in getattr(pl, "_camtheory_labels", []):
+        h = np.c_[points, np.ones(len(points))] @ P.T
+        y = h[:, 1] / h[:, 3]  # normalised device coordinates, -1 .. 1 over the window's height
+        found.append((text, float(np.ptp(y)) * height / 2))
+    return found
+
+
+def record_label_heights(fig, ax, image_width, heights):
+    """Note on `fig` how tall the labels of a rendered scene shown in `ax` are printed, in figure pixels.
+
+    `image_width` is the width in pixels of the (cropped) render that `ax` shows, `heights` what
+    :func:`label_heights` measured on it. Appends (text, height) pairs to ``fig.camtheory_scene_labels``
+    (heights in pixels of the figure at its dpi), which ``tests/test_figures_legibility.py`` reads.
+    """
+    fig.canvas.draw()
+    box = ax.get_window_extent()
+    img = ax.get_images()[0].get_array()
+    shown = min(box.width, box.height * img.shape[1] / img.shape[0])  # the image keeps its aspect
+    scale = shown / image_width
+    labels = getattr(fig, "camtheory_scene_labels", [])
+    fig.camtheory_scene_labels = labels + [(text, h * scale) for text, h in heights]
+    return fig
 
 
 def add_frame(pl, origin, axes=None, length=1.0, labels=("x", "y", "z"), color=None, label_height=None,
@@ -465,11 +509,14 @@ def scene_figure(pl, title=None, width=FIG_WIDTH, close=True, crop=False, intera
     ``crop=True`` cuts the white margins of the render.
     """
     img = render(pl)
+    heights = label_heights(pl)
     if interactive:
         export_html(pl, interactive)
     if close:
         pl.close()
-    return image_figure(img, title=title, width=width, crop=crop)
+    fig = image_figure(img, title=title, width=width, crop=crop)
+    shown = crop_margins(img) if crop else img
+    return record_label_heights(fig, fig.axes[0], shown.shape[1], heights)
 
 
 def vtkjs_scene(pl):

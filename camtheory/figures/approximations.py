@@ -461,14 +461,14 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
         # The ray through the centroid, which every para-perspective line is parallel to.
         _scene.add_segments(pl, (0, 0, 0), 1.3 * centroid, COLORS["guide"], 0.45 * r)
         _scene.add_points(pl, [centroid], "black", 1.8 * r)
-        _scene.add_label(pl, "centroid ray", 1.3 * centroid, 0.75 * h, COLORS["guide"], offset=0.5 * h * up)
+        _scene.add_label(pl, "centroid ray", 1.3 * centroid, 1.12 * h, COLORS["guide"], offset=0.6 * h * up)
     hits = np.vstack(all_hits)
     lo, hi = np.minimum(hits[:, :2].min(axis=0), 0.0), np.maximum(hits[:, :2].max(axis=0), 0.0)
     center = np.append((lo + hi) / 2, f)
     half = 0.5 * (hi - lo) + 0.15 * f
     _scene.add_rectangle(pl, center, (1, 0, 0), (0, 1, 0), half[0], half[1], COLORS["image"], opacity=0.15,
                          edge_radius=0.4 * r)
-    _scene.add_label(pl, "z_c = f", (center[0] + half[0], 0.0, f), 0.8 * h, COLORS["image"],
+    _scene.add_label(pl, "z_c = f", (center[0] + half[0], 0.0, f), 1.12 * h, COLORS["image"],
                      offset=1.2 * h * right - 1.0 * h * up)
     if view == "top":
         _scene.fit_view(pl, zoom=1.05)
@@ -500,10 +500,11 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
 
     titles = {"perspective": "perspective", "orthographic": "orthographic", "paraperspective": "para-perspective"}
     size = (400, 560)
-    images = []
+    images, heights = [], []
     for m in models:
         pl = projection_rays_scene(m, window_size=size)
         images.append(_scene.render(pl))
+        heights.append(_scene.label_heights(pl))
         pl.close()
     if interactive:
         pl = projection_rays_scene(("perspective", "orthographic"), window_size=(880, 560), view="oblique")
@@ -519,6 +520,8 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
             ax.imshow(img, interpolation="antialiased")
             ax.set_axis_off()
             ax.set_title(titles[m], fontsize=11)
+    for ax, img, h in zip(np.atleast_1d(axes), images, heights):
+        _scene.record_label_heights(fig, ax, img.shape[1], h)
     return fig
 
 

@@ -113,7 +113,7 @@ def four_frames_scene(camera=None, size=0.6, point_index=7, window_size=None):
     _scene.add_label(pl, "c", np.add(corner, (0.22 * f, 0, 0)), 0.75 * h, COLORS["pixel"], offset=0.3 * h * up)
     _scene.add_label(pl, "r", np.add(corner, (0, 0.22 * f, 0)), 0.75 * h, COLORS["pixel"],
                      offset=-0.5 * h * right - 0.5 * h * up)
-    _scene.add_label(pl, "image plane z_c = f", (0.35 * half_u, -half_v, f), 0.65 * h, COLORS["camera"],
+    _scene.add_label(pl, "image plane z_c = f", (0.35 * half_u, -half_v, f), 0.8 * h, COLORS["camera"],
                      offset=0.4 * h * up)
     # The object and its frame; the frame's name goes opposite to its axes, which all leave the corner
     # into the box's octant.

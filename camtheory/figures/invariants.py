@@ -274,7 +274,7 @@ def projected_circle_scene(eye=CIRCLE_VIEWS[0], radius=0.8, n_rays=12, window_si
     _scene.add_points(pl, [[0.0, 0.0, 0.0]], "black", 2.0 * r)
     h = 0.05 * D
     _scene.add_label(pl, "circle on the floor", Xc[np.argmin(Xc[:, 1])], h, COLORS["object"], offset=(0, -1.0 * h, 0))
-    _scene.add_label(pl, "image: an ellipse", (0.0, -half_h, cam.f), 0.7 * h, COLORS["image"], offset=(0, -0.8 * h, 0))
+    _scene.add_label(pl, "image: an ellipse", (0.0, -half_h, cam.f), 1.05 * h, COLORS["image"], offset=(0, -0.9 * h, 0))
     _scene.add_label(pl, "camera centre", (0.0, 0.0, 0.0), 0.7 * h, offset=(0, 1.6 * h, 0))
     _scene.fit_view(pl, zoom=1.3)
     return pl

@@ -114,14 +114,14 @@ def image_planes_scene(f=1.5, zo=3.5, scale=1.0, window_size=None):
     down = 1.5 * h * np.array([0.0, 1.0, 0.0])  # y_c points down the screen
     left = -1.5 * h * _scene.screen_right(pl)
     # Straight above the pinhole the rays leave a gap (they come from the upper left and leave to the lower right).
-    _scene.add_label(pl, "pinhole", (0, 0, 0), 0.8 * h, offset=-1.0 * down)
+    _scene.add_label(pl, "pinhole", (0, 0, 0), 0.95 * h, offset=-1.0 * down)
     # Plane names above the planes: below them the rays from the foot of the F cross.
-    _scene.add_label(pl, "physical plane", (0, -half, -f), 0.8 * h, COLORS["image"], offset=-1.6 * down)
-    _scene.add_label(pl, "z_c = -f", (0, -half, -f), 0.8 * h, COLORS["image"], offset=-0.8 * down)
-    _scene.add_label(pl, "virtual plane", (0, -half, f), 0.8 * h, COLORS["camera"], offset=-1.6 * down)
-    _scene.add_label(pl, "z_c = +f", (0, -half, f), 0.8 * h, COLORS["camera"], offset=-0.8 * down)
-    _scene.add_label(pl, "object", X[0], h, COLORS["object"], offset=1.2 * down)
-    _scene.add_label(pl, "optical axis z_c", (0, 0, 1.42 * zo), 0.7 * h, offset=2.2 * left + 0.3 * down)
+    _scene.add_label(pl, "physical plane", (0, -half, -f), 0.95 * h, COLORS["image"], offset=-1.75 * down)
+    _scene.add_label(pl, "z_c = -f", (0, -half, -f), 0.95 * h, COLORS["image"], offset=-0.8 * down)
+    _scene.add_label(pl, "virtual plane", (0, -half, f), 0.95 * h, COLORS["camera"], offset=-1.75 * down)
+    _scene.add_label(pl, "z_c = +f", (0, -half, f), 0.95 * h, COLORS["camera"], offset=-0.8 * down)
+    _scene.add_label(pl, "object", X[0], 1.1 * h, COLORS["object"], offset=1.3 * down)
+    _scene.add_label(pl, "optical axis z_c", (0, 0, 1.42 * zo), 1.15 * h, offset=3.4 * left + 0.3 * down)
     _scene.fit_view(pl, zoom=1.6, dolly=True)
     return pl
 
