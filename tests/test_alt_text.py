@@ -5,7 +5,7 @@ figure's caption (``browser_check.weak_alt``; the browser check applies the same
 sources are read as they are written:
 
 * book pages (MyST notebooks, ``book/*.md``): the ``mystnb.image.alt`` and ``mystnb.figure.caption`` of a code
-  cell's metadata, ``{figure}`` / ``{image}`` directives with ``:alt:``, Markdown images ``![alt](src)`` and HTML
+  cell's metadata (for an animation, the ``alt=`` given to ``figures.animation_html`` in the cell), ``{figure}`` / ``{image}`` directives with ``:alt:``, Markdown images ``![alt](src)`` and HTML
   ``<img alt=...>``;
 * exercise notebooks (``exercises/*.ipynb``): the same in Markdown cells, and every image output of a code cell,
   whose alt text must be in the cell's ``mystnb.image.alt`` metadata (the notebooks have no images today; the
@@ -65,8 +65,23 @@ def _cell_images(cells, where, outputs=False):
         shows = outputs and any(key.startswith("image/") for out in cell.get("outputs", [])
                                 for key in out.get("data", {}))
         if image or figure or shows:
-            found.append((here, image.get("alt"), figure.get("caption")))
+            alt = image.get("alt")
+            if alt is None and "animation_html(" in source:
+                alt = _animation_alt(source)  # an animation's alt goes to the player's frames
+            found.append((here, alt, figure.get("caption")))
     return found
+
+
+def _animation_alt(source):
+    """The ``alt=`` argument of the ``animation_html(...)`` call in a code cell, or None."""
+    import ast
+
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(node.func, "id", None)) == "animation_html":
+            for kw in node.keywords:
+                if kw.arg == "alt" and isinstance(kw.value, ast.Constant) and isinstance(kw.value.value, str):
+                    return kw.value.value
+    return None
 
 
 def images_of(path):
@@ -149,9 +164,32 @@ mystnb:
 ---
 draw()
 ```
+
+```{code-cell} ipython3
+---
+mystnb:
+  figure:
+    caption: A box stretching in depth.
+---
+figures.animation_html(figures.approximations.weak_error_animation(), alt="Moving.")
+```
+
+```{code-cell} ipython3
+---
+mystnb:
+  figure:
+    caption: A box stretching in depth.
+---
+figures.animation_html(
+    figures.approximations.weak_error_animation(),
+    alt=("Animation of a blue box drawing pulling away from an orange dashed square "
+         "as the box stretches in depth."),
+)
+```
 """, encoding="utf-8")
     problems = alt_problems(page)
-    assert len(problems) == 4, problems
+    assert len(problems) == 5, problems
+    assert any("'Moving.'" in p and "shorter than a sentence" in p for p in problems)
     assert any("plain.png" in p and "no alt text" in p for p in problems)
     assert any("x.png" in p and "shorter than a sentence" in p for p in problems)
     assert any("{figure} pic.png" in p for p in problems)
