@@ -139,3 +139,41 @@ def test_new_animation_rejects_a_single_frame():
 
     with pytest.raises(ValueError, match="n_frames"):
         _style.new_animation(Figure(), lambda k: None, 1)
+
+
+@pytest.mark.parametrize("fn", ANIMATIONS)
+def test_blitted_frames_are_the_frames_drawn_whole(fn):
+    # An animation that names its changing artists is drawn by blitting: the still part once, the artists
+    # on each frame. Every frame must be what drawing it whole gives (no artist left out of the list).
+    import matplotlib.image as mpimg
+
+    anim = fn()
+    if not anim.animated:
+        pytest.skip("drawn whole on every frame (3-D axes are redrawn each frame)")
+    blitted = _style.render_frames(anim)
+    artists, anim.animated = anim.animated, None
+    whole = _style.render_frames(anim)
+    anim.animated = artists
+    assert len(blitted) == len(whole) == anim.n_frames
+    for k in (0, anim.n_frames // 2, anim.n_frames - 1):
+        a, b = (mpimg.imread(io.BytesIO(f[k])) for f in (blitted, whole))
+        # Equal up to a few pixels where a changing line crosses a spine (drawn under it when drawn whole):
+        # an artist left out of the list would change hundreds of pixels (a title, a marker, a line).
+        changed = (np.abs(a - b).max(axis=-1) > 0.05).mean()
+        assert a.shape == b.shape and changed < 5e-4, f"frame {k}: {changed:.2%} of the pixels differ"
+
+
+def test_jshtml_is_the_player_of_to_jshtml():
+    # The player built around our frames is matplotlib's own: same script and controls as to_jshtml writes.
+    from matplotlib.animation import FuncAnimation
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(1.6, 1.2), dpi=40)
+    ax = fig.subplots()
+    (line,) = ax.plot([0, 1], [0, 0])
+    theirs = FuncAnimation(fig, lambda i: (line.set_ydata([0, i / 3]), line)[1:], frames=4,
+                           interval=150).to_jshtml(default_mode="once")
+    ours = _style.jshtml([b"\x89PNG a", b"\x89PNG b"], 150)
+    volatile = r'[0-9a-f]{32}|\s*frames\[\d+\] = "data:[^"]*"|new Array\(\d+\)|slider_id, [\d.]+,'
+    strip = lambda h: re.sub(volatile, "", h)  # noqa: E731 (ids, frames and the interval differ)
+    assert strip(ours) == strip(theirs)

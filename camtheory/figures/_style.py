@@ -420,6 +420,10 @@ def animation_html(anim, alt, fps=None):
     The browser check (``scripts/browser_check.py``, check ``motion``) fails a page whose player plays by
     itself, lacks a pause or step control, or has frames without alt text.
 
+    An animation made by :func:`new_animation` has its frames drawn by :func:`render_frames` (blitted when
+    it names its changing artists) and put in the same player by :func:`jshtml`; any other goes through
+    ``to_jshtml``.
+
     Parameters
     ----------
     anim : matplotlib.animation.Animation
@@ -437,7 +441,10 @@ def animation_html(anim, alt, fps=None):
 
     if not isinstance(alt, str) or not alt.strip():
         raise ValueError(f"alt must be a non-empty sentence describing the animation, got {alt!r}")
-    html = anim.to_jshtml(fps=fps, default_mode="once")
+    if hasattr(anim, "n_frames"):  # made by new_animation: frames drawn by render_frames (blitted if it can)
+        html = jshtml(render_frames(anim), 1000 / fps if fps else anim._interval)
+    else:
+        html = anim.to_jshtml(fps=fps, default_mode="once")
     html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*"\s*/?>', "", html)
     for icon, glyph in ANIMATION_GLYPHS.items():
         html = html.replace(f'<i class="fa {icon}"></i>', f'<span aria-hidden="true">{glyph}</span>')
@@ -484,7 +491,7 @@ def interactive_dir():
     return Path(named) if named else Path.cwd() / "interactive"
 
 
-def new_animation(fig, update, n_frames, interval=120):
+def new_animation(fig, update, n_frames, interval=120, animated=None):
     """A :class:`matplotlib.animation.FuncAnimation` of `fig` over frames ``0 .. n_frames - 1``.
 
     ``update(k)`` redraws the figure for frame k (it is called once with 0 first, so the figure shows frame 0
@@ -492,10 +499,17 @@ def new_animation(fig, update, n_frames, interval=120):
     offline player with :func:`animation_html` (every frame is written into the page, so keep the figure
     small and the frames few: the book's budget is 2 MB a player).
 
+    Parameters
+    ----------
+    animated : list of matplotlib artists, optional
+        Every artist that `update` changes, when the rest of the figure stays as it is: the frames are then
+        drawn by blitting (the still part is drawn once, only these artists on each frame), about four
+        times faster than drawing every frame whole (:func:`render_frames`).
+
     Returns
     -------
     matplotlib.animation.FuncAnimation
-        With ``n_frames`` frames; ``anim.n_frames`` says how many.
+        With ``n_frames`` frames; ``anim.n_frames`` says how many, ``anim.animated`` the changing artists.
     """
     from matplotlib.animation import FuncAnimation
 
@@ -504,11 +518,87 @@ def new_animation(fig, update, n_frames, interval=120):
         raise ValueError(f"n_frames must be at least 2, got {n_frames!r}")
     update(0)
     # Lay the figure out once, on its first frame, and keep that layout: every frame then has the same
-    # geometry (nothing jumps when a title changes length), and saving a frame draws once instead of
-    # twice (constrained layout draws to measure).
-    fig.canvas.draw()
+    # geometry (nothing jumps when a title changes length), and a frame is drawn once (constrained layout
+    # draws to measure).
+    _agg_canvas(fig).draw()
     fig.set_layout_engine("none")
     anim = FuncAnimation(fig, update, frames=n_frames, interval=interval, blit=False, repeat=False,
                          cache_frame_data=False)
     anim.n_frames = n_frames
+    anim.animated = list(animated) if animated is not None else None
     return anim
+
+
+def _agg_canvas(fig):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    return fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+
+
+def render_frames(anim):
+    """The frames of an animation made by :func:`new_animation`, as PNG bytes, first to last.
+
+    Each frame is ``update(k)`` drawn with Agg at the figure's dpi. With ``anim.animated`` the still part of
+    the figure is drawn once and each frame draws only the changing artists over it (blitting); without,
+    each frame is drawn whole. The figure is left on its first frame.
+
+    Returns
+    -------
+    list of bytes
+    """
+    import numpy as np
+    from PIL import Image
+
+    fig, update = anim._fig, anim._func
+    canvas = _agg_canvas(fig)
+
+    def png():
+        buf = io.BytesIO()
+        Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3]).save(buf, format="png")
+        return buf.getvalue()
+
+    frames = []
+    artists = getattr(anim, "animated", None)
+    if artists:
+        # Legends lie on top of the data: drawn with the changing artists, in the order of their zorder.
+        legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None] + list(fig.legends)
+        artists = sorted(list(artists) + legends, key=lambda a: a.get_zorder())
+        for artist in artists:
+            artist.set_animated(True)
+        try:
+            update(0)
+            canvas.draw()  # everything but the animated artists
+            background = canvas.copy_from_bbox(fig.bbox)
+            for k in range(anim.n_frames):
+                update(k)
+                canvas.restore_region(background)
+                for artist in artists:
+                    fig.draw_artist(artist)
+                frames.append(png())
+        finally:
+            for artist in artists:
+                artist.set_animated(False)
+    else:
+        for k in range(anim.n_frames):
+            update(k)
+            canvas.draw()
+            frames.append(png())
+    update(0)
+    return frames
+
+
+def jshtml(frames, interval):
+    """matplotlib's HTML animation player (the one of ``Animation.to_jshtml``) around PNG `frames`.
+
+    It opens on the first frame, paused, with "once" as the loop mode; `interval` is ms between frames.
+    """
+    import base64
+    import uuid
+
+    from matplotlib._animation_data import DISPLAY_TEMPLATE, JS_INCLUDE, STYLE_INCLUDE
+    from matplotlib.animation import _embedded_frames
+
+    fill = _embedded_frames([base64.encodebytes(f).decode("ascii") for f in frames], "png")
+    return JS_INCLUDE + STYLE_INCLUDE + DISPLAY_TEMPLATE.format(
+        id=uuid.uuid4().hex, Nframes=len(frames), fill_frames=fill, interval=int(interval),
+        once_checked="checked", loop_checked="", reflect_checked="")

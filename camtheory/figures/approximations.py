@@ -585,7 +585,7 @@ def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.
         image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
         ax.legend(loc="lower left", fontsize=10)
         axe.loglog(d, errors, color="black", lw=1.6)
-        (marker,) = axe.plot([d[0]], [errors[0]], "o", color=COLORS["error"], ms=8)
+        (marker,) = axe.plot([d[0]], [errors[0]], "o", color=COLORS["error"], ms=8, zorder=3)  # over the guides
         axe.axhline(1.0, color=COLORS["guide"], ls=":", lw=1.2)
         axe.text(d[0], 1.15, "1 pixel", fontsize=10, color=COLORS["guide"])
         label(axe, "camera distance d", "largest difference (px)", "Full minus weak")
@@ -603,7 +603,7 @@ def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.
                      fontsize=11)
         return []
 
-    return new_animation(fig, update, len(d))
+    return new_animation(fig, update, len(d), animated=[*full, *weak, marker, ax.title])
 
 
 def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0.4):
@@ -637,7 +637,7 @@ def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0
         image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
         ax.legend(loc="lower left", fontsize=10)
         axe.plot(rel, px, color="black", lw=1.6)
-        (marker,) = axe.plot([rel[0]], [px[0]], "o", color=COLORS["error"], ms=8)
+        (marker,) = axe.plot([rel[0]], [px[0]], "o", color=COLORS["error"], ms=8, zorder=3)  # over the guides
         axe.axvline(1 / 20, color=COLORS["guide"], ls="--", lw=1.2)
         axe.text(1 / 20 + 0.008, 0.92, "$dz = \\bar z/20$", transform=axe.get_xaxis_transform(), fontsize=10)
         axe.set_xlim(0, max_spread * 1.02)
@@ -656,4 +656,4 @@ def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0
         ax.set_title(f"$dz/\\bar z$ = {rel[k]:.2f}: largest error {px[k]:.0f} px", fontsize=11)
         return []
 
-    return new_animation(fig, update, len(rel))
+    return new_animation(fig, update, len(rel), animated=[*full, *weak, arrows, marker, ax.title])

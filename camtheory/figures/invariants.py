@@ -814,8 +814,8 @@ def cross_ratio_animation(n_frames=24, t=CROSS_RATIO_POINTS):
         axr.plot(frames, d["cross_ratio"], color="black", lw=2, label="cross ratio (A, B; C, D)")
         axr.plot(frames, d["simple_ratio"], color=COLORS["image"], lw=2, ls="--", label="simple ratio AB / BC")
         axr.axhline(d["true"], color=COLORS["guide"], ls=":", lw=1.2)
-        (m1,) = axr.plot([], [], "o", color="black", ms=8)
-        (m2,) = axr.plot([], [], "s", color=COLORS["image"], ms=8)
+        (m1,) = axr.plot([], [], "o", color="black", ms=8, zorder=3)  # over the guides
+        (m2,) = axr.plot([], [], "s", color=COLORS["image"], ms=8, zorder=3)
         hi = max(d["simple_ratio"].max(), d["cross_ratio"].max())
         axr.set_ylim(0, 1.45 * hi)
         axr.legend(loc="upper center", fontsize=10)
@@ -834,4 +834,4 @@ def cross_ratio_animation(n_frames=24, t=CROSS_RATIO_POINTS):
                      fontsize=11)
         return []
 
-    return new_animation(fig, update, len(p), interval=150)
+    return new_animation(fig, update, len(p), interval=150, animated=[line, dots, *names, m1, m2, ax.title])
