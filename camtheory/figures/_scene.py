@@ -232,7 +232,7 @@ def record_label_heights(fig, ax, image_width, heights):
     :func:`label_heights` measured on it. Appends (text, height) pairs to ``fig.camtheory_scene_labels``
     (heights in pixels of the figure at its dpi), which ``tests/test_figures_legibility.py`` reads.
     """
-    fig.canvas.draw()
+    fig.draw_without_rendering()  # lays the figure out (the axes' size) without rasterising it
     box = ax.get_window_extent()
     img = ax.get_images()[0].get_array()
     shown = min(box.width, box.height * img.shape[1] / img.shape[0])  # the image keeps its aspect
