@@ -44,3 +44,17 @@ def test_animation_html_wants_alt_text():
     with pytest.raises(ValueError, match="alt"):
         animation_html(anim, "  ")
     animation_html(anim, "A line that tilts up.")  # rendered once, so matplotlib does not warn
+
+
+def test_animation_button_glyphs_exist_in_the_fallback_font():
+    # The player's buttons show text glyphs. Characters of the Miscellaneous Technical block (the media
+    # symbols U+23EE, U+23F8, U+23ED) are missing from DejaVu Sans, the font Chromium falls back to on the
+    # book's Debian build machine: they showed as empty boxes. Every glyph must be in DejaVu Sans.
+    from matplotlib import font_manager
+    from matplotlib.ft2font import FT2Font
+
+    font = FT2Font(font_manager.findfont("DejaVu Sans", fallback_to_default=False))
+    missing = {icon: ch for icon, glyph in _style.ANIMATION_GLYPHS.items() for ch in glyph
+               if not font.get_char_index(ord(ch))}
+    assert missing == {}
+    assert FT2Font(font_manager.findfont("DejaVu Sans")).get_char_index(0x23F8) == 0  # the check can fail

@@ -400,9 +400,11 @@ def interactive_iframe(name, title, height=420, prefix="../interactive/", fallba
 #: Visible glyphs for the buttons of matplotlib's animation player (it draws Font Awesome icons fetched
 #: from a CDN, which an offline book cannot load). Each button keeps matplotlib's aria-label and title.
 ANIMATION_GLYPHS = {
-    "fa-minus": "\u2212", "fa-fast-backward": "\u23ee", "fa-step-backward": "\u25c1|",
-    "fa-play fa-flip-horizontal": "\u25c0", "fa-pause": "\u23f8", "fa-play": "\u25b6",
-    "fa-step-forward": "|\u25b7", "fa-fast-forward": "\u23ed", "fa-plus": "+",
+    # Geometric shapes only: the media symbols of U+23xx are missing from common fonts (DejaVu Sans among
+    # them) and showed as empty boxes.
+    "fa-minus": "\u2212", "fa-fast-backward": "|\u25c0", "fa-step-backward": "\u25c1|",
+    "fa-play fa-flip-horizontal": "\u25c0", "fa-pause": "\u25ae\u25ae", "fa-play": "\u25b6",
+    "fa-step-forward": "|\u25b7", "fa-fast-forward": "\u25b6|", "fa-plus": "+",
 }
 
 
