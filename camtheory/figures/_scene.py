@@ -24,6 +24,7 @@ Importing this module imports pyvista and switches it to off-screen rendering.
 import io
 import json
 import os
+import re
 import zipfile
 from pathlib import Path
 
@@ -194,7 +195,51 @@ def add_label(pl, text, position, height, color="black", offset=(0.0, 0.0, 0.0))
     M[:3, :3] = np.column_stack([right, up, -d])
     M[:3, 3] = position
     mesh.transform(M, inplace=True)
+    # Kept so that the figure can say how large each label is printed (label_heights, for the legibility test).
+    if not hasattr(pl, "_camtheory_labels"):
+        pl._camtheory_labels = []
+    pl._camtheory_labels.append((str(text), np.asarray(mesh.points, dtype=float).copy()))
     return pl.add_mesh(mesh, color=color, lighting=False)
+
+
+def label_heights(pl):
+    """How tall each :func:`add_label` text is drawn in a render of `pl`, in pixels of :func:`render`'s image.
+
+    The labels face the viewer with their up along the screen's up, so a label's height is the vertical
+    extent of its projected glyphs.
+
+    Returns
+    -------
+    list of (str, float)
+        (text, height in image pixels), in the order the labels were added.
+    """
+    width, height = pl.window_size
+    cam = pl.camera
+    M = cam.GetCompositeProjectionTransformMatrix(width / height, -1.0, 1.0)
+    P = np.array([[M.GetElement(i, j) for j in range(4)] for i in range(4)])
+    found = []
+    for text, points in getattr(pl, "_camtheory_labels", []):
+        h = np.c_[points, np.ones(len(points))] @ P.T
+        y = h[:, 1] / h[:, 3]  # normalised device coordinates, -1 .. 1 over the window's height
+        found.append((text, float(np.ptp(y)) * height / 2))
+    return found
+
+
+def record_label_heights(fig, ax, image_width, heights):
+    """Note on `fig` how tall the labels of a rendered scene shown in `ax` are printed, in figure pixels.
+
+    `image_width` is the width in pixels of the (cropped) render that `ax` shows, `heights` what
+    :func:`label_heights` measured on it. Appends (text, height) pairs to ``fig.camtheory_scene_labels``
+    (heights in pixels of the figure at its dpi), which ``tests/test_figures_legibility.py`` reads.
+    """
+    fig.draw_without_rendering()  # lays the figure out (the axes' size) without rasterising it
+    box = ax.get_window_extent()
+    img = ax.get_images()[0].get_array()
+    shown = min(box.width, box.height * img.shape[1] / img.shape[0])  # the image keeps its aspect
+    scale = shown / image_width
+    labels = getattr(fig, "camtheory_scene_labels", [])
+    fig.camtheory_scene_labels = labels + [(text, h * scale) for text, h in heights]
+    return fig
 
 
 def add_frame(pl, origin, axes=None, length=1.0, labels=("x", "y", "z"), color=None, label_height=None,
@@ -464,11 +509,14 @@ def scene_figure(pl, title=None, width=FIG_WIDTH, close=True, crop=False, intera
     ``crop=True`` cuts the white margins of the render.
     """
     img = render(pl)
+    heights = label_heights(pl)
     if interactive:
         export_html(pl, interactive)
     if close:
         pl.close()
-    return image_figure(img, title=title, width=width, crop=crop)
+    fig = image_figure(img, title=title, width=width, crop=crop)
+    shown = crop_margins(img) if crop else img
+    return record_label_heights(fig, fig.axes[0], shown.shape[1], heights)
 
 
 def vtkjs_scene(pl):
@@ -506,7 +554,7 @@ def vtkjs_scene(pl):
     return buf.getvalue()
 
 
-def export_html(pl, name, directory=None):
+def export_html(pl, name, directory=None, title=None):
     """Write the scene as a self-contained, offline vtk.js page.
 
     Parameters
@@ -518,11 +566,13 @@ def export_html(pl, name, directory=None):
         Default :data:`INTERACTIVE_DIR` if set, else
         :func:`~camtheory.figures._style.interactive_dir` (while the book is
         built: its ``book/_generated/interactive``).
+    title : str, optional
+        The page's ``<title>`` (what a browser tab shows when the view is opened on its own).
 
     Returns
     -------
     pathlib.Path
-        The written ``NAME.html``.
+        The written ``NAME.html``: it requests nothing from the network (:func:`offline_html`).
     """
     from trame_vtk.tools.vtksz2html import write_html
 
@@ -534,9 +584,54 @@ def export_html(pl, name, directory=None):
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{name}.html"
     data = vtkjs_scene(pl)
+    out = io.StringIO()
+    write_html(data, out)
+    html = offline_html(out.getvalue(), title=title or f"Interactive 3-D view: {name.replace('_', ' ')}")
     tmp = path.with_suffix(".html.tmp")
     # Several builds may run at once: write aside, then rename atomically.
-    with open(tmp, "w", encoding="utf-8") as out:
-        write_html(data, out)
+    tmp.write_text(html, encoding="utf-8")
     os.replace(tmp, path)
     return path
+
+
+#: The icons that vtk.js's viewer links into the page it runs in (fetched from kitware.github.io when the
+#: view is opened on its own, e.g. in a new tab), and what they become: an empty inline icon.
+_VTKJS_ICON = "https://kitware.github.io/vtk-js/icon/favicon-${e}x${e}.png"
+#: URLs that vtk.js's bundle names but never requests: its licence comments, the base it parses relative
+#: paths against, a reference in a comment. Any other URL in an exported view makes :func:`offline_html` fail.
+INERT_URLS = frozenset({
+    "http://www.kitware.com/Copyright.htm", "http://any",
+    "https://karthikkaranth.me/blog/generating-random-points-in-a-sphere/#better-choice-of-spherical-coordinates",
+})
+_URL = re.compile(r"https?://[^\s\"'`<>()\\]*")
+
+
+def network_urls(html):
+    """The URLs in an HTML page that could reach the network: every http(s) URL but :data:`INERT_URLS`."""
+    return sorted({u for u in _URL.findall(html) if u.rstrip(".,;") not in INERT_URLS})
+
+
+def offline_html(html, title):
+    """Make a vtk.js export work on its own, offline: no icon from the network, a title and a language.
+
+    vtk.js adds ``<link rel="icon">`` elements pointing to kitware.github.io to the page it runs in; opened
+    in a frame of a book page the browser ignores them, opened on its own it fetches them. They become an
+    empty ``data:`` icon, and the page gets its own (so that the browser does not ask for ``/favicon.ico``
+    either), a ``<title>`` and ``lang="en"``.
+
+    Raises
+    ------
+    ValueError
+        If the page still names a URL outside :data:`INERT_URLS` (a new vtk.js that fetches something).
+    """
+    from html import escape
+
+    html = html.replace(_VTKJS_ICON, "data:,")
+    head = f'<title>{escape(title)}</title>\n    <link rel="icon" href="data:,">\n'
+    html = re.sub(r"<head>\s*", lambda m: m.group(0) + head + "    ", html, count=1)
+    html = re.sub(r"<html(?![^>]*\blang=)", '<html lang="en"', html, count=1)
+    left = network_urls(html)
+    if left:
+        raise ValueError(f"the exported view would fetch from the network: expected no URL outside INERT_URLS, "
+                         f"got {left[:5]}")
+    return html

@@ -21,7 +21,7 @@ import numpy as np
 from camtheory._validate import as_scalar
 
 from ._objects import IMAGE_SHAPE, box, default_camera, draw_wireframe, lattice
-from ._style import COLORS, image_axes, label, new_figure, style
+from ._style import COLORS, FIG_WIDTH, image_axes, label, new_animation, new_figure, style
 
 #: Reference depth of the chapter's experiments (object centroid depth), scene units.
 ZBAR = 5.0
@@ -96,7 +96,7 @@ def depth_spread_figure(spreads=(0.02, 0.1, 0.3), offset=(0.12, 0.08), size=1.5)
     cam = aligned_camera(offset)
     rows, cols = IMAGE_SHAPE
     with style():
-        fig, axes = new_figure(1, len(spreads), width=9.0, height=3.3)
+        fig, axes = new_figure(1, len(spreads), width=FIG_WIDTH, height=2.93)
         for ax, rel in zip(np.atleast_1d(axes), spreads):
             X, edges = spread_box(rel, size)
             p_full = cam.project(X)
@@ -187,8 +187,15 @@ def weak_error_figure(offsets=((0.0, 0.0), (0.2, 0.15)), size=1.0):
     return fig
 
 
-def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=(0.35, -0.5, 0.15)):
-    """One box, every approximation: each image over the full perspective image (grey).
+#: The models of :func:`model_gallery_figure`, in the two figures of the book: the three that give one and
+#: the same image (with the truth), then the two that differ from it.
+GALLERY_GROUPS = (("perspective", "weak_perspective", "scaled_orthographic", "affine"),
+                  ("paraperspective", "orthographic"))
+
+
+def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=(0.35, -0.5, 0.15),
+                         models=GALLERY_GROUPS[0]):
+    """One box, the approximations: each image over the full perspective image (grey).
 
     The box is off the optical axis and turned, with depth spread
     ``rel_spread``. Weak perspective and scaled orthographic (with
@@ -198,11 +205,20 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
     axis; orthographic ignores depth altogether and images the box at its
     true size (``s = 1``), so it is drawn on its own, larger, scale.
 
+    Parameters
+    ----------
+    models : sequence of str
+        One to four of the keys of :data:`MODEL_STYLE` (one panel each; the book shows
+        :data:`GALLERY_GROUPS`, two figures).
+
     Returns
     -------
     matplotlib.figure.Figure
-        Six axes: perspective alone, then the five models.
+        One axes per model: two by two for four models, else one row.
     """
+    models = list(models)
+    if not 1 <= len(models) <= 4 or any(m not in MODEL_STYLE for m in models):
+        raise ValueError(f"models must be one to four of {sorted(MODEL_STYLE)}, got {models!r}")
     from camtheory.camera import Camera
     from camtheory.rotations import euler_to_matrix
 
@@ -211,10 +227,11 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
     X, edges = box(size, size, 2 * rel_spread * ZBAR)
     p_full = cam.project(X)
     rows, cols = IMAGE_SHAPE
-    models = ["perspective", "weak_perspective", "scaled_orthographic", "affine", "paraperspective", "orthographic"]
+    shape = (2, 2) if len(models) == 4 else (1, len(models))
     with style():
-        fig, axes = new_figure(2, 3, width=9.0, height=6.4)
-        for ax, model in zip(axes.ravel(), models):
+        fig, axes = new_figure(*shape, width=FIG_WIDTH if len(models) > 1 else 5.0,
+                               height=6.4 if shape[0] == 2 else 3.6)
+        for ax, model in zip(np.ravel(axes), models):
             color, name = MODEL_STYLE[model]
             p = cam.project(X, model)
             if model != "perspective":
@@ -232,8 +249,8 @@ def model_gallery_figure(offset=(0.25, 0.15), rel_spread=0.12, size=1.5, angles=
                 label(ax, "c (px)", "r (px)", f"{name} (own scale)\nmax error {err:.0f} px")
             else:
                 image_axes(ax, cols, rows, title=title, xlabel="c (px)", ylabel="r (px)")
-            ax.title.set_fontsize(10)
-        fig.suptitle(f"An off-axis box ($dz/\\bar z$ = {rel_spread:g}); grey dashed: full perspective")
+            ax.title.set_fontsize(10.5)
+        fig.suptitle(f"An off-axis box ($dz/\\bar z$ = {rel_spread:g}); grey dashed: full perspective", fontsize=11)
     return fig
 
 
@@ -360,8 +377,8 @@ def projection_lines(model, Xc, centroid, f):
     raise ValueError(f"model must be 'perspective', 'orthographic' or 'paraperspective', got {model!r}")
 
 
-def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, window_size=(400, 560)):
-    """3-D scene of the projection lines of one or more models, seen from above.
+def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, window_size=(400, 560), view="top"):
+    """3-D scene of the projection lines of one or more models, seen from above or at a slant.
 
     The object is a box off the optical axis at depth `zbar`; each corner's
     projection line is drawn to the image plane ``z_c = f``, where the
@@ -372,9 +389,12 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     lines parallel to the ray through the centroid (grey) for
     para-perspective (again at true size; the model shrinks it by f / zbar).
 
-    The viewer looks down on the scene from above and behind, with the
-    optical axis running up the screen, so converging and parallel lines
-    read at a glance.
+    ``view="top"``: the viewer looks straight down on the x_c z_c plane (along
+    y_c, with a parallel projection: a plan), the optical axis running up the
+    screen and x_c to the right, so converging and parallel lines read at a
+    glance; the image plane is seen edge-on, as a line. ``view="oblique"``:
+    from above, behind and a little to the side, in perspective, so that the
+    images drawn on the image plane show (the interactive view starts there).
 
     Parameters
     ----------
@@ -386,6 +406,7 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     offset : float
         ``xbar_c / zbar`` of the centroid.
     window_size : tuple of int
+    view : {"top", "oblique"}
 
     Returns
     -------
@@ -393,6 +414,8 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
     """
     from . import _scene
 
+    if view not in ("top", "oblique"):
+        raise ValueError(f"view must be 'top' or 'oblique', got {view!r}")
     models = (model,) if isinstance(model, str) else tuple(model)
     if not models:
         raise ValueError("model must name at least one model, got an empty sequence")
@@ -406,13 +429,20 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
         raise ValueError(f"zbar = {zbar} puts the box across the image plane z_c = f = {f}; use a larger zbar")
 
     pl = _scene.new_plotter(window_size=window_size)
-    # From above, behind and a little to the side: z_c runs up the screen, x_c to the right.
     focus = np.array([0.45 * centroid[0], 0.0, 0.5 * zbar])
-    _scene.set_view(pl, position=focus + np.array([0.3 * zbar, -1.9 * zbar, -1.5 * zbar]), focal_point=focus,
-                    up=(0.0, 0.0, 1.0), view_angle=20)
+    if view == "top":
+        # Straight down the y_c axis (y_c points down, away from this viewer), as a plan: z_c up the screen,
+        # x_c to the right.
+        _scene.set_view(pl, position=focus + np.array([0.0, -3.0 * zbar, 0.0]), focal_point=focus,
+                        up=(0.0, 0.0, 1.0), view_angle=20)
+        pl.enable_parallel_projection()
+    else:
+        # From above, behind and a little to the side: z_c runs up the screen, x_c to the right.
+        _scene.set_view(pl, position=focus + np.array([0.3 * zbar, -1.9 * zbar, -1.5 * zbar]), focal_point=focus,
+                        up=(0.0, 0.0, 1.0), view_angle=20)
     up, right = _scene.screen_up(pl), _scene.screen_right(pl)
     r = 0.006 * zbar
-    h = 0.055 * zbar
+    h = (0.1 if view == "top" else 0.07) * zbar
     # y_c points away from the viewer (down): only x_c and z_c are drawn.
     _scene.add_frame(pl, (0, 0, 0), np.diag([1.0, 0.0, 1.0]), length=(0.35 * zbar, 0.0, 0.6 * f), labels=("x_c", None, "z_c"),
                      color=COLORS["camera"], label_height=0.8 * h, radius=1.2 * r)
@@ -431,17 +461,20 @@ def projection_rays_scene(model="perspective", f=1.5, zbar=4.0, offset=0.35, win
         # The ray through the centroid, which every para-perspective line is parallel to.
         _scene.add_segments(pl, (0, 0, 0), 1.3 * centroid, COLORS["guide"], 0.45 * r)
         _scene.add_points(pl, [centroid], "black", 1.8 * r)
-        _scene.add_label(pl, "centroid ray", 1.3 * centroid, 0.75 * h, COLORS["guide"], offset=0.5 * h * up)
+        _scene.add_label(pl, "centroid ray", 1.3 * centroid, 1.12 * h, COLORS["guide"], offset=0.6 * h * up)
     hits = np.vstack(all_hits)
     lo, hi = np.minimum(hits[:, :2].min(axis=0), 0.0), np.maximum(hits[:, :2].max(axis=0), 0.0)
     center = np.append((lo + hi) / 2, f)
     half = 0.5 * (hi - lo) + 0.15 * f
     _scene.add_rectangle(pl, center, (1, 0, 0), (0, 1, 0), half[0], half[1], COLORS["image"], opacity=0.15,
                          edge_radius=0.4 * r)
-    _scene.add_label(pl, "z_c = f", (center[0] + half[0], 0.0, f), 0.8 * h, COLORS["image"],
-                     offset=2.6 * h * right - 0.3 * h * up)
-    # A tall window is limited by its width and can be magnified more than a wide one (limited by its height).
-    _scene.fit_view(pl, zoom=1.35 if window_size[1] > window_size[0] else 1.0, dolly=True)
+    _scene.add_label(pl, "z_c = f", (center[0] + half[0], 0.0, f), 1.12 * h, COLORS["image"],
+                     offset=1.2 * h * right - 1.0 * h * up)
+    if view == "top":
+        _scene.fit_view(pl, zoom=1.05)
+    else:
+        # A tall window is limited by its width and can be magnified more than a wide one (limited by its height).
+        _scene.fit_view(pl, zoom=1.35 if window_size[1] > window_size[0] else 1.0, dolly=True)
     return pl
 
 
@@ -467,13 +500,14 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
 
     titles = {"perspective": "perspective", "orthographic": "orthographic", "paraperspective": "para-perspective"}
     size = (400, 560)
-    images = []
+    images, heights = [], []
     for m in models:
         pl = projection_rays_scene(m, window_size=size)
         images.append(_scene.render(pl))
+        heights.append(_scene.label_heights(pl))
         pl.close()
     if interactive:
-        pl = projection_rays_scene(("perspective", "orthographic"), window_size=(880, 560))
+        pl = projection_rays_scene(("perspective", "orthographic"), window_size=(880, 560), view="oblique")
         _scene.export_html(pl, interactive)
         pl.close()
     # One crop for all panels (the union of their contents), so that they keep the same scale.
@@ -481,9 +515,145 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
     images = [img[r0:r1, c0:c1] for img in images]
     aspect = (r1 - r0) / (c1 - c0)
     with style():
-        fig, axes = new_figure(1, len(models), width=9.0, height=9.0 / len(models) * aspect + 0.5)
+        fig, axes = new_figure(1, len(models), width=FIG_WIDTH, height=8.0 / len(models) * aspect + 0.5)
         for ax, m, img in zip(np.atleast_1d(axes), models, images):
             ax.imshow(img, interpolation="antialiased")
             ax.set_axis_off()
             ax.set_title(titles[m], fontsize=11)
+    for ax, img, h in zip(np.atleast_1d(axes), images, heights):
+        _scene.record_label_heights(fig, ax, img.shape[1], h)
     return fig
+
+
+# ----------------------------------------------------------------------------- animations
+
+
+def dolly_zoom_distances(n_frames=24, near=1.8, far=150.0):
+    """Camera distances (to the box's front face) of :func:`dolly_zoom_animation`, geometric from near to far."""
+    near = as_scalar(near, "near", positive=True)
+    far = as_scalar(far, "far", positive=True)
+    if not far > near:
+        raise ValueError(f"far must be larger than near, got near = {near}, far = {far}")
+    return np.geomspace(near, far, int(n_frames))
+
+
+def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.25, 0.12), f_near=0.8):
+    """A dolly zoom: the camera backs away from a box while its focal length grows, so the front face keeps
+    its image; the back face grows towards it, and full perspective turns into weak perspective.
+
+    The camera (R = I) looks at a cube of side `size` whose front face is at depth ``d`` and lateral
+    position `lateral`; ``f = f_near * d / near`` keeps ``f / d`` and hence the front face's image fixed.
+    Left: the perspective image (blue) and the weak-perspective image (orange, dashed) of the cube.
+    Right: the largest difference between them (px) against the distance, with the current frame marked.
+    Both come from :meth:`camtheory.camera.Camera.project`.
+
+    Parameters
+    ----------
+    n_frames : int
+        Frames (camera distances :func:`dolly_zoom_distances`).
+    near, far : float
+        First and last distance of the camera from the front face.
+    size : float
+        Side of the cube.
+    lateral : (float, float)
+        ``(x_c, y_c)`` of the cube's centre (fixed while the camera backs away along its optical axis).
+    f_near : float
+        Focal length at the nearest distance.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``n_frames`` frames of a two-panel figure.
+    """
+
+    d = dolly_zoom_distances(n_frames, near, far)
+    size = as_scalar(size, "size", positive=True)
+    X0, edges = box(size, size, size)
+    rows, cols = IMAGE_SHAPE
+
+    def images(dist):
+        f = f_near * dist / near
+        zbar = dist + size / 2
+        cam = default_camera(T=(lateral[0], lateral[1], zbar), omega=0.0, phi=0.0, kappa=0.0, f=f)
+        return cam.project(X0), cam.project(X0, "weak_perspective"), f, zbar
+
+    errors = np.array([np.linalg.norm(a - b, axis=1).max() for a, b, _, _ in map(images, d)])
+    with style():
+        fig, (ax, axe) = new_figure(1, 2, width=7.6, height=3.5, width_ratios=[1.25, 1])
+        full = draw_wireframe(ax, images(d[0])[0], edges, COLORS["perspective"], lw=2, label="full perspective")
+        weak = draw_wireframe(ax, images(d[0])[1], edges, COLORS["weak"], lw=2, ls="--", label="weak perspective")
+        image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
+        ax.legend(loc="lower left", fontsize=10)
+        axe.loglog(d, errors, color="black", lw=1.6)
+        (marker,) = axe.plot([d[0]], [errors[0]], "o", color=COLORS["error"], ms=8, zorder=3)  # over the guides
+        axe.axhline(1.0, color=COLORS["guide"], ls=":", lw=1.2)
+        axe.text(d[0], 1.15, "1 pixel", fontsize=10, color=COLORS["guide"])
+        label(axe, "camera distance d", "largest difference (px)", "Full minus weak")
+
+    def set_wire(lines, p):
+        for line, (i, j) in zip(lines, edges):
+            line.set_data([p[i, 0], p[j, 0]], [p[i, 1], p[j, 1]])
+
+    def update(k):
+        p_full, p_weak, f, zbar = images(d[k])
+        set_wire(full, p_full)
+        set_wire(weak, p_weak)
+        marker.set_data([d[k]], [errors[k]])
+        ax.set_title(f"d = {d[k]:.1f}, f = {f:.2f}: depth spread $dz/\\bar z$ = {size / 2 / zbar:.3f}",
+                     fontsize=11)
+        return []
+
+    return new_animation(fig, update, len(d), animated=[*full, *weak, marker, ax.title])
+
+
+def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0.4):
+    """Weak perspective's error growing with the depth spread: one box stretched in depth, frame by frame.
+
+    A box of side `size` at ``zbar = 5`` (R = I, centroid off the axis by `offset`) gets the relative
+    half-depth ``dz / zbar`` from 0.01 to `max_spread`. Left: its full perspective image (blue), its weak
+    perspective image (orange, dashed) and the error of each corner (vermillion arrows from the weak to
+    the true image). Right: the largest error over a lattice filling the box (:func:`weak_errors`) against
+    ``dz / zbar``, the rule's threshold ``dz = zbar / 20`` and the current frame.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``n_frames`` frames of a two-panel figure.
+    """
+
+    max_spread = as_scalar(max_spread, "max_spread", positive=True)
+    rel = np.linspace(0.01, max_spread, int(n_frames))
+    cam = aligned_camera(offset)
+    px, _ = weak_errors(rel, offset, size)
+    rows, cols = IMAGE_SHAPE
+    X, edges = spread_box(rel[0], size)
+    with style():
+        fig, (ax, axe) = new_figure(1, 2, width=7.6, height=3.5, width_ratios=[1.25, 1])
+        full = draw_wireframe(ax, cam.project(X), edges, COLORS["perspective"], lw=2, label="full perspective")
+        weak = draw_wireframe(ax, cam.project(X, "weak_perspective"), edges, COLORS["weak"], lw=2, ls="--",
+                              label="weak perspective")
+        arrows = ax.quiver(np.zeros(8), np.zeros(8), np.zeros(8), np.zeros(8), color=COLORS["error"],
+                           angles="xy", scale_units="xy", scale=1, width=0.008, zorder=4, label="error")
+        image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
+        ax.legend(loc="lower left", fontsize=10)
+        axe.plot(rel, px, color="black", lw=1.6)
+        (marker,) = axe.plot([rel[0]], [px[0]], "o", color=COLORS["error"], ms=8, zorder=3)  # over the guides
+        axe.axvline(1 / 20, color=COLORS["guide"], ls="--", lw=1.2)
+        axe.text(1 / 20 + 0.008, 0.92, "$dz = \\bar z/20$", transform=axe.get_xaxis_transform(), fontsize=10)
+        axe.set_xlim(0, max_spread * 1.02)
+        axe.set_ylim(0, px.max() * 1.08)
+        label(axe, "relative depth spread $dz/\\bar z$", "largest error (px)", "Error against depth spread")
+
+    def update(k):
+        Xk, _ = spread_box(rel[k], size)
+        p_full, p_weak = cam.project(Xk), cam.project(Xk, "weak_perspective")
+        for lines, p in ((full, p_full), (weak, p_weak)):
+            for line, (i, j) in zip(lines, edges):
+                line.set_data([p[i, 0], p[j, 0]], [p[i, 1], p[j, 1]])
+        arrows.set_offsets(p_weak)
+        arrows.set_UVC(*(p_full - p_weak).T)
+        marker.set_data([rel[k]], [px[k]])
+        ax.set_title(f"$dz/\\bar z$ = {rel[k]:.2f}: largest error {px[k]:.0f} px", fontsize=11)
+        return []
+
+    return new_animation(fig, update, len(rel), animated=[*full, *weak, arrows, marker, ax.title])

@@ -29,7 +29,7 @@ from camtheory.camera import Camera
 from camtheory.frames import look_at
 
 from ._objects import IMAGE_SHAPE
-from ._style import COLORS, CYCLE, image_axes, label, new_figure, style
+from ._style import COLORS, CYCLE, FIG_WIDTH, image_axes, label, new_animation, new_figure, style
 
 __all__ = [
     "look_at_camera",
@@ -44,6 +44,8 @@ __all__ = [
     "ground_plane_figure",
     "edge_points",
     "ellipse_detection_figure",
+    "cross_ratio_views",
+    "cross_ratio_animation",
 ]
 
 #: Viewpoints (eye positions in the object frame, z up) of the three views of a floor circle.
@@ -188,7 +190,7 @@ def what_survives_figure(eye=(0.4, -2.7, 1.8), n_tiles=4):
         dev = max(dev, float(np.max(np.abs((p - p[0]) @ nrm))))
     tile = ticks[1] - ticks[0]
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=4.0, width_ratios=[1, 1.25])
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.56, width_ratios=[1, 1.25])
         for L in lines:
             ax1.plot(L[:, 0], L[:, 1], color=COLORS["object"], lw=1.2)
         ax1.plot(*np.vstack([circle, circle[:1]])[:, :2].T, color=COLORS["image"], lw=2)
@@ -272,7 +274,7 @@ def projected_circle_scene(eye=CIRCLE_VIEWS[0], radius=0.8, n_rays=12, window_si
     _scene.add_points(pl, [[0.0, 0.0, 0.0]], "black", 2.0 * r)
     h = 0.05 * D
     _scene.add_label(pl, "circle on the floor", Xc[np.argmin(Xc[:, 1])], h, COLORS["object"], offset=(0, -1.0 * h, 0))
-    _scene.add_label(pl, "image: an ellipse", (0.0, -half_h, cam.f), 0.7 * h, COLORS["image"], offset=(0, -0.8 * h, 0))
+    _scene.add_label(pl, "image: an ellipse", (0.0, -half_h, cam.f), 1.05 * h, COLORS["image"], offset=(0, -0.9 * h, 0))
     _scene.add_label(pl, "camera centre", (0.0, 0.0, 0.0), 0.7 * h, offset=(0, 1.6 * h, 0))
     _scene.fit_view(pl, zoom=1.3)
     return pl
@@ -311,7 +313,7 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
     X = circle_points(radius=radius, n=int(n))
     rows, cols = IMAGE_SHAPE
     with style():
-        fig, axes = new_figure(1, len(views), width=9.0, height=3.3)
+        fig, axes = new_figure(1, len(views), width=FIG_WIDTH, height=2.93)
         axes = np.atleast_1d(axes)
         for ax, eye in zip(axes, views):
             cam = look_at_camera(eye)
@@ -326,8 +328,8 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
             ax.plot(*centre_img, "x", color="black", ms=8, mew=2, label="image of the centre")
             ax.plot(*centre_conic, "+", color=COLORS["image"], ms=11, mew=2, label="centre of the ellipse")
             ax.set_title(f"eye at ({eye[0]:g}, {eye[1]:g}, {eye[2]:g})", fontsize=10)
-            _text_box(ax, f"max distance to the\nfitted conic: {res:.0e} px", fontsize=8.5)
-        axes[0].legend(loc="lower left", fontsize=8, framealpha=0.95)
+            _text_box(ax, f"max distance to the\nfitted conic: {res:.0e} px", fontsize=9.5)
+        axes[0].legend(loc="lower left", fontsize=9.5, framealpha=0.95)
         fig.suptitle("A circle photographed three times: always a conic, never with its centre in the middle")
     return fig
 
@@ -508,7 +510,7 @@ def chasles_figure(t_abcd=(0.3, 1.4, 2.6, 4.0), t_p=(5.2, 5.9, 2.0, 0.85), ellip
     ncols = 2 if n == 4 else min(n, 3)
     nrows = int(np.ceil(n / ncols))
     with style():
-        fig, axes = new_figure(nrows, ncols, width=8.5, height=3.0 * nrows + 0.5)
+        fig, axes = new_figure(nrows, ncols, width=FIG_WIDTH, height=(3.0 * nrows + 0.5) * 8 / 8.5)
         axes = np.atleast_1d(axes).ravel()
         for ax in axes[n:]:
             ax.set_visible(False)
@@ -610,21 +612,24 @@ def ground_plane_figure(n_frames=30, height=0.4):
     rows, cols = IMAGE_SHAPE
     frames = np.arange(len(p))
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=4.2, width_ratios=[1.45, 1])
-        image_axes(ax1, cols, rows, title=f"first (solid) and last (faint) frame,\ndetail of the {cols} x {rows} image")
-        for q, alpha in ((p[0], 1.0), (p[-1], 0.35)):
-            for k in (1, 2, 3, 4):
-                ext = q[0] + 1.15 * (q[k] - q[0])
-                ax1.plot([q[0, 0], ext[0]], [q[0, 1], ext[1]], color=COLORS["guide"], lw=0.9, alpha=alpha)
-            ax1.plot(*q[:5].T, "o", color=COLORS["object"], ms=6, alpha=alpha)
-            ax1.plot(*q[5], "^", color=COLORS["image"], ms=8, alpha=alpha)
-            ax1.plot([q[4, 0], q[5, 0]], [q[4, 1], q[5, 1]], color=COLORS["image"], lw=2, alpha=alpha)
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.73, width_ratios=[1.45, 1])
+        image_axes(ax1, cols, rows, title=f"frame 1 of {len(p)} (detail of the {cols} x {rows} image)")
+        q = p[0]
+        for k in (1, 2, 3, 4):  # the pencil from G1 through the floor points
+            ext = q[0] + 1.15 * (q[k] - q[0])
+            ax1.plot([q[0, 0], ext[0]], [q[0, 1], ext[1]], color=COLORS["guide"], lw=1.0)
+        ext = q[0] + 1.15 * (q[5] - q[0])  # ... and through H, which takes G5's place in the second set
+        ax1.plot([q[0, 0], ext[0]], [q[0, 1], ext[1]], color=COLORS["image"], lw=1.0, ls="--")
+        ax1.plot(*q[:5].T, "o", color=COLORS["object"], ms=7)
+        ax1.plot(*q[5], "^", color=COLORS["image"], ms=9)
+        ax1.plot([q[4, 0], q[5, 0]], [q[4, 1], q[5, 1]], color=COLORS["image"], lw=2)
         for k in range(5):
-            ax1.annotate(f"G{k + 1}", p[0, k], xytext=(5, 4), textcoords="offset points", fontsize=9,
+            ax1.annotate(f"G{k + 1}", q[k], xytext=(6, 4), textcoords="offset points", fontsize=10.5,
                          color=COLORS["object"])
-        ax1.annotate("H", p[0, 5], xytext=(7, 0), textcoords="offset points", fontsize=9, color=COLORS["image"],
+        ax1.annotate("H", q[5], xytext=(8, 0), textcoords="offset points", fontsize=10.5, color=COLORS["image"],
                      va="center")
-        # The points fill a small part of the frame: show that part, so the labels have room.
+        # The points fill a small part of the frame: show that part (the same for every frame), so the
+        # labels have room.
         lo, hi = p.reshape(-1, 2).min(axis=0), p.reshape(-1, 2).max(axis=0)
         pad = 0.12 * (hi - lo).max()
         ax1.set_xlim(lo[0] - pad, hi[0] + 2 * pad)
@@ -635,9 +640,9 @@ def ground_plane_figure(n_frames=30, height=0.4):
                      label=f"G1..G5, pencil from {centre}")
             ax2.plot(frames, d["mixed"][:, j], color=COLORS["image"], ls=ls, lw=2,
                      label=f"G1..G4 + H, pencil from {centre}")
-        ax2.legend(fontsize=9, loc="upper center", bbox_to_anchor=(0.5, -0.17), ncol=1, frameon=False)
         label(ax2, "frame", "cross ratio", "Invariants over the frames")
-        fig.suptitle("Ground-plane test: only coplanar points keep their cross ratios as the camera moves")
+        fig.legend(*ax2.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=10)
+        fig.suptitle("Only coplanar points keep their cross ratios as the camera moves", fontsize=12)
     return fig
 
 
@@ -717,12 +722,12 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
     accepted = np.abs(tau - tau0) <= rtol * abs(tau0)
     kinds = kind[rest]
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=9.0, height=3.9, width_ratios=[1.25, 1])
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.47, width_ratios=[1.25, 1])
         ax1.plot(*pts[rest][~accepted].T, "o", color="#BBBBBB", ms=4, label="rejected")
         ax1.plot(*pts[rest][accepted].T, "o", color=COLORS["camera"], ms=5, label="same cross ratio")
         ax1.plot(*np.array([A, B, C, D]).T, "s", color="black", ms=7, label="hypothesis A, B, C, D")
         ax1.set_aspect("equal")
-        ax1.legend(loc="lower right", fontsize=8.5, framealpha=0.95)
+        ax1.legend(loc="lower right", fontsize=9.5, framealpha=0.95)
         hits = int(np.sum(accepted & (kinds == "target")))
         false = int(np.sum(accepted & (kinds != "target")))
         _text_box(ax1, f"accepted {hits} of {int(np.sum(kinds == 'target'))} target points\n"
@@ -739,9 +744,94 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
         ax2.axvspan(tau0 * (1 - rtol), tau0 * (1 + rtol), color=COLORS["camera"], alpha=0.12, lw=0,
                     label=f"accepted ($\\pm${100 * rtol:g} %)")
         ax2.set_xlim(lo, hi)
-        ax2.legend(fontsize=8.5, loc="upper left")
+        ax2.legend(fontsize=9.5, loc="upper left")
         _text_box(ax2, f"reference {tau0:.3f}\n{int(np.sum(~inside))} points outside this range",
-                  loc=(0.62, 0.98), fontsize=8.5)
+                  loc=(0.62, 0.98), fontsize=9.5)
         label(ax2, "cross ratio of PA, PB, PC, PD", "number of edge points", "One value for the ellipse")
         fig.suptitle("Ellipse detection: points of the same ellipse share the cross ratio of A, B, C, D")
     return fig
+
+
+# ----------------------------------------------------------------------------- animations
+
+
+#: Positions of the four points A, B, C, D on the floor line y = 1 of :func:`cross_ratio_animation` (x).
+CROSS_RATIO_POINTS = (-1.2, -0.3, 0.5, 1.6)
+
+
+def cross_ratio_views(n_frames=24, t=CROSS_RATIO_POINTS):
+    """Four floor points on a line photographed by a camera that circles and climbs around them.
+
+    Returns
+    -------
+    dict
+        ``"X"`` (4, 3) the points A, B, C, D; ``"p"`` (n_frames, 4, 2) their images;
+        ``"cross_ratio"`` (n_frames,) :func:`camtheory.invariants.cross_ratio` of each image;
+        ``"simple_ratio"`` (n_frames,) the image's AB / BC; ``"true"`` the cross ratio of the 3-D points.
+    """
+    n = int(n_frames)
+    if n < 2:
+        raise ValueError(f"n_frames must be at least 2, got {n_frames!r}")
+    t = as_array(t, "t", (4,), allow_batch=False)
+    X = np.column_stack([t, np.ones(4), np.zeros(4)])
+    s = np.linspace(0.0, 1.0, n)
+    az = np.radians(-120.0 + 95.0 * s)
+    eyes = np.column_stack([3.2 * np.cos(az), 1.0 + 3.2 * np.sin(az), 1.0 + 1.8 * s])
+    targets = np.column_stack([0.25 * np.sin(2 * np.pi * s), np.ones(n), np.zeros(n)])
+    p = np.array([look_at_camera(e, g).project(X) for e, g in zip(eyes, targets)])
+    cr = np.asarray(inv.cross_ratio(p[:, 0], p[:, 1], p[:, 2], p[:, 3]))
+    ab = np.linalg.norm(p[:, 1] - p[:, 0], axis=1)
+    bc = np.linalg.norm(p[:, 2] - p[:, 1], axis=1)
+    return {"X": X, "p": p, "cross_ratio": cr, "simple_ratio": ab / bc,
+            "true": float(inv.cross_ratio(*X))}
+
+
+def cross_ratio_animation(n_frames=24, t=CROSS_RATIO_POINTS):
+    """A cross ratio that stays put while the camera moves (data of :func:`cross_ratio_views`).
+
+    Left: the image of the four collinear floor points A, B, C, D as the camera circles and climbs; their
+    spacing changes from frame to frame. Right: over the frames, the cross ratio of the four image points
+    (solid) and the simple ratio AB / BC (dashed), with the current frame marked: the first stays on the
+    cross ratio of the points themselves (grey dotted), the second does not.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``n_frames`` frames of a two-panel figure.
+    """
+
+    d = cross_ratio_views(n_frames, t)
+    p = d["p"]
+    rows, cols = IMAGE_SHAPE
+    frames = np.arange(len(p))
+    with style():
+        fig, (ax, axr) = new_figure(1, 2, width=7.6, height=3.5, width_ratios=[1.25, 1])
+        image_axes(ax, cols, rows, xlabel="c (px)", ylabel="r (px)")
+        (line,) = ax.plot([], [], color=COLORS["guide"], lw=1.2)
+        (dots,) = ax.plot([], [], "o", color=COLORS["object"], ms=8)
+        names = [ax.text(0, 0, n, fontsize=12, color=COLORS["object"], ha="center", va="bottom")
+                 for n in "ABCD"]
+        axr.plot(frames, d["cross_ratio"], color="black", lw=2, label="cross ratio (A, B; C, D)")
+        axr.plot(frames, d["simple_ratio"], color=COLORS["image"], lw=2, ls="--", label="simple ratio AB / BC")
+        axr.axhline(d["true"], color=COLORS["guide"], ls=":", lw=1.2)
+        (m1,) = axr.plot([], [], "o", color="black", ms=8, zorder=3)  # over the guides
+        (m2,) = axr.plot([], [], "s", color=COLORS["image"], ms=8, zorder=3)
+        hi = max(d["simple_ratio"].max(), d["cross_ratio"].max())
+        axr.set_ylim(0, 1.45 * hi)
+        axr.legend(loc="upper center", fontsize=10)
+        label(axr, "frame", "ratio", "Over the frames")
+
+    def update(k):
+        q = p[k]
+        ext = np.array([q[0] - 0.25 * (q[3] - q[0]), q[3] + 0.25 * (q[3] - q[0])])
+        line.set_data(*ext.T)
+        dots.set_data(*q.T)
+        for txt, point in zip(names, q):
+            txt.set_position((point[0], point[1] - 14))
+        m1.set_data([k], [d["cross_ratio"][k]])
+        m2.set_data([k], [d["simple_ratio"][k]])
+        ax.set_title(f"frame {k + 1}: cross ratio {d['cross_ratio'][k]:.3f}, AB/BC {d['simple_ratio'][k]:.2f}",
+                     fontsize=11)
+        return []
+
+    return new_animation(fig, update, len(p), interval=150, animated=[line, dots, *names, m1, m2, ax.title])

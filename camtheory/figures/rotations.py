@@ -25,7 +25,7 @@ from camtheory import rotations as rot
 from camtheory._validate import as_array, as_scalar
 from camtheory.rotations import euler_angular_velocity_jacobian  # noqa: F401 (moved to chapter 6)
 
-from ._style import COLORS, label, new_figure, style
+from ._style import COLORS, FIG_WIDTH, label, make_accessible, new_animation, new_figure, style
 
 __all__ = [
     "active_passive_figure",
@@ -36,6 +36,8 @@ __all__ = [
     "gimbal_lock_figure",
     "interpolation_paths",
     "interpolation_figure",
+    "gimbal_lock_animation",
+    "slerp_animation",
 ]
 
 #: Default Euler angles of the figures (radians): distinct enough that each step shows.
@@ -264,53 +266,53 @@ def _euler_panel(ax, frames, turn_axes, angles, k):
                 va="center", fontweight="bold")
 
 
-def euler_sequence_figure(omega=EULER_ANGLES[0], phi=EULER_ANGLES[1], kappa=EULER_ANGLES[2]):
-    """Small multiples: the three Euler turns about moving axes (top) and fixed axes (bottom).
+def euler_sequence_figure(omega=EULER_ANGLES[0], phi=EULER_ANGLES[1], kappa=EULER_ANGLES[2], moving_axes=True):
+    """Small multiples: the three Euler turns about moving axes, or about fixed axes.
 
-    Each row starts from the object frame (grey) and turns a frame by omega
-    about x, phi about y, kappa about z. Top row: about x, the once-rotated y'
-    and the twice-rotated z'' (how the notes describe R). Bottom row: about
-    the fixed x, y, z (what the notes' product ``R = Rx Ry Rz`` does). The
-    turn axis is drawn in black, the frame before the turn faint and the arcs
-    traced by the moving axis tips dashed. The two rows end in different
-    frames; only the bottom one has the rows of
-    ``euler_to_matrix(omega, phi, kappa)`` as its axes.
+    Four panels start from the object frame (grey) and turn a frame by omega
+    about x, phi about y, kappa about z. ``moving_axes=True``: about x, the
+    once-rotated y' and the twice-rotated z'' (how the notes describe R).
+    ``moving_axes=False``: about the fixed x, y, z (what the notes' product
+    ``R = Rx Ry Rz`` does). The turn axis is drawn in black, the frame before
+    the turn faint and the arcs traced by the moving axis tips dashed. The two
+    sequences end in different frames; only the fixed-axes one has the rows of
+    ``euler_to_matrix(omega, phi, kappa)`` as its axes (the title says which).
 
     Parameters
     ----------
     omega, phi, kappa : float
         Angles in radians.
+    moving_axes : bool
+        Which sequence (the book shows both, one figure each).
 
     Returns
     -------
     matplotlib.figure.Figure
-        Eight 3-D axes in two rows of four.
+        Four 3-D axes in two rows of two.
     """
     angles = _angles(omega, phi, kappa)
     deg = [f"{np.degrees(a):.0f}^\\circ" for a in angles]
     R = rot.euler_to_matrix(*angles)
-    titles = [
-        ["start", f"1. about $x$ by $\\omega = {deg[0]}$", f"2. about $y'$ by $\\phi = {deg[1]}$",
-         f"3. about $z''$ by $\\kappa = {deg[2]}$"],
-        ["start", "1. about fixed $x$ by $\\omega$", "2. about fixed $y$ by $\\phi$",
-         "3. about fixed $z$ by $\\kappa$"],
-    ]
-    rows = ("moving axes (the notes' words)", "fixed axes (the notes' formula $R = R_x R_y R_z$)")
+    if moving_axes:
+        titles = ["start", f"1. about $x$ by $\\omega = {deg[0]}$", f"2. about $y'$ by $\\phi = {deg[1]}$",
+                  f"3. about $z''$ by $\\kappa = {deg[2]}$"]
+        row = "Moving axes (the notes' words)"
+    else:
+        titles = ["start", f"1. about fixed $x$ by $\\omega = {deg[0]}$",
+                  f"2. about fixed $y$ by $\\phi = {deg[1]}$", f"3. about fixed $z$ by $\\kappa = {deg[2]}$"]
+        row = "Fixed axes (the notes' formula $R = R_x R_y R_z$)"
     with style():
-        fig = new_figure(width=9.0, height=6.0)[0]
+        fig = new_figure(width=6.4, height=6.4)[0]
         fig.clear()
-        subfigs = fig.subfigures(2, 1, hspace=0.02)
-        for i, moving in enumerate((True, False)):
-            frames, turn_axes = euler_frames(*angles, moving_axes=moving)
-            axes = subfigs[i].subplots(1, 4, subplot_kw={"projection": "3d"})
-            for k, ax in enumerate(axes):
-                _euler_panel(ax, frames, turn_axes, angles, k)
-                ax.set_title(titles[i][k], fontsize=12, pad=8)
-            match = np.allclose(frames[3].T, R)
-            verdict = ("final axes = rows of $R_x R_y R_z = R$" if match
-                       else "final axes = rows of $R_z R_y R_x \\neq R$")
-            subfigs[i].suptitle(f"{rows[i]}:  {verdict}", fontsize=13, x=0.02, ha="left",
-                                color=COLORS["camera"] if match else COLORS["error"])
+        frames, turn_axes = euler_frames(*angles, moving_axes=moving_axes)
+        axes = fig.subplots(2, 2, subplot_kw={"projection": "3d"}).ravel()
+        for k, ax in enumerate(axes):
+            _euler_panel(ax, frames, turn_axes, angles, k)
+            ax.set_title(titles[k], fontsize=12, pad=4)
+        match = np.allclose(frames[3].T, R)
+        verdict = ("final axes = rows of $R_x R_y R_z = R$" if match
+                   else "final axes = rows of $R_z R_y R_x \\neq R$")
+        fig.suptitle(f"{row}:\n{verdict}", fontsize=12, color=COLORS["camera"] if match else COLORS["error"])
     return fig
 
 
@@ -363,10 +365,11 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
     L = max(1.3 * np.linalg.norm(v), 1.2 * abs(v @ w) + 0.3)
 
     pl = _scene.new_plotter(**({"window_size": window_size} if window_size else {}))
-    # Look at the circle from 35 degrees above its plane, facing the middle of the swept arc,
-    # with the rotation axis pointing up on the screen.
+    # Look down on the circle from 50 degrees above its plane, facing the middle of the swept arc, with the
+    # rotation axis pointing up on the screen: the swept angle opens towards the viewer instead of lying
+    # edge-on along the line of sight.
     mid = _sweep(w, perp / rho, [theta / 2])[0]
-    eye = 3.0 * L * (np.cos(np.radians(35)) * mid + np.sin(np.radians(35)) * w)
+    eye = 3.0 * L * (np.cos(np.radians(50)) * mid + np.sin(np.radians(50)) * w)
     _scene.set_view(pl, eye, 0.5 * along, up=w, view_angle=30)
     r = 0.012 * L
     # Object frame, faint and unlabelled (the axis, not the frame, is the subject).
@@ -374,18 +377,22 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
                      radius=0.35 * r, label_height=0.045 * L)
     # Axis.
     _scene.add_arrow(pl, (0, 0, 0), 1.15 * L * w, "black", radius=0.8 * r)
-    _scene.add_label(pl, "axis w", 1.2 * L * w, 0.07 * L)
+    _scene.add_label(pl, "axis w", 1.15 * L * w, 0.07 * L, offset=0.12 * L * _scene.screen_right(pl) + 0.02 * L * w)
     # The cone swept by v in a full turn, and the circle of its tip.
     full = _sweep(w, v, np.linspace(0.0, 2 * np.pi, 73))
     cone = pv.PolyData(np.vstack([np.zeros(3), full]),
                        faces=np.hstack([[3, 0, i + 1, i + 2] for i in range(len(full) - 1)]))
     pl.add_mesh(cone, color=COLORS["camera"], opacity=0.10, lighting=False)
     _scene.add_segments(pl, full[:-1], full[1:], COLORS["guide"], 0.35 * r, opacity=0.8)
-    # The swept arc and a few intermediate positions of v.
+    # The swept arc, the angle theta as a filled sector of the tip's circle, and a few intermediate
+    # positions of v.
     arc = _sweep(w, v, np.linspace(0.0, theta, 60))
     _scene.add_segments(pl, arc[:-1], arc[1:], COLORS["image"], 0.9 * r)
+    sector = pv.PolyData(np.vstack([along, arc]),
+                         faces=np.hstack([[3, 0, i + 1, i + 2] for i in range(len(arc) - 1)]))
+    pl.add_mesh(sector, color=COLORS["image"], opacity=0.22, lighting=False)
     for t in np.linspace(0.0, theta, 5)[1:-1]:
-        _scene.add_arrow(pl, (0, 0, 0), _sweep(w, v, [t])[0], COLORS["image"], radius=0.5 * r, opacity=0.35)
+        _scene.add_arrow(pl, (0, 0, 0), _sweep(w, v, [t])[0], COLORS["image"], radius=0.55 * r, opacity=0.6)
     # Centre of the circle on the axis, and the radii to the start and end tips.
     _scene.add_segments(pl, [along, along], [v, Rv], COLORS["guide"], 0.45 * r)
     _scene.add_points(pl, [along], "black", 1.6 * r)
@@ -394,7 +401,7 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
     h = 0.08 * L
     _scene.add_label(pl, "v", v, h, COLORS["camera"], offset=0.1 * L * perp / rho)
     _scene.add_label(pl, "R v", Rv, h, COLORS["image"], offset=0.1 * L * (Rv - along) / rho)
-    _scene.add_label(pl, "theta", along + 0.6 * rho * mid, 0.8 * h, COLORS["image"])
+    _scene.add_label(pl, "theta", along + 0.62 * rho * mid, 0.9 * h, "black")
     _scene.fit_view(pl, zoom=1.45)
     return pl
 
@@ -460,7 +467,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
     sv = np.array([np.linalg.svd(rot.euler_angular_velocity_jacobian(omega, p, kappa), compute_uv=False)
                    for p in phi_grid])
     with style():
-        fig, axes = new_figure(1, 3, width=9.0, height=3.6, width_ratios=[1, 1, 1.15])
+        fig, axes = new_figure(1, 3, width=FIG_WIDTH, height=3.2, width_ratios=[1, 1, 1.15])
         for ax2d, phi in zip(axes[:2], phis):
             ax = _replace_with_3d(fig, ax2d)
             _setup_sphere_axes(ax, f"$\\phi = {np.degrees(phi):.0f}^\\circ$", elev=28, azim=40)
@@ -470,7 +477,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
             ax.plot(*path_k.T, color=COLORS["weak"], lw=1.8, ls="--", label="vary $\\kappa$")
             z0 = rot.euler_to_matrix(omega, phi, kappa)[2]
             ax.scatter(*z0, color="black", s=18, depthshade=False)
-            ax.legend(loc="lower left", fontsize=8.5)
+            ax.legend(loc="lower left", fontsize=9.5)
         ax = axes[2]
         for k, ls in zip(range(3), ("-", "--", ":")):
             ax.plot(np.degrees(phi_grid), sv[:, k], color="black" if k < 2 else COLORS["error"], ls=ls,
@@ -480,9 +487,9 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
                 label="$|\\det J| = |\\cos\\phi|$")
         ax.set_xticks([-90, -45, 0, 45, 90])
         # Head room above the curves, so the legend covers none of them.
-        ax.set_ylim(-0.05, 1.95)
+        ax.set_ylim(-0.05, 2.3)
         ax.set_yticks([0.0, 0.5, 1.0, 1.5])
-        ax.legend(fontsize=8.5, loc="upper center", ncol=2)
+        ax.legend(fontsize=9.5, loc="upper center", ncol=2)
         label(ax, "$\\phi$ (degrees)", "singular values of $J$", "The Euler map loses a direction")
         fig.suptitle("Gimbal lock: the optical axis under a change of $\\omega$ or of $\\kappa$ alone")
     return fig
@@ -563,7 +570,7 @@ def interpolation_figure(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=4
     total_s = float(np.sum(d["speed_slerp"]) * (d["t"][1] - d["t"][0]))
     total_e = float(np.sum(d["speed_euler"]) * (d["t"][1] - d["t"][0]))
     with style():
-        fig, (axl, axr) = new_figure(1, 2, width=9.0, height=4.2, width_ratios=[1.1, 1])
+        fig, (axl, axr) = new_figure(1, 2, width=FIG_WIDTH, height=3.73, width_ratios=[1.1, 1])
         ax = _replace_with_3d(fig, axl)
         _setup_sphere_axes(ax, "path of the optical axis $\\mathbf{r}_3$", elev=24, azim=20)
         for key, color, name in (("R_slerp", COLORS["camera"], "slerp"), ("R_euler", COLORS["weak"], "Euler")):
@@ -588,3 +595,125 @@ def interpolation_figure(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=4
         label(axr, "t", "angular speed (rad per unit t)", "Rotation speed along the way")
         fig.suptitle("Interpolating between two orientations: quaternion slerp vs Euler angles")
     return fig
+
+
+# ----------------------------------------------------------------------------- animations
+
+
+#: Euler angles (radians) of :func:`gimbal_lock_animation`: phi = 90 deg puts z'' on the first turn's axis.
+GIMBAL_ANGLES = (np.radians(40.0), np.pi / 2, np.radians(60.0))
+
+
+def _frame_axes3d(ax, title):
+    ax.set_proj_type("ortho")
+    ax.set_box_aspect((1, 1, 1), zoom=1.25)
+    for setlim in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        setlim(-1.0, 1.0)
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=11)
+
+
+def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GIMBAL_ANGLES[2], steps=8):
+    """An Euler sequence turning axis by axis, x, then y', then z'' (moving axes), into gimbal lock.
+
+    One frame is turned by `omega` about x, `phi` about its once-turned y' and `kappa` about its
+    twice-turned z'' (:func:`euler_frames` with ``moving_axes=True``), `steps` frames a turn. The object
+    frame is grey, the turned frame coloured (x red, y green, z blue), the axis of the current turn a thick
+    black line and the axis of the first turn (object x) a dashed grey line. The title reads the angle
+    between the first and the third turn's axes: with ``phi = 90 deg`` it falls to 0 as y' turns, and the
+    third turn spins the frame about the axis of the first: the angles have lost a direction.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        ``3 * steps + 1`` frames (the start, then `steps` per turn).
+    """
+
+    angles = _angles(omega, phi, kappa)
+    steps = int(steps)
+    if steps < 1:
+        raise ValueError(f"steps must be a positive integer, got {steps!r}")
+    names = ("$x$ by $\\omega$", "$y'$ by $\\phi$", "$z''$ by $\\kappa$")
+    with style():
+        fig, ax2d = new_figure(width=5.6, height=4.6)
+        ax = _replace_with_3d(fig, ax2d)
+
+    def update(k):
+        turn = 0 if k == 0 else (k - 1) // steps + 1  # 1, 2, 3: the turn under way
+        done = [1.0 if i + 1 < turn else (((k - 1) % steps + 1) / steps if i + 1 == turn else 0.0)
+                for i in range(3)]
+        partial = [a * t for a, t in zip(angles, done)]
+        frames, turn_axes = euler_frames(*partial, moving_axes=True)
+        B = frames[3]
+        ax.cla()
+        deg = [np.degrees(a) for a in partial]
+        state = (f"$\\omega$ = {deg[0]:.0f}°, $\\phi$ = {deg[1]:.0f}°, $\\kappa$ = {deg[2]:.0f}°")
+        # The axis the third turn would use now: the frame's own z after the first two turns.
+        z2 = rot.axis_angle_to_matrix(turn_axes[1], partial[1]) @ rot.axis_angle_to_matrix(
+            np.eye(3)[0], partial[0]) @ np.eye(3)[2]
+        gap = np.degrees(np.arccos(np.clip(abs(z2 @ np.eye(3)[0]), 0.0, 1.0)))
+        step = "start" if turn == 0 else f"turn {turn}: about {names[turn - 1]}"
+        with style():
+            _frame_axes3d(ax, f"{step}\n{state}\nangle between the axes of turns 1 and 3: {gap:.0f}°")
+            ax.view_init(elev=22, azim=35)
+            for i, name in enumerate("xyz"):
+                e = np.eye(3)[i]
+                _arrow3d(ax, e, COLORS["guide"], 1.0, length=1.3)
+                ax.text(*(1.45 * e), name, color=COLORS["guide"], fontsize=11, ha="center", va="center")
+            ax.plot(*np.array([-1.3 * np.eye(3)[0], 1.3 * np.eye(3)[0]]).T, color=COLORS["guide"], lw=1.4,
+                    ls="--")
+            if turn:
+                axis = turn_axes[turn - 1]
+                ax.plot(*np.array([-1.25 * axis, 1.25 * axis]).T, color="black", lw=3.0)
+            for i, name in enumerate("xyz"):
+                _arrow3d(ax, B[:, i], AXIS_COLORS[i], 2.6)
+                ax.text(*(1.15 * B[:, i]), f"${name}{_PRIMES[min(max(turn, 1), 3) - (1 if turn == 0 else 0)]}$",
+                        color=AXIS_COLORS[i], fontsize=13, ha="center", va="center", fontweight="bold")
+        make_accessible(fig)  # the texts are new in every frame: give them the book's contrast
+        return []
+
+    return new_animation(fig, update, 3 * steps + 1, interval=250)
+
+
+def slerp_animation(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=21):
+    """Slerp against Euler-angle interpolation in motion: two frames travel between the same orientations.
+
+    Left: the frame along quaternion slerp; right: along straight-line interpolation of the Euler angles
+    (:func:`interpolation_paths`). Each panel draws the moving frame (x red, y green, z blue), the path
+    its optical axis r3 (z) has traced so far on the unit sphere, and the start (square) and end (star).
+    The titles read the angle turned in the last step: constant for slerp, uneven for the Euler angles.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        `n` frames (t from 0 to 1).
+    """
+
+    d = interpolation_paths(e0, e1, n)
+    keys = (("R_slerp", "slerp", d["speed_slerp"]), ("R_euler", "Euler angles", d["speed_euler"]))
+    dt = d["t"][1] - d["t"][0]
+    with style():
+        fig, axes2d = new_figure(1, 2, width=7.6, height=3.7)
+        axes = [_replace_with_3d(fig, a) for a in axes2d]
+
+    def update(k):
+        for ax, (key, name, speed) in zip(axes, keys):
+            Rs = d[key]
+            ax.cla()
+            step = 0.0 if k == 0 else np.degrees(speed[k - 1] * dt)
+            with style():
+                _frame_axes3d(ax, f"{name}, t = {d['t'][k]:.2f}\nlast step turned {step:.1f}°")
+                ax.view_init(elev=24, azim=20)
+                _sphere_wireframe(ax, color="#DDDDDD")
+                z = Rs[:, 2, :]
+                ax.plot(*z[: k + 1].T, color="black", lw=2.2)
+                ax.plot(*z[: k + 1].T, "o", color="black", ms=3)
+                ax.plot(*z[0], "s", color="black", ms=7)
+                ax.plot(*z[-1], "*", color="black", ms=12)
+                for i in range(3):
+                    _arrow3d(ax, Rs[k, i], AXIS_COLORS[i], 2.4)
+                ax.text(*(1.18 * Rs[k, 2]), "$r_3$", color=AXIS_COLORS[2], fontsize=12, ha="center")
+        make_accessible(fig)  # the texts are new in every frame: give them the book's contrast
+        return []
+
+    return new_animation(fig, update, len(d["t"]), interval=150)
