@@ -746,3 +746,100 @@ def rotation_difference(Ra, Rb):
     Ra = as_array(Ra, "Ra", (3, 3), allow_batch=False)
     Rb = as_array(Rb, "Rb", (3, 3), allow_batch=False)
     return float(matrix_to_axis_angle(Ra @ Rb.T)[1])
+
+
+# ----------------------------------------------------------------------------
+# Rodrigues' formula step by step, and rotation as q v q* (chapter 6).
+#
+# Plain, readable numpy: the two derivations of the chapter, in its notation.
+
+__all__ += ["rodrigues_parts", "rodrigues_rotate", "quaternion_rotate"]
+
+
+def rodrigues_parts(axis, v):
+    """The three vectors Rodrigues' formula is built from: ``v_par``, ``v_perp`` and ``w x v``.
+
+    Seen along the unit axis w, a vector v splits into its part along the
+    axis, ``v_par = (w . v) w``, which the rotation leaves alone, and its part
+    across it, ``v_perp = v - v_par``, which turns in the plane perpendicular
+    to w. ``w x v`` (equal to ``w x v_perp``) is ``v_perp`` turned by a quarter
+    turn in that plane, and has the same length: the two are the axes of the
+    circle the tip of v runs on.
+
+    Parameters
+    ----------
+    axis : array_like, shape (..., 3)
+        Rotation axis; normalised, must be nonzero and finite.
+    v : array_like, shape (..., 3)
+        Vectors; broadcast against `axis`.
+
+    Returns
+    -------
+    v_par, v_perp, w_cross_v : ndarray, shape (..., 3)
+        ``v_par + v_perp = v``; ``v_perp . w = 0``; ``w_cross_v . v_perp = 0``
+        and ``|w_cross_v| = |v_perp|``.
+    """
+    w = _unit(axis, "axis", 3)
+    v = as_array(v, "v", (3,))
+    _broadcast(axis=w.shape[:-1], v=v.shape[:-1])
+    v_par = np.sum(w * v, axis=-1, keepdims=True) * w
+    v_perp = v - v_par
+    return v_par, v_perp, np.cross(w, v)
+
+
+def rodrigues_rotate(axis, theta, v):
+    """Turn v by theta about the unit axis w, as derived: ``v_par + cos(theta) v_perp + sin(theta) w x v``.
+
+    The part along the axis stays; the part across it turns by theta in its
+    plane, where ``v_perp`` and ``w x v`` are two perpendicular axes of equal
+    length. Written with matrices (``v_par = w w^T v``, ``v_perp = (I - w w^T) v``,
+    ``w x v = [w]_x v``) this is Rodrigues' matrix
+    ``cos(theta) I + sin(theta) [w]_x + (1 - cos(theta)) w w^T`` applied to v
+    (:func:`axis_angle_to_matrix`).
+
+    Parameters
+    ----------
+    axis : array_like, shape (..., 3)
+        Rotation axis; normalised, must be nonzero and finite.
+    theta : float or array_like, shape (...)
+        Angle in radians, right-hand rule (active: the vector turns).
+    v : array_like, shape (..., 3)
+        Vectors; all three broadcast against each other.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+    """
+    v_par, v_perp, w_cross_v = rodrigues_parts(axis, v)
+    theta = _angle(theta, "theta")[..., None]
+    _broadcast(parts=v_par.shape[:-1], theta=theta.shape[:-1])
+    return v_par + np.cos(theta) * v_perp + np.sin(theta) * w_cross_v
+
+
+def quaternion_rotate(q, v):
+    """Turn v with the quaternion q: the vector part of ``q (0, v) q^-1`` (``q (0, v) q*`` for a unit q).
+
+    A vector is written as the pure quaternion ``(0, v)``; the sandwich
+    ``q (0, v) q*`` is again pure, and its vector part is ``R(q) v`` with the
+    notes' matrix (:func:`quaternion_to_matrix`). q enters twice, which is why
+    the half angle: each factor turns by theta / 2. And ``-q`` gives the same
+    result, since the two signs cancel.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+        Quaternion(s), scalar first. A non-unit q is normalised (``q^-1 =
+        q* / |q|^2``, so ``q (0, v) q^-1`` is the rotation of ``q / |q|``);
+        q = 0 has no inverse and raises ValueError.
+    v : array_like, shape (..., 3)
+        Vectors; broadcast against q.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+    """
+    q = _as_quaternion(q)
+    v = as_array(v, "v", (3,))
+    _broadcast(q=q.shape[:-1], v=v.shape[:-1])
+    pure = np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], axis=-1)
+    return quaternion_multiply(quaternion_multiply(q, pure), quaternion_conjugate(q))[..., 1:]

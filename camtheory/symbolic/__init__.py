@@ -12,13 +12,17 @@ module                  derivation                                 numeric modul
 :mod:`.pinhole`         pinhole sign, thin lens                    ``camtheory.pinhole`` (1)     ``check_pinhole``,
                                                                                                  ``check_thin_lens``
 :mod:`.collinearity`    eqs. 1-4, the collinearity equations       ``camtheory.frames`` (2)      ``check_collinearity``
-:mod:`.homogeneous`     eqs. 5-10, P = W M, det(W R)               ``camtheory.camera`` (3)      ``check_homogeneous``
+:mod:`.homogeneous`     eqs. 5-10, P = W M, det(W R); points at    ``camtheory.camera`` (3)      ``check_homogeneous``,
+                        infinity, lines, centre, rays; the                                       ``check_projective_geometry``,
+                        hierarchy of cameras                                                     ``check_camera_hierarchy``
 :mod:`.approximations`  weak perspective, orthographic, scaled     ``camtheory.approximations``  ``check_weak_perspective``
                         orthographic, para-perspective, their      (4)                           and four more
                         errors
 :mod:`.affine`          Taylor expansion, eq. 17, non-perspective  ``camtheory.affine`` (5)      ``check_taylor`` and three
                         camera, parameter count                                                  more
-:mod:`.rotations`       Euler, Rodrigues, quaternion               ``camtheory.rotations`` (6)   ``check_rotations``
+:mod:`.rotations`       Euler, Rodrigues (derived step by step),   ``camtheory.rotations`` (6)   ``check_rotations``,
+                        quaternion, q v q*                                                       ``check_rodrigues_derivation``,
+                                                                                                 ``check_quaternion_rotation``
 :mod:`.invariants`      cross ratio, pencils, Chasles              ``camtheory.invariants`` (7)  ``check_invariants``
 :mod:`.errata`          the notes' mistakes, each with a proof     (all)                         ``check_errata``
 ======================  =========================================  ============================  ==========================
@@ -31,14 +35,15 @@ derives what :mod:`camtheory.camera` computes (the homogeneous form
 
 :func:`derivations` and :func:`checks` list them by name; :func:`check_all`
 runs every check. The book calls ``init_printing(use_latex='mathjax')``
-itself; everything returned here renders with ``sympy.latex``.
+itself; everything returned here renders with ``sympy.latex``, and
+:func:`show` displays a result under a label that says what it is.
 """
 
 from . import affine, approximations, collinearity, errata, homogeneous, invariants, pinhole, rotations
 
 __all__ = [
     "affine", "approximations", "collinearity", "errata", "homogeneous", "invariants", "pinhole", "rotations",
-    "derivations", "checks", "check_all",
+    "derivations", "checks", "check_all", "show",
 ]
 
 # name: (derivation, check), in the order of the notes.
@@ -47,6 +52,7 @@ _REGISTRY = {
     "thin_lens": (pinhole.thin_lens, pinhole.check_thin_lens),
     "collinearity": (collinearity.collinearity, collinearity.check_collinearity),
     "homogeneous": (homogeneous.homogeneous_form, homogeneous.check_homogeneous),
+    "projective_geometry": (homogeneous.projective_geometry, homogeneous.check_projective_geometry),
     "weak_perspective": (approximations.weak_perspective, approximations.check_weak_perspective),
     "orthographic": (approximations.orthographic, approximations.check_orthographic),
     "scaled_orthographic": (approximations.scaled_orthographic, approximations.check_scaled_orthographic),
@@ -56,6 +62,8 @@ _REGISTRY = {
     "parameter_count": (affine.parameter_count, affine.check_parameter_count),
     "approximation_error": (approximations.approximation_error, approximations.check_approximation_error),
     "rotations": (rotations.rotations, rotations.check_rotations),
+    "rodrigues_derivation": (rotations.rodrigues_derivation, rotations.check_rodrigues_derivation),
+    "quaternion_rotation": (rotations.quaternion_rotation, rotations.check_quaternion_rotation),
     "invariants": (invariants.invariants, invariants.check_invariants),
 }
 
@@ -82,6 +90,7 @@ def checks():
     """
     out = {name: pair[1] for name, pair in _REGISTRY.items()}
     out["eq17"] = affine.check_eq17
+    out["camera_hierarchy"] = homogeneous.check_camera_hierarchy
     out["errata"] = errata.check_errata
     return out
 
@@ -91,3 +100,36 @@ def check_all():
     for check in checks().values():
         check()
     return True
+
+
+def show(label, expr, order=None):
+    """Display a labelled result in a notebook: "label:  expr", typeset as LaTeX.
+
+    The book's pages use it so that every displayed expression says what it
+    is (``show("weak perspective, rank of J", pc["rank"])``) instead of a bare
+    formula followed by "checked: True".
+
+    Parameters
+    ----------
+    label : str
+        Plain words (no TeX); shown upright before the expression.
+    expr : sympy object or str
+        The expression; a str is taken as LaTeX as it is.
+    order : str, optional
+        Passed to ``sympy.latex`` (``"none"`` keeps the order of a sum built
+        with ``evaluate=False``).
+
+    Returns
+    -------
+    None
+        The result is displayed (``IPython.display.display``), so that several
+        ``show`` calls in one cell all appear.
+    """
+    import sympy as sp
+    from IPython.display import Math, display
+
+    if not isinstance(label, str) or not label.strip():
+        raise ValueError(f"label must be a non-empty str, got {label!r}")
+    tex = expr if isinstance(expr, str) else sp.latex(expr, order=order)
+    safe = label.replace("\\", "").replace("{", "(").replace("}", ")").replace("_", " ").replace("$", "")
+    display(Math(rf"\text{{{safe}:}}\quad {tex}"))

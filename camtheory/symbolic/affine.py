@@ -322,12 +322,11 @@ def parameter_count():
         ``"J_equal"``: the 6x6 Jacobian for s_x = s_y; ``"rank_equal"``: Eq(rank, 4).
     """
     ranks = _ranks()
-    rk = sp.Symbol(r"\operatorname{rank} J")
     return {
         "J": eq(sp.Symbol("J"), sp.ImmutableMatrix(ranks[False][2])),
-        "rank": eq(rk, ranks[False][0]),
+        "rank": eq(sp.Symbol(r"\operatorname{rank} J"), ranks[False][0]),
         "J_equal": eq(sp.Symbol("J_{s_x = s_y}"), sp.ImmutableMatrix(ranks[True][2])),
-        "rank_equal": eq(rk, ranks[True][0]),
+        "rank_equal": eq(sp.Symbol(r"\operatorname{rank} J_{s_x = s_y}"), ranks[True][0]),
     }
 
 

@@ -11,8 +11,8 @@ from functools import lru_cache
 import sympy as sp
 
 from ._core import (
-    R, T, X, assert_equal, assert_true, c, c0, eq, f, hstack, homogeneous, lam, r, r0, r1, r2, r3, sx, sy,
-    tx, ty, tz, u, v, vstack, xc, yc, zc,
+    R, T, X, assert_equal, assert_true, assert_zero, c, c0, eq, exact_rank, f, hstack, homogeneous, lam, r, r0,
+    r1, r2, r3, sx, sy, tx, ty, tz, u, v, vstack, xc, yc, zc,
 )
 from .collinearity import collinearity_expressions
 
@@ -167,4 +167,248 @@ def check_homogeneous():
     assert_equal(A2 * homogeneous(X), ph, "eq. 10, second rewriting", sp.expand)
     # ... but they are not constant matrices: they depend on X, unlike P.
     assert_true(A2.free_symbols >= set(X), "eq. 10's matrix contains X through z_c")
+    return True
+
+
+# --- points at infinity, lines, the centre, rays and the hierarchy of cameras ---------
+
+__all__ += ["projective_geometry", "check_projective_geometry", "camera_hierarchy", "check_camera_hierarchy",
+            "HIERARCHY"]
+
+
+def _exact_camera():
+    """An exact rational camera: the Pythagorean rotation, rational W and T (for checks that need R R^T = I)."""
+    from .rotations import pythagorean_factors
+
+    Rx, Ry, Rz = pythagorean_factors()
+    Rn = sp.Matrix(Rx * Ry * Rz)
+    Wn = _matrices()["W"].subs({f: sp.Rational(3, 2), sx: 500, sy: 480, c0: 320, r0: 240})
+    Tn = sp.Matrix([sp.Rational(1, 3), -sp.Rational(1, 2), 5])
+    return sp.Matrix(Wn), Rn, Tn
+
+
+def projective_geometry():
+    """Points at infinity, vanishing points, lines as 3-vectors, the camera centre and back-projected rays.
+
+    A direction d is the point at infinity (d, 0): all lines along d meet
+    there, and its image P (d, 0) = W R d, the vanishing point, does not
+    depend on T. The first three columns of P are therefore the vanishing
+    points of the object axes, and the fourth, P (0, 0, 0, 1) = W T, is the
+    image of the origin. An image line is a 3-vector l, the points x on it
+    satisfy l . x = 0, the line through two points is their cross product
+    and two lines meet in the cross product of their vectors; parallel
+    lines meet at a point with last coordinate 0. The centre C = (-R^T T, 1)
+    spans the null space of P, and the pseudo-inverse P^+ = P^T (P P^T)^-1
+    gives one point P^+ x of the ray of the pixel x; the whole ray is
+    P^+ x + mu C.
+
+    Returns
+    -------
+    dict of str to sympy objects
+        ``"vanishing"``: Eq(P (d, 0), W R d); ``"columns"``: Eq(P e_4, W T);
+        ``"centre"``: Eq(P (C, 1), 0) with C = -R^T T; ``"join"``: Eq(l, x1 x x2)
+        with components; ``"incidence"``: Eq(l . x1, 0); ``"parallel"``:
+        the meet of two parallel lines; ``"pseudo_inverse"``: Eq(P^+, P^T (P P^T)^-1);
+        ``"ray"``: Eq(P (P^+ x + mu C), x).
+    """
+    x1 = sp.Matrix(sp.symbols("x_1 y_1 w_1", real=True))
+    x2 = sp.Matrix(sp.symbols("x_2 y_2 w_2", real=True))
+    a, b, k1, k2 = sp.symbols("a b k_1 k_2", real=True)
+    Ps, Ws, Rs = sp.MatrixSymbol("P", 3, 4), sp.MatrixSymbol("W", 3, 3), sp.MatrixSymbol("R", 3, 3)
+    Ts, ds, Cs = sp.MatrixSymbol("T", 3, 1), sp.MatrixSymbol("d", 3, 1), sp.MatrixSymbol("C", 3, 1)
+    xs, mu = sp.MatrixSymbol("x", 3, 1), sp.Symbol("mu")
+    Pp = sp.Symbol("P^{+}")
+    l = sp.ImmutableMatrix(x1.cross(x2))
+    return {
+        "vanishing": eq(sp.MatMul(Ps, sp.Symbol(r"(d, 0)"), evaluate=False), sp.MatMul(Ws, Rs, ds, evaluate=False)),
+        "columns": eq(sp.MatMul(Ps, sp.ImmutableMatrix([0, 0, 0, 1]), evaluate=False), sp.MatMul(Ws, Ts, evaluate=False)),
+        "centre": eq(sp.MatMul(Ps, sp.Symbol(r"(C, 1)"), evaluate=False), sp.ImmutableMatrix([0, 0, 0])),
+        "centre_value": eq(Cs, -sp.MatMul(Rs.T, Ts, evaluate=False)),
+        "join": eq(sp.Symbol(r"x_1 \times x_2"), l),
+        "incidence": eq(sp.Symbol(r"l \cdot x_1"), sp.expand((l.T * x1)[0])),
+        "parallel": eq(sp.Symbol(r"(a, b, k_1) \times (a, b, k_2)"),
+                       sp.factor(sp.ImmutableMatrix(sp.Matrix([a, b, k1]).cross(sp.Matrix([a, b, k2]))))),
+        "pseudo_inverse": eq(Pp, sp.MatMul(Ps.T, sp.Inverse(sp.MatMul(Ps, Ps.T)), evaluate=False)),
+        "ray": eq(sp.MatMul(Ps, sp.Symbol(r"(P^{+} x + \mu\, C)"), evaluate=False), xs),
+    }
+
+
+@lru_cache(maxsize=None)
+def check_projective_geometry():
+    """Prove the statements of :func:`projective_geometry`.
+
+    Identically: P (d, 0) = W R d; the columns of P are the images of the
+    axes' points at infinity and of the origin; l = x1 x x2 passes through
+    both points; parallel lines meet at infinity; the images of two points of
+    a 3-D line and the vanishing point of its direction are collinear. On an
+    exact rational camera (where R R^T = I holds exactly): P (-R^T T, 1) = 0,
+    P P^+ = I, and P (P^+ x + mu C) = x for every pixel x and every mu.
+    Returns True; raises AssertionError naming the failed identity.
+    """
+    P = sp.Matrix(_matrices()["P"])
+    W = sp.Matrix(_matrices()["W"])
+    d = sp.Matrix(sp.symbols("d_x d_y d_z", real=True))
+    assert_equal(P * sp.Matrix(list(d) + [0]), W * R * d, "P (d, 0) = W R d: vanishing points ignore T", sp.expand)
+    for i in range(4):
+        e = sp.Matrix([int(i == j) for j in range(4)])
+        assert_equal(P * e, P[:, i], f"column {i + 1} of P is the image of e_{i + 1}")
+    assert_equal(P[:, 3], W * T, "column 4 of P is W T, the image of the origin", sp.expand)
+    x1 = sp.Matrix(sp.symbols("x_1 y_1 w_1", real=True))
+    x2 = sp.Matrix(sp.symbols("x_2 y_2 w_2", real=True))
+    l = x1.cross(x2)
+    assert_zero(sp.expand((l.T * x1)[0]), "l = x1 x x2 passes through x1")
+    assert_zero(sp.expand((l.T * x2)[0]), "l = x1 x x2 passes through x2")
+    x3 = sp.Matrix(sp.symbols("x_3 y_3 w_3", real=True))
+    met = l.cross(x1.cross(x3))  # the meet of two lines through x1 is x1, up to scale
+    assert_zero(sp.expand(met.cross(x1)), "the meet of two lines through x1 is x1 (up to scale)")
+    a, b, k1, k2 = sp.symbols("a b k_1 k_2", real=True)
+    meet = sp.Matrix([a, b, k1]).cross(sp.Matrix([a, b, k2]))
+    assert_equal(meet, (k2 - k1) * sp.Matrix([b, -a, 0]), "parallel lines meet at infinity, along (b, -a)", sp.expand)
+    # A 3-D line X0 + t d: images of X0 and X0 + d and the vanishing point of d lie on one image line.
+    Pg = sp.Matrix(3, 4, sp.symbols("p_1:13", real=True))
+    X0 = sp.Matrix(sp.symbols("X_1:4", real=True))
+    img0, img1 = Pg * sp.Matrix(list(X0) + [1]), Pg * sp.Matrix(list(X0 + d) + [1])
+    vp = Pg * sp.Matrix(list(d) + [0])
+    assert_zero(sp.expand((img0.cross(img1).T * vp)[0]), "the image of a line passes through its vanishing point")
+    # Centre and rays on an exact camera.
+    Wn, Rn, Tn = _exact_camera()
+    Pn = Wn * Rn.row_join(Tn)
+    Cn = sp.Matrix(list(-Rn.T * Tn) + [1])
+    assert_zero(Pn * Cn, "P (-R^T T, 1) = 0: the centre is the null vector of P")
+    assert_true(Pn.rank() == 3, "the exact camera has rank 3")
+    Pplus = Pn.T * (Pn * Pn.T).inv()
+    assert_equal(Pn * Pplus, sp.eye(3), "P P^+ = I")
+    c_, r_, mu = sp.symbols("c r mu", real=True)
+    x = sp.Matrix([c_, r_, 1])
+    assert_equal(Pn * (Pplus * x + mu * Cn), x, "every point P^+ x + mu C of the ray projects to x", sp.expand)
+    return True
+
+
+#: The cameras of the hierarchy, from the most general to the most special, with their parameters.
+HIERARCHY = (
+    "projective", "perspective", "affine", "weak_perspective", "scaled_orthographic", "orthographic",
+)
+
+_INTERIOR = (f, sx, sy, c0, r0)
+
+
+def _hierarchy_matrices():
+    """Each model's P as a function of its parameters (angles omega, phi, kappa for R)."""
+    from .rotations import euler_matrix, kappa, omega, phi
+
+    Re = sp.Matrix(euler_matrix())
+    r1e, r2e = Re[0, :], Re[1, :]
+    angles = (omega, phi, kappa)
+    zb, s = sp.symbols("zbar s", positive=True)
+    W = sp.Matrix(_matrices()["W"])
+    p = sp.symbols("p_1:13", real=True)
+    m = sp.symbols("m_11 m_12 m_13 m_21 m_22 m_23 v_1 v_2", real=True)
+    last = sp.Matrix([[0, 0, 0, 1]])
+    affine = sp.Matrix([[m[0], m[1], m[2], m[6]], [m[3], m[4], m[5], m[7]]]).col_join(last)
+
+    def scaled(scale):
+        return vstack(hstack(scale * sx * r1e, sp.Matrix([[scale * sx * tx + c0]])),
+                      hstack(scale * sy * r2e, sp.Matrix([[scale * sy * ty + r0]])), last)
+
+    weak = vstack(hstack(f * sx * r1e, sp.Matrix([[f * sx * tx + c0 * zb]])),
+                  hstack(f * sy * r2e, sp.Matrix([[f * sy * ty + r0 * zb]])),
+                  sp.Matrix([[0, 0, 0, zb]]))
+    return {
+        "projective": (sp.Matrix(3, 4, p), p),
+        "perspective": (W * Re.row_join(T), _INTERIOR + angles + (tx, ty, tz)),
+        "affine": (affine, m),
+        "weak_perspective": (weak, _INTERIOR + angles + (tx, ty, zb)),
+        "scaled_orthographic": (scaled(s), (sx, sy, c0, r0) + angles + (tx, ty, s)),
+        "orthographic": (scaled(1), (sx, sy, c0, r0) + angles + (tx, ty)),
+    }
+
+
+def _dof(P, params):
+    """Degrees of freedom of P(params) up to scale: rank [dP/dparams | P] - 1 at an exact generic point.
+
+    The matrices k P(params), k != 0, form a cone; its dimension is the rank of
+    the Jacobian with the scale direction P itself added as one more column,
+    and one less once the scale is divided out.
+    """
+    from .rotations import PYTHAGOREAN_ANGLES, kappa, omega, phi
+
+    vecP = sp.Matrix(P).reshape(12, 1)
+    J = vecP.jacobian(list(params)).row_join(vecP)
+    point = {}
+    for a, (ca, sa) in zip((omega, phi, kappa), PYTHAGOREAN_ANGLES):
+        point[sp.cos(a)], point[sp.sin(a)] = ca, sa
+    # Distinct rational values for every other symbol: a generic point (rank is maximal on an open dense set).
+    others = sorted(J.free_symbols - {omega, phi, kappa}, key=str)
+    for i, sym in enumerate(others):
+        point[sym] = sp.Rational(7 + 3 * i, 5 + 2 * i)
+    return exact_rank(J.xreplace(point).xreplace(point)) - 1
+
+
+@lru_cache(maxsize=None)
+def camera_hierarchy():
+    """The hierarchy of cameras and the degrees of freedom of each, computed from the rank of a Jacobian.
+
+    A camera matrix is defined up to scale, so its degrees of freedom are the
+    dimension of the set of matrices k P(parameters): the rank of the
+    Jacobian of the twelve entries with respect to the parameters, with the
+    scale direction added, minus one. A parameter that only appears in a
+    product with another (f and s_x, s_y) or that one scale absorbs (zbar in
+    weak perspective) does not count. Each model is counted twice: with every
+    parameter free, and with the interior parameters f, s_x, s_y, c_0, r_0
+    known (a calibrated camera: only what moves with the camera and the
+    model's own references are free).
+
+    Returns
+    -------
+    dict of str to dict
+        For each model of :data:`HIERARCHY`: ``"parameters"`` (names, tuple of
+        str), ``"dof"`` (int) and ``"dof_calibrated"`` (int).
+    """
+    out = {}
+    for model, (P, params) in _hierarchy_matrices().items():
+        free = tuple(q for q in params if q not in _INTERIOR)
+        fixed = {q: sp.Rational(11 + 2 * i, 7 + i) for i, q in enumerate(_INTERIOR)}
+        out[model] = {
+            "parameters": tuple(str(q) for q in params),
+            "dof": _dof(P, params),
+            "dof_calibrated": _dof(sp.Matrix(P).xreplace(fixed), free),
+        }
+    return out
+
+
+@lru_cache(maxsize=None)
+def check_camera_hierarchy():
+    """Prove the degrees of freedom of the hierarchy: 11, 10, 8, 7, 7, 7 (11, 6, 8, 6, 6, 5 when calibrated).
+
+    The counts are ranks computed by :func:`camera_hierarchy`; this check
+    compares them with the values the book states, and confirms the two
+    drops it explains from the other side, by exhibiting the directions in
+    parameter space that leave P unchanged up to scale: (f, -s_x, -s_y) for
+    perspective and weak perspective, and the joint scaling of f and zbar for
+    weak perspective. Returns True; raises AssertionError naming the failed
+    count.
+    """
+    h = camera_hierarchy()
+    expected = {"projective": (11, 11), "perspective": (10, 6), "affine": (8, 8),
+                "weak_perspective": (7, 6), "scaled_orthographic": (7, 6), "orthographic": (7, 5)}
+    for model, (dof, calibrated) in expected.items():
+        assert_true(h[model]["dof"] == dof, f"{model}: {h[model]['dof']} degrees of freedom, expected {dof}")
+        assert_true(h[model]["dof_calibrated"] == calibrated,
+                    f"{model}, calibrated: {h[model]['dof_calibrated']} degrees of freedom, expected {calibrated}")
+    # Why perspective has 10, not 11: scaling f up and sx, sy down together leaves P unchanged.
+    P, params = _hierarchy_matrices()["perspective"]
+    J = sp.Matrix(P).reshape(12, 1).jacobian(list(params))
+    null = sp.Matrix([f, -sx, -sy] + [0] * (len(params) - 3))
+    assert_zero(J * null, "perspective: P is unchanged along (f, -sx, -sy)", sp.expand)
+    # Why weak perspective has 7 with its 11 parameters: tz is gone, (f, -sx, -sy) leaves P unchanged, and
+    # scaling f and zbar together scales P (invisible up to scale).
+    P, params = _hierarchy_matrices()["weak_perspective"]
+    assert_true(tz not in sp.Matrix(P).free_symbols, "weak perspective does not depend on tz")
+    J = sp.Matrix(P).reshape(12, 1).jacobian(list(params))
+    assert_zero(J * sp.Matrix([f, -sx, -sy] + [0] * (len(params) - 3)), "weak perspective: unchanged along (f, -sx, -sy)",
+                sp.expand)
+    zb = params[-1]
+    scale_dir = sp.Matrix([f] + [0] * (len(params) - 2) + [zb])
+    assert_zero(J * scale_dir - sp.Matrix(P).reshape(12, 1), "weak perspective: (f, zbar) -> k (f, zbar) scales P",
+                sp.expand)
     return True

@@ -309,3 +309,199 @@ def check_rotations():
     assert_true(euler_jacobian_rank(cp, sp_) == 3, "Euler parameterisation has rank 3 at a generic point")
     assert_true(euler_jacobian_rank(0, 1) == 2, "Euler parameterisation has rank 2 at gimbal lock phi = pi/2")
     return True
+
+
+# --- Rodrigues derived from the view along the axis; quaternions as q v q* ------------
+
+__all__ += [
+    "v_x", "v_y", "v_z", "rodrigues_derivation", "check_rodrigues_derivation",
+    "hamilton_product", "conjugate", "pure_quaternion", "quaternion_sandwich", "quaternion_rotation",
+    "check_quaternion_rotation",
+]
+
+v_x, v_y, v_z = sp.symbols("v_x v_y v_z", real=True)
+_V = sp.Matrix([v_x, v_y, v_z])
+_W = sp.Matrix([wx, wy, wz])
+
+
+def _cross_matrix(w):
+    """[w]_x, the matrix with [w]_x v = w x v."""
+    return sp.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+
+
+def rodrigues_derivation():
+    """Derive Rodrigues' formula from the view along the axis, one step at a time.
+
+    Split v into its part along the unit axis w, v_par = (w . v) w, which the
+    rotation leaves alone, and its part across the axis, v_perp = v - v_par.
+    Seen along the axis, v_perp and w x v are two perpendicular arrows of the
+    same length (w x v is v_perp turned by a quarter turn), so turning v_perp
+    by theta gives cos(theta) v_perp + sin(theta) w x v, like the hand of a
+    clock written in the two axes of its dial. Adding back v_par and writing
+    each part as a matrix times v (v_par = w w^T v, v_perp = (I - w w^T) v,
+    w x v = [w]_x v) gives R = cos(theta) I + sin(theta) [w]_x
+    + (1 - cos(theta)) w w^T, Rodrigues' formula.
+
+    Returns
+    -------
+    dict of str to sympy objects
+        ``"v_par"``, ``"v_perp"``, ``"w_cross_v"``: Eq(name, components);
+        ``"perp_to_axis"``: Eq(w . v_perp, 0); ``"quarter_turn"``: Eq((w x v) . v_perp, 0);
+        ``"same_length"``: Eq(|w x v|^2, |v_perp|^2); ``"turned"``: Eq(R v, v_par + cos v_perp + sin w x v);
+        ``"matrix"``: Eq(R, cos I + sin [w]_x + (1 - cos) w w^T).
+    """
+    w, v = _W, _V
+    v_par = (w.T * v)[0] * w
+    v_perp = v - v_par
+    wxv = w.cross(v)
+    name = {k: sp.Symbol(s) for k, s in (("par", r"v_{\parallel}"), ("perp", r"v_{\perp}"),
+                                         ("wxv", r"\boldsymbol{\omega} \times v"), ("w", r"\boldsymbol{\omega}"),
+                                         ("Rv", r"R v"), ("R", "R"))}
+    return {
+        "v_par": eq(name["par"], sp.MatMul(sp.UnevaluatedExpr((w.T * v)[0]), sp.ImmutableMatrix(w), evaluate=False)),
+        "v_perp": eq(name["perp"], sp.ImmutableMatrix(v_perp)),
+        "w_cross_v": eq(name["wxv"], sp.ImmutableMatrix(wxv)),
+        "perp_to_axis": eq(sp.Symbol(r"\boldsymbol{\omega} \cdot v_{\perp}"), 0),
+        "quarter_turn": eq(sp.Symbol(r"(\boldsymbol{\omega} \times v) \cdot v_{\perp}"), 0),
+        "same_length": eq(sp.Symbol(r"|\boldsymbol{\omega} \times v|^2"), sp.Symbol(r"|v_{\perp}|^2")),
+        "turned": eq(name["Rv"], name["par"] + sp.cos(theta) * name["perp"] + sp.sin(theta) * name["wxv"]),
+        "matrix": eq(name["R"], sp.cos(theta) * sp.Symbol("I") + sp.sin(theta) * sp.Symbol(r"[\boldsymbol{\omega}]_\times")
+                     + (1 - sp.cos(theta)) * sp.Symbol(r"\boldsymbol{\omega} \boldsymbol{\omega}^T")),
+    }
+
+
+def check_rodrigues_derivation():
+    """Prove each step of :func:`rodrigues_derivation` for a symbolic v and a unit axis w.
+
+    Steps: v_par + v_perp = v; v_perp is perpendicular to w; w x v = w x v_perp;
+    w x v is perpendicular to v_perp and as long; turning v_perp by theta in
+    their plane keeps its length; and v_par + cos v_perp + sin w x v is
+    Rodrigues' matrix times v (identically, without |w| = 1), which is the
+    notes' matrix. Returns True; raises AssertionError naming the failed step.
+    """
+    w, v = _W, _V
+    ct, st = sp.symbols("c_theta s_theta", real=True)
+    cons, gens = _UNIT_AXIS + [st**2 + ct**2 - 1], [wx, wy, wz, st, ct]
+
+    def on_unit_axis(e, what):
+        return assert_zero(reduce_modulo(sp.expand(e), cons, gens), what, sp.expand)
+
+    v_par = (w.T * v)[0] * w
+    v_perp = v - v_par
+    wxv = w.cross(v)
+    assert_equal(v_par + v_perp, v, "v = v_par + v_perp")
+    on_unit_axis((w.T * v_perp)[0], "v_perp is perpendicular to the axis (|w| = 1)")
+    on_unit_axis((w.T * v_par)[0] ** 2 - (v_par.T * v_par)[0], "v_par lies along the axis: (w . v_par)^2 = |v_par|^2")
+    assert_equal(w.cross(v_perp), wxv, "w x v_perp = w x v (w x v_par = 0)", sp.expand)
+    assert_zero(sp.expand((wxv.T * v_perp)[0]), "w x v is perpendicular to v_perp")
+    on_unit_axis((wxv.T * wxv)[0] - (v_perp.T * v_perp)[0], "|w x v| = |v_perp| (|w| = 1)")
+    turned_perp = ct * v_perp + st * wxv
+    on_unit_axis((turned_perp.T * turned_perp)[0] - (v_perp.T * v_perp)[0], "the turned v_perp keeps its length")
+    on_unit_axis((turned_perp.T * v_perp)[0] - ct * (v_perp.T * v_perp)[0], "v_perp turns by theta: cos = c_theta")
+    turned = v_par + ct * v_perp + st * wxv
+    R_vector = ct * sp.eye(3) + st * _cross_matrix(w) + (1 - ct) * w * w.T
+    assert_equal(turned, R_vector * v, "v_par + cos v_perp + sin w x v = (cos I + sin [w]x + (1 - cos) w w^T) v",
+                 sp.expand)
+    assert_equal(R_vector, _rodrigues_cs((wx, wy, wz), ct, st), "the vector form is the notes' matrix", sp.expand)
+    return True
+
+
+def hamilton_product(p, q):
+    """Hamilton product of two quaternions (scalar first): ``(p0 q0 - p.q, p0 q + q0 p + p x q)``.
+
+    It is the product of ``p0 + p1 i + p2 j + p3 k`` and ``q0 + q1 i + q2 j + q3 k`` with
+    ``i^2 = j^2 = k^2 = ijk = -1``; it is not commutative (the cross product changes sign).
+    """
+    p, q = sp.Matrix(p), sp.Matrix(q)
+    pv, qv = p[1:, :], q[1:, :]
+    scalar = p[0] * q[0] - (pv.T * qv)[0]
+    vector = p[0] * qv + q[0] * pv + pv.cross(qv)
+    return sp.ImmutableMatrix([scalar] + list(vector))
+
+
+def conjugate(q):
+    """The conjugate ``q* = (q0, -q1, -q2, -q3)``; ``q q* = |q|^2``."""
+    q = sp.Matrix(q)
+    return sp.ImmutableMatrix([q[0], -q[1], -q[2], -q[3]])
+
+
+def pure_quaternion(v):
+    """The vector v as the pure quaternion ``(0, v)``."""
+    return sp.ImmutableMatrix([0] + list(v))
+
+
+def quaternion_sandwich(q=(q0, q1, q2, q3), v=(v_x, v_y, v_z)):
+    """``q (0, v) q*``, expanded (a 4-vector whose first entry vanishes identically)."""
+    return sp.ImmutableMatrix(sp.expand(hamilton_product(hamilton_product(q, pure_quaternion(v)), conjugate(q))))
+
+
+def quaternion_rotation():
+    """Rotate a vector with a quaternion: the sandwich q (0, v) q*, and why the half angle.
+
+    A vector v is the pure quaternion (0, v). For any quaternion q the
+    sandwich q (0, v) q* is again pure, and its vector part is the notes'
+    quadratic matrix R(q) times v, identically (for a non-unit q it is
+    |q|^2 times a rotation). With q = (cos(theta/2), w sin(theta/2)) it is
+    Rodrigues' rotation by theta: q appears twice, once on each side, and
+    each copy contributes half the angle. Replacing q by -q changes the sign
+    of both copies, so q and -q are the same rotation.
+
+    Returns
+    -------
+    dict of str to sympy objects
+        ``"hamilton"``: Eq(p q, product); ``"conjugate"``: Eq(q*, ...);
+        ``"norm"``: Eq(q q*, |q|^2); ``"sandwich"``: Eq(q (0, v) q*, expanded);
+        ``"sandwich_is_R"``: Eq(q (0, v) q*, (0, R(q) v)); ``"minus_q"``:
+        Eq((-q) v (-q)*, q v q*); ``"half_angle"``: Eq(q v q*, R(w, theta) v).
+    """
+    p = sp.symbols("p_0 p_1 p_2 p_3", real=True)
+    q = (q0, q1, q2, q3)
+    qs = sp.Symbol("q^{*}")
+    n2 = q0**2 + q1**2 + q2**2 + q3**2
+    Rv = sp.MatMul(sp.Symbol("R(q)"), sp.Symbol("v"), evaluate=False)
+    return {
+        "hamilton": eq(sp.Symbol("p q"), hamilton_product(p, q)),
+        "conjugate": eq(qs, conjugate(q)),
+        "norm": eq(sp.Symbol("q q^{*}"), sp.ImmutableMatrix([n2, 0, 0, 0])),
+        "sandwich": eq(sp.Symbol(r"q (0, v) q^{*}"), quaternion_sandwich()),
+        "sandwich_is_R": eq(sp.Symbol(r"q (0, v) q^{*}"), sp.ImmutableMatrix([0, Rv])),
+        "minus_q": eq(sp.Symbol(r"(-q) (0, v) (-q)^{*}"), sp.Symbol(r"q (0, v) q^{*}")),
+        "half_angle": eq(sp.Symbol(r"q(\boldsymbol{\omega}, \theta)\,(0, v)\,q(\boldsymbol{\omega}, \theta)^{*}"),
+                         sp.Symbol(r"(0,\ R(\boldsymbol{\omega}, \theta)\, v)")),
+    }
+
+
+def check_quaternion_rotation():
+    """Prove q (0, v) q* = (0, R(q) v) identically, q q* = |q|^2, -q gives the same, R(pq) = R(p) R(q), and q v q* = Rodrigues.
+
+    The last identity is proved for q = (cos h, w sin h) and theta = 2h with
+    the double-angle formulas, modulo ``|w| = 1`` and ``cos^2 h + sin^2 h = 1``:
+    the vector part of q (0, v) q* is Rodrigues' R(w, theta) v. Returns True;
+    raises AssertionError naming the failed identity.
+    """
+    q = (q0, q1, q2, q3)
+    n2 = q0**2 + q1**2 + q2**2 + q3**2
+    assert_equal(hamilton_product(q, conjugate(q)), sp.Matrix([n2, 0, 0, 0]), "q q* = |q|^2", sp.expand)
+    S = quaternion_sandwich()
+    assert_zero(S[0], "q (0, v) q* is a pure quaternion", sp.expand)
+    assert_equal(S[1:, :], sp.Matrix(quaternion_matrix()) * _V, "vector part of q (0, v) q* = R(q) v", sp.expand)
+    minus = quaternion_sandwich(tuple(-a for a in q))
+    assert_equal(minus, S, "-q turns v as q does", sp.expand)
+    p = sp.symbols("p_0 p_1 p_2 p_3", real=True)
+    assert_equal(quaternion_matrix(tuple(hamilton_product(p, q))), quaternion_matrix(p) * quaternion_matrix(q),
+                 "R(p q) = R(p) R(q): the Hamilton product composes rotations", sp.expand)
+    pq = hamilton_product(p, q)
+    assert_true(any(sp.expand(a - b) != 0 for a, b in zip(pq, hamilton_product(q, p))),
+                "the Hamilton product must not be commutative")
+    # q v q* with the half angle is Rodrigues' formula by the full angle.
+    ch, sh = sp.symbols("c_h s_h", real=True)
+    Sh = quaternion_sandwich((ch, wx * sh, wy * sh, wz * sh))
+    Rv = _rodrigues_cs((wx, wy, wz), ch**2 - sh**2, 2 * sh * ch) * _V
+    cons, gens = _UNIT_AXIS + [sh**2 + ch**2 - 1], [wx, wy, wz, sh, ch]
+    for i in range(3):
+        assert_zero(reduce_modulo(Sh[i + 1] - Rv[i], cons, gens), f"q v q* = Rodrigues(w, 2h) v (entry {i})", sp.expand)
+    # With the full angle in q instead, the sandwich turns by 2 theta, not theta.
+    Sfull = quaternion_sandwich((ch**2 - sh**2, wx * 2 * sh * ch, wy * 2 * sh * ch, wz * 2 * sh * ch))
+    wrong = [reduce_modulo(Sfull[i + 1] - Rv[i], cons, gens) for i in range(3)]
+    assert_true(any(e != 0 for e in wrong), "q built with the full angle must not give Rodrigues by that angle")
+    return True
