@@ -534,3 +534,157 @@ def test_depth_overflow_raises():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             cam.depth([[0.0, 1.7e308, 1.7e308]])
+
+
+# ---------------------------------------------------------------------------
+# points at infinity, vanishing points, lines, the centre and back-projection
+
+
+def test_vanishing_points_of_the_axes_are_the_first_three_columns_of_P():
+    P = CAM.P
+    v = camera.vanishing_point(P, np.eye(3))
+    np.testing.assert_allclose(v, (P[:2, :3] / P[2, :3]).T, rtol=1e-12)
+    # ... and the fourth column is the image of the origin, not a vanishing point.
+    np.testing.assert_allclose(project_homogeneous(P, [0, 0, 0])[0], P[:2, 3] / P[2, 3], rtol=1e-12)
+
+
+def test_images_of_parallel_lines_meet_at_the_vanishing_point():
+    d = np.array([0.3, -0.5, 0.8])
+    vp = camera.vanishing_point(CAM.P, d)[0]
+    starts = RNG.normal(size=(5, 3)) * 0.5
+    lines = []
+    for X0 in starts:
+        a, b = project_homogeneous(CAM.P, np.array([X0, X0 + 0.4 * d]))
+        lines.append(camera.join(np.append(a, 1), np.append(b, 1))[0])
+    for i in range(1, 5):
+        meet = camera.to_pixels(camera.meet(lines[0], lines[i]))[0]
+        np.testing.assert_allclose(meet, vp, rtol=1e-7)
+    # Far along each line its image tends to the vanishing point.
+    far = project_homogeneous(CAM.P, starts + 1e7 * d)
+    np.testing.assert_allclose(far, np.broadcast_to(vp, far.shape), rtol=1e-5)
+
+
+def test_vanishing_point_does_not_depend_on_the_translation_or_the_length_of_d():
+    other = Camera(CAM.f, CAM.sx, CAM.sy, CAM.c0, CAM.r0, CAM.R, CAM.T + [1.0, -2.0, 3.0])
+    d = np.array([[1.0, 2.0, 3.0], [-1.0, 0.5, 2.0]])
+    np.testing.assert_allclose(camera.vanishing_point(other.P, d), camera.vanishing_point(CAM.P, 7.5 * d), rtol=1e-12)
+
+
+def test_direction_parallel_to_the_image_plane_has_its_vanishing_point_at_infinity():
+    d = CAM.R[0] + 2 * CAM.R[1]  # perpendicular to r3, the optical axis
+    with pytest.raises(ValueError, match=r"d must not be parallel to the image plane.*homogeneous=True.*got d"):
+        camera.vanishing_point(CAM.P, d)
+    x = camera.vanishing_point(CAM.P, d, homogeneous=True)[0]
+    assert abs(x[2]) < 1e-12 and np.isclose(np.linalg.norm(x), 1.0)
+    with pytest.raises(ValueError, match="x must not be a point at infinity"):
+        camera.to_pixels(x)
+    # Tilted a little away from the image plane: finite, and far out.
+    near = camera.vanishing_point(CAM.P, d + 1e-6 * CAM.R[2])
+    assert np.all(np.isfinite(near)) and np.abs(near).max() > 1e8
+
+
+def test_zero_direction_and_rank_deficient_P_are_refused():
+    with pytest.raises(ValueError, match="d must hold nonzero homogeneous vectors.*got the zero vector"):
+        camera.vanishing_point(CAM.P, [[1, 0, 0], [0, 0, 0]])
+    with pytest.raises(ValueError, match="P must have rank 3"):
+        camera.vanishing_point(np.ones((3, 4)), [1, 0, 0])
+    with pytest.raises(ValueError, match="d must hold nonzero"):
+        camera.point_at_infinity([0, 0, 0])
+
+
+def test_point_at_infinity_is_the_limit_of_points_along_the_direction():
+    d = np.array([2.0, -1.0, 2.0])
+    X = camera.point_at_infinity(d)[0]
+    np.testing.assert_allclose(X, [2 / 3, -1 / 3, 2 / 3, 0.0])
+    far = np.append([1.0, 2.0, 3.0] + 1e12 * d, 1.0)
+    np.testing.assert_allclose(far / np.linalg.norm(far), X, atol=1e-11)
+
+
+def test_join_and_meet_satisfy_incidence():
+    x = np.column_stack([RNG.normal(size=(6, 2)) * 100, np.ones(6)])
+    l = camera.join(x[:3], x[3:])
+    assert camera.is_on_line(x[:3], l).all() and camera.is_on_line(x[3:], l).all()
+    assert not camera.is_on_line(x[[3, 4, 5]], l[[1, 2, 0]]).any()
+    m = camera.join(x[0], x[4])
+    p = camera.meet(l[0], m[0])
+    np.testing.assert_allclose(camera.to_pixels(p)[0], x[0, :2], rtol=1e-9)
+
+
+def test_parallel_lines_meet_at_infinity_and_coincident_ones_are_refused():
+    p = camera.meet([1.0, 2.0, -3.0], [2.0, 4.0, 5.0])[0]  # both have normal (1, 2)
+    assert abs(p[2]) < 1e-15
+    np.testing.assert_allclose(abs(p[:2] @ [1.0, 2.0]), 0.0, atol=1e-15)  # along the lines
+    with pytest.raises(ValueError, match="l1 and l2 must be distinct lines"):
+        camera.meet([1.0, 2.0, -3.0], [-2.0, -4.0, 6.0])
+    with pytest.raises(ValueError, match="x1 and x2 must be distinct points"):
+        camera.join([10.0, 20.0, 1.0], [30.0, 60.0, 3.0])
+    with pytest.raises(ValueError, match="x1 and x2 must hold as many vectors"):
+        camera.join(np.ones((2, 3)), np.ones((3, 3)))
+
+
+def test_camera_center_is_the_null_vector_of_P():
+    C = camera.camera_center(CAM.P)
+    np.testing.assert_allclose(C, -CAM.R.T @ CAM.T, atol=1e-12)
+    Ch = camera.camera_center(3.0 * CAM.P, homogeneous=True)
+    np.testing.assert_allclose(CAM.P @ Ch, 0.0, atol=1e-9)
+    np.testing.assert_allclose(Ch[:3] / Ch[3], C, atol=1e-12)
+    assert Ch[3] > 0
+
+
+def test_affine_camera_has_its_centre_at_infinity_along_the_optical_axis():
+    P = CAM.projection_matrix("weak_perspective", zbar=5.0)
+    with pytest.raises(ValueError, match="P must have an invertible left 3x3 block for a finite centre"):
+        camera.camera_center(P)
+    C = camera.camera_center(P, homogeneous=True)
+    np.testing.assert_allclose(C, np.append(CAM.R[2], 0.0), atol=1e-12)
+
+
+def test_back_projected_rays_project_back_to_their_pixels():
+    X = RNG.normal(size=(8, 3)) * 0.5
+    p = project_homogeneous(CAM.P, X)
+    origin, direction = camera.back_project(CAM.P, p)
+    np.testing.assert_allclose(origin, np.broadcast_to(CAM.center, origin.shape), atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(direction, axis=1), 1.0)
+    # The true points lie on their rays, in front (mu > 0).
+    mu = np.sum((X - origin) * direction, axis=1)
+    assert (mu > 0).all()
+    np.testing.assert_allclose(origin + mu[:, None] * direction, X, atol=1e-9)
+    for m in (0.1, 3.0, 50.0):
+        np.testing.assert_allclose(project_homogeneous(CAM.P, origin + m * direction), p, atol=1e-8)
+    # The pseudo-inverse point P^+ x is on the ray too.
+    Xp = np.linalg.pinv(CAM.P) @ np.append(p[0], 1.0)
+    np.testing.assert_allclose(project_homogeneous(CAM.P, Xp[:3] / Xp[3])[0], p[0], atol=1e-8)
+
+
+def test_back_project_of_minus_P_points_to_minus_P_front():
+    p = project_homogeneous(CAM.P, [0.1, 0.2, 0.3])
+    _, d_plus = camera.back_project(CAM.P, p)
+    _, d_minus = camera.back_project(-CAM.P, p)
+    np.testing.assert_allclose(d_minus, -d_plus, atol=1e-12)
+
+
+def test_back_project_with_an_affine_camera_gives_parallel_rays():
+    P = CAM.projection_matrix("weak_perspective", zbar=5.0)
+    p = np.array([[100.0, 200.0], [-50.0, 400.0]])
+    origin, direction = camera.back_project(P, p)
+    np.testing.assert_allclose(direction, np.broadcast_to(CAM.R[2], (2, 3)), atol=1e-12)
+    for m in (-10.0, 0.0, 7.0):
+        Xh = np.column_stack([origin + m * direction, np.ones(2)]) @ P.T
+        np.testing.assert_allclose(Xh[:, :2] / Xh[:, 2:], p, atol=1e-8)
+
+
+def test_pixels_whose_ray_lies_at_infinity_are_refused():
+    # Centre at infinity, but lambda varies: the pixels on the image of the plane at infinity have no finite ray.
+    P = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [1.0, 0, 0, 1.0]])
+    origin, direction = camera.back_project(P, [[0.5, 0.2]])
+    Xh = P @ np.append(origin[0] + 2.0 * direction[0], 1.0)
+    np.testing.assert_allclose(Xh[:2] / Xh[2], [0.5, 0.2], atol=1e-12)
+    with pytest.raises(ValueError, match=r"p must be pixels with a finite ray.*pixel \[1.0, 0.3\]"):
+        camera.back_project(P, [[0.5, 0.2], [1.0, 0.3]])
+
+
+def test_is_on_line_checks_rtol():
+    with pytest.raises(ValueError, match="rtol must be >= 0"):
+        camera.is_on_line([0, 0, 1], [1, 0, 0], rtol=-1)
+    assert camera.is_on_line([1e-10, 0, 1], [1, 0, 0], rtol=1e-9)[0]
+    assert not camera.is_on_line([1e-8, 0, 1], [1, 0, 0], rtol=1e-9)[0]

@@ -808,3 +808,80 @@ def test_huge_R_is_refused_before_R_transpose_R_overflows(scale):
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match=r"R must be orthonormal .*got an entry of size .* \(> 1\)"):
             rotations.matrix_to_quaternion(MATRIX_R * scale)
+
+
+# ---------------------------------------------------------------------------
+# Rodrigues step by step, and q v q*
+
+
+def test_rodrigues_parts_split_v_along_and_across_the_axis():
+    axis, v = np.array([0.3, -0.2, 1.0]), np.array([[1.0, 2.0, -0.5], [0.0, 0.0, 3.0]])
+    v_par, v_perp, wxv = rot.rodrigues_parts(axis, v)
+    w = axis / np.linalg.norm(axis)
+    np.testing.assert_allclose(v_par + v_perp, v)
+    np.testing.assert_allclose(v_perp @ w, 0.0, atol=1e-15)
+    np.testing.assert_allclose(np.cross(v_par, w), 0.0, atol=1e-15)
+    np.testing.assert_allclose(np.sum(wxv * v_perp, axis=1), 0.0, atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(wxv, axis=1), np.linalg.norm(v_perp, axis=1))
+
+
+def test_rodrigues_parts_of_a_vector_along_the_axis():
+    v_par, v_perp, wxv = rot.rodrigues_parts([0, 0, 2.0], [0, 0, 5.0])
+    np.testing.assert_allclose(v_par, [0, 0, 5.0])
+    assert not v_perp.any() and not wxv.any()
+    # ... which every rotation about that axis leaves where it is.
+    np.testing.assert_allclose(rot.rodrigues_rotate([0, 0, 2.0], 1.234, [0, 0, 5.0]), [0, 0, 5.0])
+
+
+@SETTINGS
+@given(st.lists(st.floats(-3, 3), min_size=3, max_size=3).filter(lambda a: np.linalg.norm(a) > 1e-3),
+       st.floats(-2 * PI, 2 * PI), st.lists(st.floats(-10, 10), min_size=3, max_size=3))
+def test_rodrigues_rotate_is_the_rodrigues_matrix_and_cv2(axis, theta, v):
+    got = rot.rodrigues_rotate(axis, theta, v)
+    np.testing.assert_allclose(got, rot.axis_angle_to_matrix(axis, theta) @ v, atol=1e-12 * (1 + np.abs(v).max()))
+    rvec = theta * np.asarray(axis) / np.linalg.norm(axis)
+    np.testing.assert_allclose(got, cv2.Rodrigues(rvec)[0] @ v, atol=1e-9 * (1 + np.abs(v).max()))
+
+
+def test_rodrigues_rotate_broadcasts_angles_and_vectors():
+    thetas = np.linspace(0, 2 * PI, 5)
+    out = rot.rodrigues_rotate([0, 0, 1.0], thetas, [1.0, 0, 0])
+    np.testing.assert_allclose(out[:, :2], np.column_stack([np.cos(thetas), np.sin(thetas)]), atol=1e-15)
+    with pytest.raises(ValueError, match="axis must be a nonzero vector"):
+        rot.rodrigues_rotate([0, 0, 0], 1.0, [1.0, 0, 0])
+    with pytest.raises(ValueError, match="leading shapes"):
+        rot.rodrigues_rotate(np.ones((2, 3)), np.ones(3), [1.0, 0, 0])
+
+
+@SETTINGS
+@given(st.lists(st.floats(-2, 2), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 1e-3),
+       st.lists(st.floats(-10, 10), min_size=3, max_size=3))
+def test_quaternion_rotate_is_R_of_q_and_scipy(q, v):
+    got = rot.quaternion_rotate(q, v)
+    np.testing.assert_allclose(got, rot.quaternion_to_matrix(q) @ v, atol=1e-12 * (1 + np.abs(v).max()))
+    qs = np.asarray(q) / np.linalg.norm(q)
+    scipy_q = np.array([qs[1], qs[2], qs[3], qs[0]])  # scipy is scalar last
+    np.testing.assert_allclose(got, Rotation.from_quat(scipy_q).apply(v), atol=1e-9 * (1 + np.abs(v).max()))
+    np.testing.assert_allclose(rot.quaternion_rotate(-np.asarray(q), v), got, atol=1e-12 * (1 + np.abs(v).max()))
+
+
+def test_quaternion_rotate_uses_the_half_angle():
+    theta = deg = np.radians(70.0)
+    q = rot.axis_angle_to_quaternion([1.0, 1.0, 0], theta)
+    np.testing.assert_allclose(rot.quaternion_rotate(q, [0, 0, 1.0]), rot.rodrigues_rotate([1.0, 1.0, 0], theta, [0, 0, 1.0]),
+                               atol=1e-15)
+    # A quaternion built with the full angle turns by twice the angle.
+    wrong = np.concatenate([[np.cos(deg)], np.sin(deg) * np.array([1.0, 1.0, 0]) / np.sqrt(2)])
+    np.testing.assert_allclose(rot.quaternion_rotate(wrong, [0, 0, 1.0]),
+                               rot.rodrigues_rotate([1.0, 1.0, 0], 2 * theta, [0, 0, 1.0]), atol=1e-15)
+
+
+def test_quaternion_rotate_normalises_and_refuses_zero():
+    q = np.array([0.9, 0.1, -0.3, 0.2])
+    v = np.array([1.0, -2.0, 0.5])
+    np.testing.assert_allclose(rot.quaternion_rotate(1e-150 * q, v), rot.quaternion_rotate(q, v), atol=1e-15)
+    np.testing.assert_allclose(np.linalg.norm(rot.quaternion_rotate(7.0 * q, v)), np.linalg.norm(v))
+    with pytest.raises(ValueError, match="q must be a nonzero vector of length 4, got the zero vector"):
+        rot.quaternion_rotate([0.0, 0.0, 0.0, 0.0], v)
+    with pytest.raises(ValueError, match=r"v must have shape \(\.\.\., 3\)"):
+        rot.quaternion_rotate(q, [1.0, 2.0])

@@ -491,3 +491,142 @@ def test_camera_centre_erratum_agrees_with_camera(rng):
     cam = num_camera.Camera(1.0, 500.0, 500.0, 320.0, 240.0, R, T)
     np.testing.assert_allclose(cam.center, -R.T @ T, atol=1e-12)
     np.testing.assert_allclose(cam.P @ np.append(cam.center, 1.0), 0.0, atol=1e-9)
+
+
+# --------------------------------------------------------------------- points at infinity, hierarchy, q v q*
+
+
+def test_quaternion_rotation_check_catches_a_commutative_product(monkeypatch):
+    real = rotations.hamilton_product
+
+    def wrong(p, q):  # the cross product with the wrong sign: q p instead of p q (the inverse rotation)
+        return real(q, p)
+
+    monkeypatch.setattr(rotations, "hamilton_product", wrong)
+    with pytest.raises(AssertionError, match="vector part of q \\(0, v\\) q\\* = R\\(q\\) v"):
+        rotations.check_quaternion_rotation()
+
+
+def test_quaternion_rotation_check_catches_a_transposed_matrix(monkeypatch):
+    real = rotations.quaternion_matrix
+    monkeypatch.setattr(rotations, "quaternion_matrix", lambda q=(rotations.q0, rotations.q1, rotations.q2,
+                                                                    rotations.q3): real(q).T)
+    with pytest.raises(AssertionError, match="vector part of q \\(0, v\\) q\\* = R\\(q\\) v"):
+        rotations.check_quaternion_rotation()
+
+
+def test_rodrigues_derivation_check_catches_a_sign_slip(monkeypatch):
+    real = rotations._cross_matrix
+    monkeypatch.setattr(rotations, "_cross_matrix", lambda w: real(w).T)
+    with pytest.raises(AssertionError, match=r"v_par \+ cos v_perp \+ sin w x v = \(cos I \+ sin \[w\]x"):
+        rotations.check_rodrigues_derivation()
+
+
+def test_quaternion_sandwich_agrees_with_numeric_quaternion_rotate(rng):
+    q = rng.normal(size=4)
+    v = rng.normal(size=3)
+    S4 = rotations.quaternion_sandwich(tuple(sp.Float(a) for a in q), tuple(sp.Float(a) for a in v))
+    got = np.array([float(e) for e in S4])
+    assert abs(got[0]) < 1e-12
+    # The sandwich is |q|^2 times the rotation; the numeric function normalises q.
+    np.testing.assert_allclose(got[1:] / (q @ q), num_rot.quaternion_rotate(q, v), atol=1e-12)
+
+
+def test_projective_geometry_agrees_with_the_numeric_camera(rng):
+    R, T = random_pose(rng)
+    intr = random_intrinsics(rng)
+    cam = num_camera.Camera(intr["f"], intr["sx"], intr["sy"], intr["c0"], intr["r0"], R, T)
+    d = rng.normal(size=3)
+    W = evaluate(homogeneous.intrinsic_matrix(), values_for(R, T, **intr))
+    x = W @ R @ d
+    np.testing.assert_allclose(num_camera.vanishing_point(cam.P, d)[0], x[:2] / x[2], rtol=1e-10)
+    np.testing.assert_allclose(num_camera.camera_center(cam.P), -R.T @ T, atol=1e-10)
+
+
+def _numeric_dof(make, params, rng):
+    """Degrees of freedom of P(params) up to scale, from a central-difference Jacobian and its singular values."""
+    p0 = np.array(params, dtype=float)
+    h = 1e-6
+    cols = []
+    for i in range(len(p0)):
+        e = np.zeros_like(p0)
+        e[i] = h
+        cols.append((make(p0 + e) - make(p0 - e)).ravel() / (2 * h))
+    P = make(p0).ravel()
+    J = np.column_stack(cols + [P])
+    J = J / np.linalg.norm(J, axis=0)  # column units differ (pixels, radians)
+    s = np.linalg.svd(J, compute_uv=False)
+    rank = int(np.sum(s > 1e-6 * s[0]))
+    assert rank == len(s) or s[rank - 1] > 1e3 * s[rank], f"no clear rank gap: {s}"
+    return rank - 1
+
+
+def test_camera_hierarchy_agrees_with_numeric_jacobians_of_the_camera_models(rng):
+    h = homogeneous.camera_hierarchy()
+    intr = [1.3, 600.0, 580.0, 320.0, 240.0]
+    angles, T = [0.3, -0.4, 0.7], [0.2, -0.1, 6.0]
+
+    def perspective(p):
+        return num_camera.Camera.from_euler(*p[:8], p[8:11]).P
+
+    def weak(p):
+        cam = num_camera.Camera.from_euler(*p[:8], [p[8], p[9], 6.0])
+        return cam.projection_matrix("weak_perspective", zbar=p[10])
+
+    def scaled(p):
+        cam = num_camera.Camera.from_euler(1.0, *p[:3], p[3], *p[4:7], [p[7], p[8], 6.0])
+        return cam.projection_matrix("scaled_orthographic", s=p[9])
+
+    def ortho(p):
+        cam = num_camera.Camera.from_euler(1.0, *p[:3], p[3], *p[4:7], [p[7], p[8], 6.0])
+        return cam.projection_matrix("orthographic")
+
+    cases = {
+        "perspective": (perspective, intr + angles + T, 5),
+        "weak_perspective": (weak, intr + angles + T[:2] + [5.5], 5),
+        "scaled_orthographic": (scaled, intr[1:] + angles + T[:2] + [0.25], 4),
+        "orthographic": (ortho, intr[1:] + angles + T[:2], 4),
+    }
+    for model, (make, params, n_interior) in cases.items():
+        assert _numeric_dof(make, params, rng) == h[model]["dof"], model
+        calibrated = params[:n_interior]
+
+        def fixed(p, make=make, calibrated=calibrated):
+            return make(np.concatenate([calibrated, p]))
+
+        assert _numeric_dof(fixed, params[n_interior:], rng) == h[model]["dof_calibrated"], model
+
+
+def test_camera_hierarchy_check_catches_a_wrong_count(monkeypatch):
+    real = homogeneous.camera_hierarchy()
+    wrong = {k: dict(v) for k, v in real.items()}
+    wrong["perspective"]["dof"] = 11  # the count with f, sx, sy independent
+    monkeypatch.setattr(homogeneous, "camera_hierarchy", lambda: wrong)
+    with pytest.raises(AssertionError, match="perspective: 11 degrees of freedom, expected 10"):
+        homogeneous.check_camera_hierarchy.__wrapped__()
+
+
+def test_projective_geometry_check_catches_a_matrix_that_is_not_a_rotation(monkeypatch):
+    real = homogeneous._exact_camera
+    W, R, T = real()
+    # A rotation transposed is still a rotation: the centre statement holds ...
+    monkeypatch.setattr(homogeneous, "_exact_camera", lambda: (W, R.T, T))
+    assert homogeneous.check_projective_geometry.__wrapped__() is True
+    # ... a matrix that is not orthonormal breaks P (-R^T T, 1) = 0.
+    monkeypatch.setattr(homogeneous, "_exact_camera", lambda: (W, 2 * R, T))
+    with pytest.raises(AssertionError, match="the centre is the null vector of P"):
+        homogeneous.check_projective_geometry.__wrapped__()
+
+
+def test_show_labels_and_refuses_an_empty_label(monkeypatch):
+    shown = []
+    monkeypatch.setattr("IPython.display.display", lambda obj: shown.append(obj))
+    S.show("weak perspective, rank of J", affine.parameter_count()["rank"])
+    assert shown[0].data.startswith(r"\text{weak perspective, rank of J:}") and shown[0].data.endswith("= 5")
+    with pytest.raises(ValueError, match="label must be a non-empty str"):
+        S.show("  ", sp.Integer(1))
+
+
+def test_parameter_count_labels_its_two_ranks_apart():
+    pc = affine.parameter_count()
+    assert sp.latex(pc["rank"].lhs) != sp.latex(pc["rank_equal"].lhs)
