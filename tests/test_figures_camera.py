@@ -44,3 +44,30 @@ def test_parameter_effects_interior_changes_keep_the_image_affinely_related():
 def test_camera_image_figure_draws_twelve_edges():
     fig = fcamera.camera_image_figure()
     assert len(fig.axes[0].get_lines()) == 13  # 12 edges and the principal point
+
+
+def test_vanishing_points_scene_lines_meet_at_the_columns_of_P():
+    s = fcamera.vanishing_points_scene()
+    P = s["camera"].P
+    np.testing.assert_allclose(s["vx"], P[:2, 0] / P[2, 0], rtol=1e-12)
+    np.testing.assert_allclose(s["vy"], P[:2, 1] / P[2, 1], rtol=1e-12)
+    np.testing.assert_allclose(s["origin"], P[:2, 3] / P[2, 3], rtol=1e-12)
+    # Each drawn grid line, extended, passes through its vanishing point (collinear within rounding).
+    for lines, v in ((s["x_lines"], s["vx"]), (s["y_lines"], s["vy"])):
+        for a, b in lines:
+            d1, d2 = b - a, v - a
+            assert abs(d1[0] * d2[1] - d1[1] * d2[0]) <= 1e-9 * np.linalg.norm(d1) * np.linalg.norm(d2)
+    # Both vanishing points lie on the horizon l = vx x vy.
+    for v in (s["vx"], s["vy"]):
+        assert abs(s["horizon"] @ np.append(v, 1.0)) < 1e-9 * np.linalg.norm(np.append(v, 1.0))
+
+
+def test_vanishing_points_figure_structure():
+    fig = fcamera.vanishing_points_figure()
+    assert len(fig.axes) == 1
+    labels = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+    assert any("column 1 of $P$" in t for t in labels) and any("column 4 of $P$" in t for t in labels)
+    assert any("horizon" in t for t in labels)
+    # The horizon of a camera without roll is a horizontal image line.
+    s = fcamera.vanishing_points_scene()
+    assert s["vx"][1] == pytest.approx(s["vy"][1])

@@ -181,3 +181,38 @@ class TestInterpolation:
         labels = [line.get_label() for line in speed_ax.get_lines()]
         assert any(lab.startswith("slerp") for lab in labels)
         assert any(lab.startswith("Euler") for lab in labels)
+
+
+def test_rodrigues_derivation_figure_draws_the_turned_part_on_the_circle():
+    axis, theta, v = np.array([0.3, 0.2, 1.0]), np.radians(120.0), np.array([1.0, 0.0, 0.5])
+    fig = fr.rodrigues_derivation_figure(axis, theta, v)
+    assert isinstance(fig, Figure) and len(fig.axes) == 2
+    top = fig.axes[1]
+    # The arrows are annotations; the last of the dial's three ends at (cos, sin) * |v_perp|.
+    arrows = [t for t in top.texts if t.arrow_patch is not None]
+    assert len(arrows) == 3
+    _, v_perp, _ = rot.rodrigues_parts(axis, v)
+    r = np.linalg.norm(v_perp)
+    np.testing.assert_allclose(arrows[2].xy, r * np.array([np.cos(theta), np.sin(theta)]), atol=1e-12)
+    # Oracle: the same turn by scipy, seen in the dial's axes.
+    Rv = Rotation.from_rotvec(theta * axis / np.linalg.norm(axis)).apply(v)
+    w = axis / np.linalg.norm(axis)
+    turned = Rv - (Rv @ w) * w
+    np.testing.assert_allclose(turned @ (v_perp / r), arrows[2].xy[0], atol=1e-12)
+    with pytest.raises(ValueError, match="v must not lie along the axis"):
+        fr.rodrigues_derivation_figure(axis, theta, 2 * axis)
+
+
+def test_half_angle_figure_shows_q_and_minus_q_opposite():
+    fig = fr.half_angle_figure(n=9)
+    circle, curves = fig.axes
+    first, second = [ln for ln in circle.get_lines() if ln.get_marker() in ("o", "s")]
+    a, b = np.column_stack(first.get_data()), np.column_stack(second.get_data())
+    # theta and theta + 360 degrees: opposite points of the circle (q and -q).
+    np.testing.assert_allclose(b[:4], -a, atol=1e-12)
+    q0_curve = [ln for ln in curves.get_lines() if "q_0" in str(ln.get_label())][0]
+    x, y = q0_curve.get_data()
+    assert y[np.argmin(np.abs(x - 360))] == pytest.approx(-1.0)
+    assert y[-1] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="n must be an int >= 3"):
+        fr.half_angle_figure(n=2)

@@ -142,3 +142,104 @@ def camera_image_figure(camera=None, size=1.0, title=None):
         ax.legend(loc="lower right")
         image_axes(ax, cols, rows, title=title or "The box in the row-column frame")
     return fig
+
+
+# ----------------------------------------------------------------------------
+# points at infinity and vanishing points
+
+#: The ground-plane scene of :func:`vanishing_points_figure`: a camera 1.5 above a 4 x 4 grid, looking down at it.
+VANISHING_EYE = (3.6, -2.6, 1.5)
+VANISHING_TARGET = (0.0, 0.0, 0.0)
+
+
+def vanishing_points_scene(eye=VANISHING_EYE, target=VANISHING_TARGET, n=5, half=2.0):
+    """What :func:`vanishing_points_figure` draws: a ground grid, its image, its vanishing points and horizon.
+
+    Parameters
+    ----------
+    eye, target : array_like, shape (3,)
+        Camera centre and a point it looks at (:func:`camtheory.frames.look_at`, up = +z).
+    n : int
+        Grid lines in each direction.
+    half : float
+        Half side of the square grid on the ground plane z = 0, centred on the origin.
+
+    Returns
+    -------
+    dict
+        ``"camera"``: the :class:`~camtheory.camera.Camera` (f = 1, 640 x 480,
+        f sx = f sy = 500); ``"x_lines"``, ``"y_lines"``: the images of the grid
+        lines along x and along y, each a list of two pixels (the ends on the
+        grid); ``"vx"``, ``"vy"``: the vanishing points of the x and y
+        directions (the first two columns of P, dehomogenised); ``"horizon"``:
+        the line ``vx x vy``, the vanishing line of the ground plane;
+        ``"origin"``: the image of the origin (the fourth column of P).
+    """
+    from camtheory.camera import Camera, join, project_homogeneous, to_pixels, vanishing_point
+    from camtheory.frames import look_at
+
+    R, T = look_at(eye, target, up=(0.0, 0.0, 1.0))
+    rows, cols = IMAGE_SHAPE
+    cam = Camera(1.0, 500.0, 500.0, cols / 2, rows / 2, R, T)
+    ticks = np.linspace(-half, half, n)
+    x_lines = [project_homogeneous(cam.P, [[-half, t, 0.0], [half, t, 0.0]]) for t in ticks]
+    y_lines = [project_homogeneous(cam.P, [[t, -half, 0.0], [t, half, 0.0]]) for t in ticks]
+    vx, vy = vanishing_point(cam.P, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    horizon = join(np.append(vx, 1.0), np.append(vy, 1.0))[0]
+    origin = to_pixels(cam.P[:, 3])[0]
+    return {"camera": cam, "x_lines": x_lines, "y_lines": y_lines, "vx": vx, "vy": vy, "horizon": horizon,
+            "origin": origin}
+
+
+def vanishing_points_figure(eye=VANISHING_EYE, target=VANISHING_TARGET):
+    """Parallel lines on the ground meet in the image at the vanishing points, which lie on the horizon.
+
+    The grid lines along x (solid blue) and along y (dashed orange) are drawn
+    as the camera sees them, then continued (thin) to where they meet: the
+    vanishing points ``v_x`` and ``v_y``, which are the first two columns of
+    P. The line through them (grey, dash-dotted) is the horizon, the image of
+    the ground plane's line at infinity. The image frame (640 x 480) is the
+    black rectangle; the circle is the image of the origin, the fourth column
+    of P.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axes, in the row-column frame (rows down).
+    """
+    from matplotlib.patches import Rectangle
+
+    s = vanishing_points_scene(eye, target)
+    rows, cols = IMAGE_SHAPE
+    vx, vy = s["vx"], s["vy"]
+    with style():
+        fig, ax = new_figure(height=5.2)
+        ax.add_patch(Rectangle((0, 0), cols, rows, fill=False, ec="black", lw=1.5, zorder=1))
+        for lines, v, colour, ls, name in ((s["x_lines"], vx, COLORS["camera"], "-", "x"),
+                                           (s["y_lines"], vy, COLORS["weak"], "--", "y")):
+            for i, (a, b) in enumerate(lines):
+                far = a if np.linalg.norm(a - v) > np.linalg.norm(b - v) else b
+                ax.plot(*np.column_stack([far, v]), color=colour, lw=0.8, ls=ls, alpha=0.8, zorder=2)
+                ax.plot(*np.column_stack([a, b]), color=colour, lw=2.2, ls=ls, zorder=3,
+                        label=f"grid lines along ${name}$, continued to $v_{name}$" if i == 0 else None)
+        # The horizon: the line l = vx x vy, drawn between and a little beyond the two points.
+        t = np.linspace(-0.15, 1.15, 2)
+        h = vx[None, :] + t[:, None] * (vy - vx)[None, :]
+        ax.plot(h[:, 0], h[:, 1], color=COLORS["guide"], ls="-.", lw=1.6, zorder=2,
+                label=r"horizon $l = v_x \times v_y$")
+        ax.plot(*vx, "s", color=COLORS["camera"], ms=10, mec="black", zorder=5, label="$v_x$: column 1 of $P$")
+        ax.plot(*vy, "^", color=COLORS["weak"], ms=11, mec="black", zorder=5, label="$v_y$: column 2 of $P$")
+        ax.plot(*s["origin"], "o", ms=10, mfc="white", mec="black", mew=2, zorder=5,
+                label="origin: column 4 of $P$")
+        for v, name, dx in ((vx, "x", 10), (vy, "y", -34)):
+            ax.annotate(f"$v_{name}$", v, xytext=(dx, 10), textcoords="offset points", fontsize=12)
+        ax.annotate("image (640 x 480)", (0, rows), xytext=(6, 6), textcoords="offset points", fontsize=10)
+        pts = np.vstack([vx, vy, [0, 0], [cols, rows]])
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        pad = 0.06 * (hi - lo)
+        ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
+        ax.set_ylim(hi[1] + 2 * pad[1], lo[1] - 2 * pad[1])  # rows grow downwards
+        ax.set_aspect("equal")
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=10)
+        label(ax, "c (px)", "r (px)", "Vanishing points of the ground's x and y directions")
+    return fig

@@ -588,3 +588,163 @@ def interpolation_figure(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=4
         label(axr, "t", "angular speed (rad per unit t)", "Rotation speed along the way")
         fig.suptitle("Interpolating between two orientations: quaternion slerp vs Euler angles")
     return fig
+
+
+# ----------------------------------------------------------------------------
+# Rodrigues derived from the view along the axis; the quaternion's half angle
+
+__all__ += ["rodrigues_derivation_figure", "half_angle_figure"]
+
+
+def _arrow(ax, start, end, colour, ls="-", lw=2.2, label=None, zorder=3):
+    """An arrow from start to end, and an invisible line carrying its legend entry (arrows have none)."""
+    ax.annotate("", xy=end, xytext=start, zorder=zorder,
+                arrowprops=dict(arrowstyle="-|>", color=colour, lw=lw, ls=ls, shrinkA=0, shrinkB=0,
+                                mutation_scale=16))
+    if label is not None:
+        ax.plot([], [], color=colour, ls=ls, lw=lw, label=label)
+
+
+def rodrigues_derivation_figure(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0, 0.5)):
+    """Rodrigues' formula read off two views: across the axis, and along it.
+
+    Left, the plane of the axis w and v: v splits into ``v_par`` along the
+    axis, which the rotation keeps, and ``v_perp`` across it. Right, looking
+    down the axis: ``v_perp`` and ``w x v`` are perpendicular and equally long,
+    so the turned part is ``cos(theta) v_perp + sin(theta) w x v`` (its two
+    components dotted), on the circle of radius ``|v_perp|``. The numbers
+    come from :func:`camtheory.rotations.rodrigues_parts` and
+    :func:`camtheory.rotations.rodrigues_rotate`.
+
+    Parameters
+    ----------
+    axis : array_like, shape (3,)
+        Rotation axis (normalised).
+    theta : float
+        Angle, radians.
+    v : array_like, shape (3,)
+        The vector turned; must not lie along the axis (the view along the
+        axis would show a point).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes (side view, view along the axis), in units of v.
+    """
+    theta = as_scalar(theta, "theta")
+    v = as_array(v, "v", (3,), allow_batch=False)
+    v_par, v_perp, wxv = rot.rodrigues_parts(axis, v)
+    Rv = rot.rodrigues_rotate(axis, theta, v)
+    w = v_par / np.linalg.norm(v_par) if np.any(v_par) else np.asarray(axis, float) / np.linalg.norm(axis)
+    r = float(np.linalg.norm(v_perp))
+    if r <= 1e-9 * float(np.linalg.norm(v)):
+        raise ValueError(f"v must not lie along the axis (its part across the axis is zero), got v = {v.tolist()}")
+    e1, e2 = v_perp / r, wxv / r  # the dial seen along the axis: v_perp to the right, w x v up
+    h = float(v_par @ w)
+    turned = Rv - v_par
+    c, s = float(turned @ e1), float(turned @ e2)
+    with style():
+        fig, (side, top) = new_figure(1, 2, width=8.0, height=4.3, width_ratios=[1.0, 1.35])
+        # Side view: coordinates (along v_perp, along w).
+        side.plot([0, 0], [-0.15, 1.35 * max(h, 0.5)], color="black", lw=1.2, ls=(0, (1, 2)))
+        _arrow(side, (0, 0), (0, h), COLORS["object"], ls="--", label=r"$v_\parallel = (\omega \cdot v)\,\omega$")
+        _arrow(side, (0, h), (r, h), COLORS["weak"], ls="-.", label=r"$v_\perp = v - v_\parallel$")
+        _arrow(side, (0, 0), (r, h), COLORS["camera"], label="$v$")
+        side.annotate(r"axis $\omega$", (0, 1.35 * max(h, 0.5)), xytext=(5, -12), textcoords="offset points",
+                      fontsize=10)
+        side.set_xlim(-0.25 * r, 1.3 * r)
+        side.set_ylim(-0.2, 1.45 * max(h, 0.5))
+        side.set_aspect("equal")
+        side.legend(loc="lower right", fontsize=9.5)
+        label(side, None, None, "Across the axis: split v")
+        side.set_xticks([]), side.set_yticks([])
+        # View along the axis.
+        t = np.linspace(0, 2 * np.pi, 200)
+        top.plot(r * np.cos(t), r * np.sin(t), color=COLORS["guide"], lw=1.0, ls=(0, (4, 3)))
+        _arrow(top, (0, 0), (r, 0), COLORS["weak"], ls="-.", label=r"$v_\perp$")
+        _arrow(top, (0, 0), (0, r), COLORS["pixel"], ls=":", lw=2.4, label=r"$\omega \times v$ (a quarter turn)")
+        _arrow(top, (0, 0), (c, s), COLORS["image"], lw=2.6,
+               label=r"$\cos\theta\, v_\perp + \sin\theta\, \omega \times v$")
+        top.plot([c, c], [0, s], color=COLORS["guide"], lw=1.0, ls=":")
+        top.plot([0, c], [s, s], color=COLORS["guide"], lw=1.0, ls=":")
+        a = np.linspace(0, theta, 60)
+        top.plot(0.3 * r * np.cos(a), 0.3 * r * np.sin(a), color="black", lw=1.2)
+        top.annotate(r"$\theta$", (0.3 * r * np.cos(theta / 2), 0.3 * r * np.sin(theta / 2)), xytext=(4, 4),
+                     textcoords="offset points", fontsize=12)
+        top.annotate(r"$\cos\theta\,|v_\perp|$", (c, 0), xytext=(0, -14), textcoords="offset points",
+                     ha="center", fontsize=10)
+        top.annotate(r"$\sin\theta\,|v_\perp|$", (c, s / 2), xytext=(-6, 0), textcoords="offset points",
+                     ha="right", va="center", fontsize=10)
+        top.plot(0, 0, "o", color="black", ms=5)
+        top.set_xlim(-1.55 * r, 1.3 * r)
+        top.set_ylim(-1.35 * r, 1.25 * r)
+        top.set_aspect("equal")
+        top.set_xticks([]), top.set_yticks([])
+        top.legend(loc="lower left", fontsize=9.5)
+        label(top, None, None, r"Along the axis: turn $v_\perp$ by $\theta$")
+    return fig
+
+
+def half_angle_figure(n=9):
+    """Why the half angle: q(theta) comes back after 720 degrees, its rotation after 360.
+
+    Left, the quaternions ``q = (cos(theta/2), 0, 0, sin(theta/2))`` of the
+    turns about z in their (q0, q3) plane: a turn by theta moves q by
+    theta / 2 round the unit circle, so theta and theta + 360 degrees land on
+    opposite points, q and -q, which are the same rotation. Right, along
+    theta: q0 = cos(theta/2) has period 720 degrees, the matrix entry
+    R11 = cos(theta) of :func:`camtheory.rotations.quaternion_to_matrix`
+    has period 360.
+
+    Parameters
+    ----------
+    n : int
+        Number of angles marked on the circle, 0 to 720 degrees (at least 3).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two axes.
+    """
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 3:
+        raise ValueError(f"n must be an int >= 3, got {n!r}")
+    z = np.array([0.0, 0.0, 1.0])
+    marks = np.radians(np.linspace(0.0, 720.0, n))
+    q_marks = rot.axis_angle_to_quaternion(np.broadcast_to(z, (n, 3)), marks)
+    theta = np.radians(np.linspace(0.0, 720.0, 361))
+    q = rot.axis_angle_to_quaternion(np.broadcast_to(z, (len(theta), 3)), theta)
+    R11 = rot.quaternion_to_matrix(q)[:, 0, 0]
+    deg = np.degrees(theta)
+    with style():
+        fig, (circle, curves) = new_figure(1, 2, width=8.0, height=4.6, width_ratios=[1.0, 1.3])
+        t = np.linspace(0, 2 * np.pi, 200)
+        circle.plot(np.cos(t), np.sin(t), color=COLORS["guide"], lw=1.0)
+        first = q_marks[np.degrees(marks) < 360 - 1e-9]
+        second = q_marks[np.degrees(marks) >= 360 - 1e-9]
+        circle.plot(first[:, 0], first[:, 3], "o", color=COLORS["camera"], ms=8, ls="none",
+                    label=r"$\theta$ in [0, 360)")
+        circle.plot(second[:, 0], second[:, 3], "s", color=COLORS["weak"], ms=8, mec="black", ls="none",
+                    label=r"$\theta$ in [360, 720]: $-q$")
+        for angle, qm in zip(np.degrees(marks), q_marks):
+            # First turn outside the circle, second turn inside: 0 and 720 share a point.
+            at = (1.24 if angle < 360 - 1e-9 else 0.7) * qm[[0, 3]]
+            circle.annotate(f"{angle:.0f}", at, ha="center", va="center", fontsize=9.5)
+        k = 1  # one pair q, -q joined through the centre
+        circle.plot([q_marks[k, 0], -q_marks[k, 0]], [q_marks[k, 3], -q_marks[k, 3]], color="black", lw=1.0,
+                    ls=(0, (2, 2)), label="$q$ and $-q$: one rotation")
+        circle.set_xlim(-1.45, 1.45)
+        circle.set_ylim(-1.45, 1.45)
+        circle.set_aspect("equal")
+        label(circle, "$q_0$", "$q_3$", "Turns about z, in the $(q_0, q_3)$ plane")
+        curves.plot(deg, q[:, 0], color=COLORS["camera"], lw=2.2, label=r"$q_0 = \cos(\theta/2)$")
+        curves.plot(deg, R11, color=COLORS["weak"], lw=2.2, ls="--", label=r"$R_{11} = \cos\theta$")
+        curves.axvline(360, color=COLORS["guide"], lw=1.0, ls=":")
+        curves.annotate("R back to I,\nq at -q", (360, -1.0), xytext=(6, 4), textcoords="offset points",
+                        fontsize=9.5)
+        curves.set_xticks([0, 180, 360, 540, 720])
+        curves.set_ylim(-1.15, 1.15)
+        handles = [h for ax in (circle, curves) for h in ax.get_legend_handles_labels()[0]]
+        labels = [t for ax in (circle, curves) for t in ax.get_legend_handles_labels()[1]]
+        fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=9.5)
+        label(curves, r"$\theta$ (degrees)", None, "Periods: 720 for q, 360 for R")
+    return fig
