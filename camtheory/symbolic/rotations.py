@@ -364,9 +364,14 @@ def rodrigues_derivation():
         "perp_to_axis": eq(sp.Symbol(r"\boldsymbol{\omega} \cdot v_{\perp}"), 0),
         "quarter_turn": eq(sp.Symbol(r"(\boldsymbol{\omega} \times v) \cdot v_{\perp}"), 0),
         "same_length": eq(sp.Symbol(r"|\boldsymbol{\omega} \times v|^2"), sp.Symbol(r"|v_{\perp}|^2")),
-        "turned": eq(name["Rv"], name["par"] + sp.cos(theta) * name["perp"] + sp.sin(theta) * name["wxv"]),
-        "matrix": eq(name["R"], sp.cos(theta) * sp.Symbol("I") + sp.sin(theta) * sp.Symbol(r"[\boldsymbol{\omega}]_\times")
-                     + (1 - sp.cos(theta)) * sp.Symbol(r"\boldsymbol{\omega} \boldsymbol{\omega}^T")),
+        # Sums and products built unevaluated, so that they print in the order of the text (sympy.latex(order="none")).
+        "turned": eq(name["Rv"], sp.Add(name["par"], sp.Mul(sp.cos(theta), name["perp"], evaluate=False),
+                                        sp.Mul(sp.sin(theta), sp.Symbol(r"(\boldsymbol{\omega} \times v)"), evaluate=False),
+                                        evaluate=False)),
+        "matrix": eq(name["R"], sp.Add(sp.Mul(sp.cos(theta), sp.Symbol("I"), evaluate=False),
+                                       sp.Mul(sp.sin(theta), sp.Symbol(r"[\boldsymbol{\omega}]_\times"), evaluate=False),
+                                       sp.Mul(1 - sp.cos(theta), sp.Symbol(r"\boldsymbol{\omega} \boldsymbol{\omega}^T"),
+                                              evaluate=False), evaluate=False)),
     }
 
 
