@@ -38,6 +38,8 @@ sphinx:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc
     - sphinx.ext.napoleon
+    # "[source]" links from the API reference to the highlighted code of each function (pages under _modules/).
+    - sphinx.ext.viewcode
     - sphinx_exercise
     - sphinx_proof
     - sphinx_design

@@ -13,6 +13,9 @@ Which pages are walked
     Every ``.html`` file under ``HTML_DIR`` except
 
     * files under folders whose name starts with ``_`` (``_static``, ``_sources``, ``_images``, ...): assets;
+      except ``_modules/``, the highlighted source pages of ``sphinx.ext.viewcode``, which readers open from
+      the API reference's "[source]" links and which are checked like any page (they are reached from those
+      links, not from a navigation bar, so they are never reported as orphans);
     * ``interactive/``: the vtk.js exports, checked inside the pages that embed them;
     * the Sphinx helpers ``genindex.html``, ``search.html`` and ``py-modindex.html`` (generated lists and a
       JavaScript search form, no authored content); links to them are still checked;
@@ -100,6 +103,8 @@ CHROMIUM_FLAGS = (
 )
 
 HELPER_PAGES = frozenset({"genindex.html", "search.html", "py-modindex.html"})
+#: The folder of sphinx.ext.viewcode's source pages: walked, although its name starts with ``_``.
+SOURCE_DIR = "_modules"
 INTERACTIVE_DIR = "interactive"
 VIEWPORT = {"width": 1280, "height": 900}
 
@@ -226,7 +231,7 @@ def discover_pages(html_dir):
     for path in sorted(root.rglob("*.html")):
         rel = path.relative_to(root).as_posix()
         parts = PurePosixPath(rel).parts
-        if any(part.startswith("_") for part in parts[:-1]) or parts[0] == INTERACTIVE_DIR:
+        if (parts[0] != SOURCE_DIR and any(part.startswith("_") for part in parts[:-1])) or parts[0] == INTERACTIVE_DIR:
             continue
         if rel in HELPER_PAGES:
             continue
@@ -1294,7 +1299,7 @@ def _navigation_warnings(checker, pages, html_dir):
             if nav and target:
                 in_nav.add(target[0])
     warnings = [Problem("navigation", f"{p} is not linked from any navigation bar") for p in pages
-                if p not in in_nav]
+                if p not in in_nav and not p.startswith(SOURCE_DIR + "/")]
     views = Path(html_dir) / INTERACTIVE_DIR
     for path in sorted(views.glob("*.html")) if views.is_dir() else []:
         rel = path.relative_to(html_dir).as_posix()

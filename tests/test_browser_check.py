@@ -69,8 +69,10 @@ def test_discover_pages_skips_assets_helpers_views_and_redirect_stubs(tmp_path):
     for helper in ("genindex.html", "search.html", "py-modindex.html", "_static/x.html", "_sources/a.html",
                    "book/_images/y.html", "interactive/view.html"):
         write(tmp_path / helper, "<p>helper</p>")
+    # viewcode's highlighted sources are pages a reader opens from the API reference: walked.
+    write(tmp_path / "_modules" / "camtheory" / "camera.html", "<p>source</p>")
     pages, redirects = bc.discover_pages(tmp_path)
-    assert pages == ["book/deep/two.html", "book/intro.html", "moved.html"]
+    assert pages == ["_modules/camtheory/camera.html", "book/deep/two.html", "book/intro.html", "moved.html"]
     assert redirects == {"index.html": "book/intro.html"}
 
 
