@@ -24,7 +24,7 @@ def collinearity_expressions():
     -------
     (c_expr, r_expr) : tuple of sympy expressions
         Functions of x, y, z, the entries r_ij of R, t_x, t_y, t_z, f, s_x,
-        s_y, c_0, r_0 (the symbols of :mod:`camtheory.symbolic._core`).
+        s_y, c_0, r_0 (the symbols of ``camtheory.symbolic._core``).
     """
     Xc = R * X + T  # eqs. 1-2
     u_expr = f * Xc[0] / Xc[2]  # eq. 3 (perspective projection)

@@ -347,7 +347,7 @@ def rodrigues_derivation():
     dict of str to sympy objects
         ``"v_par"``, ``"v_perp"``, ``"w_cross_v"``: Eq(name, components);
         ``"perp_to_axis"``: Eq(w . v_perp, 0); ``"quarter_turn"``: Eq((w x v) . v_perp, 0);
-        ``"same_length"``: Eq(|w x v|^2, |v_perp|^2); ``"turned"``: Eq(R v, v_par + cos v_perp + sin w x v);
+        ``"same_length"``: ``Eq(|w x v|^2, |v_perp|^2)``; ``"turned"``: Eq(R v, v_par + cos v_perp + sin w x v);
         ``"matrix"``: Eq(R, cos I + sin [w]_x + (1 - cos) w w^T).
     """
     w, v = _W, _V
@@ -381,7 +381,7 @@ def check_rodrigues_derivation():
     Steps: v_par + v_perp = v; v_perp is perpendicular to w; w x v = w x v_perp;
     w x v is perpendicular to v_perp and as long; turning v_perp by theta in
     their plane keeps its length; and v_par + cos v_perp + sin w x v is
-    Rodrigues' matrix times v (identically, without |w| = 1), which is the
+    Rodrigues' matrix times v (identically, without ``|w| = 1``), which is the
     notes' matrix. Returns True; raises AssertionError naming the failed step.
     """
     w, v = _W, _V
@@ -446,7 +446,7 @@ def quaternion_rotation():
     A vector v is the pure quaternion (0, v). For any quaternion q the
     sandwich q (0, v) q* is again pure, and its vector part is the notes'
     quadratic matrix R(q) times v, identically (for a non-unit q it is
-    |q|^2 times a rotation). With q = (cos(theta/2), w sin(theta/2)) it is
+    ``|q|^2`` times a rotation). With q = (cos(theta/2), w sin(theta/2)) it is
     Rodrigues' rotation by theta: q appears twice, once on each side, and
     each copy contributes half the angle. Replacing q by -q changes the sign
     of both copies, so q and -q are the same rotation.
@@ -477,7 +477,7 @@ def quaternion_rotation():
 
 
 def check_quaternion_rotation():
-    """Prove q (0, v) q* = (0, R(q) v) identically, q q* = |q|^2, -q gives the same, R(pq) = R(p) R(q), and q v q* = Rodrigues.
+    """Prove q (0, v) q* = (0, R(q) v) identically, ``q q* = |q|^2``, -q gives the same, R(pq) = R(p) R(q), and q v q* = Rodrigues.
 
     The last identity is proved for q = (cos h, w sin h) and theta = 2h with
     the double-angle formulas, modulo ``|w| = 1`` and ``cos^2 h + sin^2 h = 1``:
