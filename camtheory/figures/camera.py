@@ -233,13 +233,13 @@ def vanishing_points_figure(eye=VANISHING_EYE, target=VANISHING_TARGET):
                 label="origin: column 4 of $P$")
         for v, name, dx in ((vx, "x", 10), (vy, "y", -34)):
             ax.annotate(f"$v_{name}$", v, xytext=(dx, 10), textcoords="offset points", fontsize=12)
-        ax.annotate("image (640 x 480)", (0, rows), xytext=(6, 6), textcoords="offset points", fontsize=10)
+        ax.annotate("image (640 x 480)", (0, rows), xytext=(6, 6), textcoords="offset points")
         pts = np.vstack([vx, vy, [0, 0], [cols, rows]])
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         pad = 0.06 * (hi - lo)
         ax.set_xlim(lo[0] - pad[0], hi[0] + pad[0])
         ax.set_ylim(hi[1] + 2 * pad[1], lo[1] - 2 * pad[1])  # rows grow downwards
         ax.set_aspect("equal")
-        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=10)
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2)
         label(ax, "c (px)", "r (px)", "Vanishing points of the ground's x and y directions")
     return fig

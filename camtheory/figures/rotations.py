@@ -650,12 +650,11 @@ def rodrigues_derivation_figure(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v
         _arrow(side, (0, 0), (0, h), COLORS["object"], ls="--", label=r"$v_\parallel = (\omega \cdot v)\,\omega$")
         _arrow(side, (0, h), (r, h), COLORS["weak"], ls="-.", label=r"$v_\perp = v - v_\parallel$")
         _arrow(side, (0, 0), (r, h), COLORS["camera"], label="$v$")
-        side.annotate(r"axis $\omega$", (0, 1.35 * max(h, 0.5)), xytext=(5, -12), textcoords="offset points",
-                      fontsize=10)
+        side.annotate(r"axis $\omega$", (0, 1.35 * max(h, 0.5)), xytext=(5, -12), textcoords="offset points")
         side.set_xlim(-0.25 * r, 1.3 * r)
         side.set_ylim(-0.2, 1.45 * max(h, 0.5))
         side.set_aspect("equal")
-        side.legend(loc="lower right", fontsize=9.5)
+        side.legend(loc="lower right")
         label(side, None, None, "Across the axis: split v")
         side.set_xticks([]), side.set_yticks([])
         # View along the axis.
@@ -672,15 +671,15 @@ def rodrigues_derivation_figure(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v
         top.annotate(r"$\theta$", (0.3 * r * np.cos(theta / 2), 0.3 * r * np.sin(theta / 2)), xytext=(4, 4),
                      textcoords="offset points", fontsize=12)
         top.annotate(r"$\cos\theta\,|v_\perp|$", (c, 0), xytext=(0, -14), textcoords="offset points",
-                     ha="center", fontsize=10)
+                     ha="center")
         top.annotate(r"$\sin\theta\,|v_\perp|$", (c, s / 2), xytext=(-6, 0), textcoords="offset points",
-                     ha="right", va="center", fontsize=10)
+                     ha="right", va="center")
         top.plot(0, 0, "o", color="black", ms=5)
         top.set_xlim(-1.55 * r, 1.3 * r)
         top.set_ylim(-1.35 * r, 1.25 * r)
         top.set_aspect("equal")
         top.set_xticks([]), top.set_yticks([])
-        top.legend(loc="lower left", fontsize=9.5)
+        top.legend(loc="lower left")
         label(top, None, None, r"Along the axis: turn $v_\perp$ by $\theta$")
     return fig
 
@@ -728,7 +727,7 @@ def half_angle_figure(n=9):
         for angle, qm in zip(np.degrees(marks), q_marks):
             # First turn outside the circle, second turn inside: 0 and 720 share a point.
             at = (1.24 if angle < 360 - 1e-9 else 0.7) * qm[[0, 3]]
-            circle.annotate(f"{angle:.0f}", at, ha="center", va="center", fontsize=9.5)
+            circle.annotate(f"{angle:.0f}", at, ha="center", va="center")
         k = 1  # one pair q, -q joined through the centre
         circle.plot([q_marks[k, 0], -q_marks[k, 0]], [q_marks[k, 3], -q_marks[k, 3]], color="black", lw=1.0,
                     ls=(0, (2, 2)), label="$q$ and $-q$: one rotation")
@@ -739,12 +738,11 @@ def half_angle_figure(n=9):
         curves.plot(deg, q[:, 0], color=COLORS["camera"], lw=2.2, label=r"$q_0 = \cos(\theta/2)$")
         curves.plot(deg, R11, color=COLORS["weak"], lw=2.2, ls="--", label=r"$R_{11} = \cos\theta$")
         curves.axvline(360, color=COLORS["guide"], lw=1.0, ls=":")
-        curves.annotate("R back to I,\nq at -q", (360, -1.0), xytext=(6, 4), textcoords="offset points",
-                        fontsize=9.5)
+        curves.annotate("R back to I,\nq at -q", (360, -1.0), xytext=(6, 4), textcoords="offset points")
         curves.set_xticks([0, 180, 360, 540, 720])
         curves.set_ylim(-1.15, 1.15)
         handles = [h for ax in (circle, curves) for h in ax.get_legend_handles_labels()[0]]
         labels = [t for ax in (circle, curves) for t in ax.get_legend_handles_labels()[1]]
-        fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=9.5)
+        fig.legend(handles, labels, loc="outside lower center", ncol=3)
         label(curves, r"$\theta$ (degrees)", None, "Periods: 720 for q, 360 for R")
     return fig

@@ -455,7 +455,9 @@ def quaternion_rotation():
     -------
     dict of str to sympy objects
         ``"hamilton"``: Eq(p q, product); ``"conjugate"``: Eq(q*, ...);
-        ``"norm"``: Eq(q q*, |q|^2); ``"sandwich"``: Eq(q (0, v) q*, expanded);
+        ``"norm"``: ``Eq(q q*, |q|^2)``; ``"sandwich"``: Eq(q (0, v) q*, expanded);
+        ``"sandwich_scalar"``, ``"sandwich_first"``: its first two entries (0, and the
+        first row of R(q) times v, collected by v_x, v_y, v_z);
         ``"sandwich_is_R"``: Eq(q (0, v) q*, (0, R(q) v)); ``"minus_q"``:
         Eq((-q) v (-q)*, q v q*); ``"half_angle"``: Eq(q v q*, R(w, theta) v).
     """
@@ -469,6 +471,8 @@ def quaternion_rotation():
         "conjugate": eq(qs, conjugate(q)),
         "norm": eq(sp.Symbol("q q^{*}"), sp.ImmutableMatrix([n2, 0, 0, 0])),
         "sandwich": eq(sp.Symbol(r"q (0, v) q^{*}"), quaternion_sandwich()),
+        "sandwich_scalar": eq(sp.Symbol(r"{[q (0, v) q^{*}]_0}"), quaternion_sandwich()[0]),
+        "sandwich_first": eq(sp.Symbol(r"{[q (0, v) q^{*}]_1}"), sp.collect(quaternion_sandwich()[1], [v_x, v_y, v_z])),
         "sandwich_is_R": eq(sp.Symbol(r"q (0, v) q^{*}"), sp.ImmutableMatrix([0, Rv])),
         "minus_q": eq(sp.Symbol(r"(-q) (0, v) (-q)^{*}"), sp.Symbol(r"q (0, v) q^{*}")),
         "half_angle": eq(sp.Symbol(r"q(\boldsymbol{\omega}, \theta)\,(0, v)\,q(\boldsymbol{\omega}, \theta)^{*}"),
