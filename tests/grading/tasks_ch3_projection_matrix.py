@@ -556,6 +556,76 @@ def center_no_check(correct):
     return camera_center
 
 
+# ---------------------------------------------------------------------------------------------
+# Task 7: vanishing points
+# ---------------------------------------------------------------------------------------------
+
+INFINITY = Section("03_projection_matrix", "sec-points-at-infinity", "Points at infinity and vanishing points")
+
+
+def _vanishing(P, d):
+    return camera.vanishing_point(P, d)[0]
+
+
+def vanishing_cases(rng):
+    for scale in (1.0, -0.5, 3.0):
+        P, R, _ = _P(rng, scale)
+        d = rng.normal(size=3)
+        d = d if abs(R[2] @ d) > 0.2 * np.linalg.norm(d) else d + R[2]
+        yield Case(args=(P, d), note=f"P times {scale:g}")
+    P, R, _ = _P(rng)
+    yield Case(args=(P, R[2]), note="the optical axis: the principal point")
+
+
+def vanishing_simple():
+    P = _simple_P(np.eye(3))
+    yield Case(args=(P, np.array([0.0, 0.0, 1.0])), note="R = I, d = the optical axis")
+    yield Case(args=(P, np.array([1.0, 0.0, 1.0])), note="R = I, d = (1, 0, 1)")
+    yield Case(args=(P, np.array([2.0, 0.0, 2.0])), note="R = I, d = (2, 0, 2): the same point")
+    yield Case(args=(_simple_P(QUARTER_X), np.array([1.0, 1.0, 1.0])), note="a quarter turn about x, d = (1, 1, 1)")
+
+
+def vanishing_parallel_cases(rng):
+    P, R, _ = _P(rng)
+    yield Case(args=(P, R[0]), note="d = r1, parallel to the image plane")
+    yield Case(args=(P, R[0] - 2.0 * R[1]), note="d in the plane of r1 and r2")
+
+
+def vanishing_parallel_simple():
+    yield Case(args=(_simple_P(np.eye(3)), np.array([1.0, 0.0, 0.0])), note="R = I, d = (1, 0, 0)")
+
+
+def vanishing_examples():
+    yield Case(args=(P_EXAMPLE, np.array([0.0, 0.0, 1.0])), note="the optical axis")
+    yield Case(args=(P_EXAMPLE, np.array([1.0, 0.0, 2.0])), note="d = (1, 0, 2)")
+    yield Case(args=(P_EXAMPLE, np.array([1.0, 0.0, 0.0])), note="parallel to the image plane raises ValueError")
+
+
+def vanishing_as_a_point(correct):
+    def vanishing_point(P, d):
+        correct(P, d)  # the same check of parallel directions
+        P = np.asarray(P, dtype=float)
+        x = P @ np.append(np.asarray(d, dtype=float), 1.0)
+        return x[:2] / x[2]
+    return vanishing_point
+
+
+def vanishing_not_divided(correct):
+    def vanishing_point(P, d):
+        correct(P, d)
+        x = np.asarray(P, dtype=float)[:, :3] @ np.asarray(d, dtype=float)
+        return x[:2]
+    return vanishing_point
+
+
+def vanishing_no_check(correct):
+    def vanishing_point(P, d):
+        x = np.asarray(P, dtype=float)[:, :3] @ np.asarray(d, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return x[:2] / x[2]
+    return vanishing_point
+
+
 TASKS = [
     Task("intrinsic_matrix", camera.intrinsic_matrix, [
         Group("random parameters", 0.75, intrinsic_cases, intrinsic_simple),
@@ -662,5 +732,20 @@ TASKS = [
                       "R C + T = 0, so C = -R^T T.", CENTRE, center_sign),
         Misconception("no check of a singular block", "A P whose left 3x3 block is singular is not a camera "
                       "and has no single centre: raise ValueError.", PMATRIX, center_no_check),
+    ]),
+    Task("vanishing_point", _vanishing, [
+        Group("random cameras and directions", 0.75, vanishing_cases, vanishing_simple),
+        Group("a direction parallel to the image plane raises ValueError", 0.25, vanishing_parallel_cases,
+              vanishing_parallel_simple),
+    ], compare=close(rtol=1e-7, atol=1e-6), examples=vanishing_examples, misconceptions=[
+        Misconception("the direction projected as a point", "Your vanishing point is the image of the point "
+                      "(d, 1); a direction is the point at infinity (d, 0), so the last column of P, which "
+                      "carries the translation, does not enter: use P[:, :3] d.", INFINITY, vanishing_as_a_point),
+        Misconception("no division by the third entry", "Your vanishing point is the first two entries of "
+                      "P (d, 0) as they are: like any homogeneous image point, divide them by the third entry.",
+                      INFINITY, vanishing_not_divided),
+        Misconception("no check of parallel directions", "A direction parallel to the image plane has its "
+                      "vanishing point at infinity (third entry 0): raise ValueError instead of returning inf "
+                      "or huge numbers.", INFINITY, vanishing_no_check),
     ]),
 ]
