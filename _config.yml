@@ -47,6 +47,10 @@ sphinx:
     # No network at build or read time: no intersphinx, MathJax served from _static/mathjax.
     intersphinx_mapping: {}
     html_show_copyright: false
+    # A member re-exported by another module (camtheory.invariants.fit_conic from conics) gets no "[source]"
+    # link of its own: following it, viewcode would give every backlink of the defining module's page the
+    # anchor prefix of whichever module it met first (frames' [docs] links pointed at camtheory.camera.*).
+    viewcode_follow_imported_members: false
     # Interactive 3-D views (self-contained vtk.js pages) are written to book/_generated/interactive while
     # the chapters execute (book/_ext/interactive_views.py names that folder to the kernels, and fails the
     # build when a page's iframe has no view).

@@ -17,8 +17,9 @@ Which pages are walked
       the API reference's "[source]" links and which are checked like any page (they are reached from those
       links, not from a navigation bar, so they are never reported as orphans);
     * ``interactive/``: the vtk.js exports, checked inside the pages that embed them;
-    * the Sphinx helpers ``genindex.html``, ``search.html`` and ``py-modindex.html`` (generated lists and a
-      JavaScript search form, no authored content); links to them are still checked;
+    * the Sphinx helpers ``genindex.html``, ``search.html``, ``py-modindex.html`` and ``_modules/index.html``
+      (generated lists and a JavaScript search form, no authored content; viewcode's list nests a ``<ul>``
+      directly in a ``<ul>``); links to them are still checked;
     * redirect stubs (a ``<meta http-equiv="refresh">`` and nothing else, like the root ``index.html`` that
       jupyter-book writes): only their target is checked.
 
@@ -102,7 +103,7 @@ CHROMIUM_FLAGS = (
     "--enable-unsafe-swiftshader",
 )
 
-HELPER_PAGES = frozenset({"genindex.html", "search.html", "py-modindex.html"})
+HELPER_PAGES = frozenset({"genindex.html", "search.html", "py-modindex.html", "_modules/index.html"})
 #: The folder of sphinx.ext.viewcode's source pages: walked, although its name starts with ``_``.
 SOURCE_DIR = "_modules"
 INTERACTIVE_DIR = "interactive"

@@ -71,6 +71,7 @@ def test_discover_pages_skips_assets_helpers_views_and_redirect_stubs(tmp_path):
         write(tmp_path / helper, "<p>helper</p>")
     # viewcode's highlighted sources are pages a reader opens from the API reference: walked.
     write(tmp_path / "_modules" / "camtheory" / "camera.html", "<p>source</p>")
+    write(tmp_path / "_modules" / "index.html", "<ul><li>camtheory</li></ul>")  # viewcode's generated list
     pages, redirects = bc.discover_pages(tmp_path)
     assert pages == ["_modules/camtheory/camera.html", "book/deep/two.html", "book/intro.html", "moved.html"]
     assert redirects == {"index.html": "book/intro.html"}
