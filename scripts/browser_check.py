@@ -13,12 +13,16 @@ Which pages are walked
     Every ``.html`` file under ``HTML_DIR`` except
 
     * files under folders whose name starts with ``_`` (``_static``, ``_sources``, ``_images``, ...): assets;
+      except ``_modules/``, the highlighted source pages of ``sphinx.ext.viewcode``, which readers open from
+      the API reference's "[source]" links and which are checked like any page (they are reached from those
+      links, not from a navigation bar, so they are never reported as orphans);
     * ``interactive/``: the vtk.js exports, checked inside the pages that embed them, and each also opened
       on its own (as a reader's "open frame in new tab" does; :meth:`BookChecker.check_view_alone`): it
       must load, draw, log no error and neither request nor name (``src``/``href`` in its DOM) anything
       outside 127.0.0.1;
-    * the Sphinx helpers ``genindex.html``, ``search.html`` and ``py-modindex.html`` (generated lists and a
-      JavaScript search form, no authored content); links to them are still checked;
+    * the Sphinx helpers ``genindex.html``, ``search.html``, ``py-modindex.html`` and ``_modules/index.html``
+      (generated lists and a JavaScript search form, no authored content; viewcode's list nests a ``<ul>``
+      directly in a ``<ul>``); links to them are still checked;
     * redirect stubs (a ``<meta http-equiv="refresh">`` and nothing else, like the root ``index.html`` that
       jupyter-book writes): only their target is checked.
 
@@ -102,7 +106,9 @@ CHROMIUM_FLAGS = (
     "--enable-unsafe-swiftshader",
 )
 
-HELPER_PAGES = frozenset({"genindex.html", "search.html", "py-modindex.html"})
+HELPER_PAGES = frozenset({"genindex.html", "search.html", "py-modindex.html", "_modules/index.html"})
+#: The folder of sphinx.ext.viewcode's source pages: walked, although its name starts with ``_``.
+SOURCE_DIR = "_modules"
 INTERACTIVE_DIR = "interactive"
 VIEWPORT = {"width": 1280, "height": 900}
 
@@ -229,7 +235,7 @@ def discover_pages(html_dir):
     for path in sorted(root.rglob("*.html")):
         rel = path.relative_to(root).as_posix()
         parts = PurePosixPath(rel).parts
-        if any(part.startswith("_") for part in parts[:-1]) or parts[0] == INTERACTIVE_DIR:
+        if (parts[0] != SOURCE_DIR and any(part.startswith("_") for part in parts[:-1])) or parts[0] == INTERACTIVE_DIR:
             continue
         if rel in HELPER_PAGES:
             continue
@@ -1355,7 +1361,7 @@ def _navigation_warnings(checker, pages, html_dir):
             if nav and target:
                 in_nav.add(target[0])
     warnings = [Problem("navigation", f"{p} is not linked from any navigation bar") for p in pages
-                if p not in in_nav and not p.startswith(f"{INTERACTIVE_DIR}/")]
+                if p not in in_nav and not p.startswith(f"{INTERACTIVE_DIR}/") and not p.startswith(SOURCE_DIR + "/")]
     views = Path(html_dir) / INTERACTIVE_DIR
     for path in sorted(views.glob("*.html")) if views.is_dir() else []:
         rel = path.relative_to(html_dir).as_posix()
