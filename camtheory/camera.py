@@ -878,7 +878,7 @@ def vanishing_point(P, d, homogeneous=False):
         |p3| |d|`` with p3 = ``P[2, :3]``.
     """
     P = as_projection_matrix(P)
-    _check_projection_rank(P)
+    _kernels.check_projection_rank(P)
     d = _unit_rows(_homogeneous_vectors(d, "d", 3))
     x = point_at_infinity(d) @ P.T  # = d @ P[:, :3].T
     if homogeneous:
@@ -1058,7 +1058,7 @@ def camera_center(P, homogeneous=False):
         at infinity (an affine camera).
     """
     P = as_projection_matrix(P)
-    _check_projection_rank(P)
+    _kernels.check_projection_rank(P)
     # The null vector: the right singular vector of the zero singular value (rank 3 leaves one).
     P = np.ldexp(P, -exponent(float(np.abs(P).max())))
     C = np.linalg.svd(P)[2][-1]
@@ -1117,7 +1117,7 @@ def back_project(P, p):
         the last row of P is not ``(0, 0, 0, p34)``).
     """
     P = as_projection_matrix(P)
-    _check_projection_rank(P)
+    _kernels.check_projection_rank(P)
     p = as_points(p, "p", dim=2)
     x = np.column_stack([p, np.ones(len(p))])
     X_plus = x @ np.linalg.pinv(P).T  # rows: P^+ x, shape (N, 4)
