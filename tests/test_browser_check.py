@@ -562,7 +562,8 @@ def test_main_exits_zero_when_the_report_is_clean(tmp_path, monkeypatch, capsys)
                 "ok": True}
 
     monkeypatch.setattr(bc, "run", fake_run)
-    assert bc.main([str(tmp_path / "html"), "--chromium", str(SCRIPT)]) == 0
+    axe = write(tmp_path / "axe.min.js", "/* a stand-in: run is faked */")  # the real one may not be installed
+    assert bc.main([str(tmp_path / "html"), "--chromium", str(SCRIPT), "--axe", str(axe)]) == 0
     assert capsys.readouterr().out.splitlines()[-1] == "browser: 1 passed, 0 failed"
     # Outputs default to siblings of the HTML folder, like _build/screenshots next to _build/html.
     assert seen["screenshots_dir"] == tmp_path / "screenshots"
