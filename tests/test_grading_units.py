@@ -606,12 +606,16 @@ def test_the_grader_process_parses_python_only_under_the_ast_lock():
     for path in sorted(folder.glob("*.py")):
         if path.name == "_child.py":  # its own process, one thread
             continue
-        for node in _ast.walk(_ast.parse(path.read_text(encoding="utf-8"))):
+        tree = _ast.parse(path.read_text(encoding="utf-8"))
+        allowed = set()  # the lines of parse_python itself, the one place that calls ast.parse
+        for fn in _ast.walk(tree):
+            if isinstance(fn, _ast.FunctionDef) and fn.name == "parse_python" and path.name == "_inspect.py":
+                allowed = set(range(fn.lineno, fn.end_lineno + 1))
+        for node in _ast.walk(tree):
             if (isinstance(node, _ast.Call) and isinstance(node.func, _ast.Attribute) and node.func.attr == "parse"
-                    and isinstance(node.func.value, _ast.Name) and node.func.value.id == "ast"):
-                inside = path.name == "_inspect.py" and node.lineno < 50  # parse_python itself
-                if not inside:
-                    direct.append(f"{path.name}:{node.lineno}")
+                    and isinstance(node.func.value, _ast.Name) and node.func.value.id == "ast"
+                    and node.lineno not in allowed):
+                direct.append(f"{path.name}:{node.lineno}")
     assert direct == []
 
 
