@@ -131,7 +131,8 @@ def test_a_submission_that_keeps_ending_workers_gets_its_own_error_row(grader, k
     stop.set()
     assert len(state["killed"]) == executors.MAX_ATTEMPTS
     assert rows[3]["status"] == "error" and "ended the worker 3 times" in rows[3]["reason"]
-    assert all(r["status"] == "graded" for i, r in enumerate(rows) if i != 3)
+    assert all(r["status"] == "graded" for i, r in enumerate(rows) if i != 3), [
+        (i, r["status"], r.get("reason")) for i, r in enumerate(rows) if i != 3 and r["status"] != "graded"]
 
 
 def test_without_a_cluster_dask_is_not_imported():
