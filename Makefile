@@ -18,7 +18,7 @@ $(STAMP): requirements.txt pyproject.toml
 venv: $(STAMP)
 
 book: $(STAMP)
-	$(VENV)/bin/jupyter-book build . -W -n --keep-going
+	$(VENV)/bin/python scripts/build_book.py . -W -n --keep-going
 	@echo "The book is in _build/html; open _build/html/index.html"
 
 test: $(STAMP)

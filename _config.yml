@@ -42,7 +42,6 @@ sphinx:
     # "[source]" links from the API reference to the highlighted code of each function (pages under _modules/).
     - sphinx.ext.viewcode
     - sphinx_exercise
-    - sphinx_proof
     - sphinx_design
   config:
     # No network at build or read time: no intersphinx, MathJax served from _static/mathjax.

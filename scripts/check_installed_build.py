@@ -8,7 +8,8 @@ the book being built, and every page must build with -W. This script proves it t
 2. makes a virtual environment, installs the pinned requirements (without ``-e .``), then
    camtheory itself from ``installed/`` as a normal, non-editable package, and deletes
    ``installed/`` so that nothing can point back at it;
-3. builds ``book/`` with ``jupyter-book build --path-output OUT -W -n --keep-going``;
+3. builds ``book/`` as ``make book`` does (scripts/build_book.py, parallel ``jupyter-book build``) with
+   ``--path-output OUT -W -n --keep-going``;
 4. checks that the build succeeded, that camtheory was imported from site-packages, that every
    iframe of the HTML has its target, and that every interactive view the chapters embed is there;
 5. grades the instructor solution of exercise 6 with the installed ``camtheory grade``, run from a
@@ -123,8 +124,8 @@ def main(argv=None):
         if "site-packages" not in where:
             failures.append(f"camtheory is imported from {where}, not from site-packages")
 
-        build = subprocess.run([venv / "bin" / "jupyter-book", "build", book, "--path-output", out,
-                                "-W", "-n", "--keep-going"], cwd=work, env=env)
+        build = subprocess.run([venv / "bin" / "python", book / "scripts" / "build_book.py", book,
+                                "--path-output", out, "-W", "-n", "--keep-going"], cwd=work, env=env)
         if build.returncode:
             failures.append(f"jupyter-book build -W -n exited with status {build.returncode}")
 

@@ -16,6 +16,13 @@ Accessibility (issue 18; checked by axe-core in scripts/browser_check.py, in lig
   role ``doc-biblioentry`` inside a ``role="list"`` that then has no list items.
 - MathJax's assistive MathML is switched on explicitly (:data:`MATHJAX_A11Y`), so every equation carries a
   hidden MathML copy that screen readers speak (served from the book's own ``_static/mathjax``).
+
+Parallel build (``make book`` reads the pages in parallel, scripts/build_book.py)
+- sphinx.ext.viewcode remembers a module a page looked up even when none of the page's objects is defined
+  there (``camtheory.images`` re-exports what its submodules define). A serial build forgets such a module
+  when it reads the next page; a parallel build does not, and would write a source page nothing links to.
+  :func:`drop_unlinked_sources` forgets them after every build, serial or parallel, so both write the same
+  pages.
 """
 
 import re
@@ -84,9 +91,36 @@ def _configure(app, config):
     config.mathjax3_config = _merge(dict(config.mathjax3_config or {}), MATHJAX_A11Y)
 
 
+def drop_unlinked_sources(modules):
+    """Forget viewcode's modules that no documented object links to (in place).
+
+    Parameters
+    ----------
+    modules : dict of str to tuple or False
+        sphinx.ext.viewcode's ``env._viewcode_modules``: module name -> ``(code, tags, used, refname)``, or
+        False for a module it could not analyse; ``used`` maps each linked object to the page documenting it.
+
+    Returns
+    -------
+    list of str
+        The names forgotten, sorted.
+    """
+    unlinked = sorted(name for name, entry in modules.items() if entry and not entry[2])
+    for name in unlinked:
+        del modules[name]
+    return unlinked
+
+
+def _drop_unlinked_sources(app, env):
+    drop_unlinked_sources(getattr(env, "_viewcode_modules", {}))
+    return []  # no page needs re-reading
+
+
 def setup(app):
     app.connect("config-inited", _configure)
     app.connect("html-page-context", _drop_repeated_scripts, priority=900)
     app.connect("html-page-context", _fix_body, priority=901)
+    # env-updated runs in the main process once every page is read (and the parallel readers are merged)
+    app.connect("env-updated", _drop_unlinked_sources)
     app.add_css_file("camtheory-a11y.css", priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
