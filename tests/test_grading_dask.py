@@ -76,19 +76,26 @@ def test_a_local_cluster_gives_the_report_of_local_processes(grader, klass, loca
 
 
 def _kill_when(client, predicate, times, stop):
-    """Kill the worker process (SIGKILL) whose running tasks match `predicate`, up to `times` times."""
+    """Kill the worker process (SIGKILL) that runs a task matching `predicate`, up to `times` times.
+
+    A task runs once it has told the scheduler it started; a task merely handed to a worker waits there.
+    """
     killed = []
+
+    def running(key):
+        return predicate(key) and client.get_metadata(key, default=None) == executors.STARTED
 
     def loop():
         while len(killed) < times and not stop.is_set():
             try:
                 processing = client.processing()
                 pids = client.run(os.getpid)
+                targets = [worker for worker, keys in processing.items() if any(running(k) for k in keys)]
             except Exception:
                 time.sleep(0.2)
                 continue
-            for worker, keys in processing.items():
-                if any(predicate(k) for k in keys) and worker in pids:
+            for worker in targets:
+                if worker in pids:
                     try:
                         os.kill(pids[worker], signal.SIGKILL)
                         killed.append(worker)
@@ -133,6 +140,45 @@ def test_a_submission_that_keeps_ending_workers_gets_its_own_error_row(grader, k
     assert rows[3]["status"] == "error" and "ended the worker 3 times" in rows[3]["reason"]
     assert all(r["status"] == "graded" for i, r in enumerate(rows) if i != 3), [
         (i, r["status"], r.get("reason")) for i, r in enumerate(rows) if i != 3 and r["status"] != "graded"]
+
+
+@pytest.mark.parametrize("resends", [executors.MAX_RESENDS, 0])
+def test_a_submission_waiting_on_a_dying_worker_is_not_charged_for_it(grader, klass, monkeypatch, resends):
+    # One worker, two submissions: the scheduler hands both to it, so the second waits there while the first
+    # (slow) runs and is killed. Only the first started: with one attempt allowed, it alone gets an error row;
+    # the second is sent again for free and graded (unless no free resend is allowed).
+    monkeypatch.setattr(executors, "MAX_ATTEMPTS", 1)
+    monkeypatch.setattr(executors, "MAX_RESENDS", resends)
+    stop, state = threading.Event(), {}
+    pair = [klass[3], klass[4]]
+
+    def on_client(client):
+        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith("grade-0-"), 1, stop)
+
+    rows = grader.grade_many(pair, executor=lambda g, items: executors.dask(g, items, cluster="local:1",
+                                                                           on_client=on_client))
+    stop.set()
+    assert len(state["killed"]) == 1
+    assert rows[0]["status"] == "error" and "ended the worker once" in rows[0]["reason"], rows[0].get("reason")
+    if resends:
+        assert rows[1]["status"] == "graded", rows[1].get("reason")
+    else:
+        assert rows[1]["status"] == "error" and "lost once before it started" in rows[1]["reason"], rows[1]
+
+
+def test_a_task_says_it_started_before_the_submission_runs(grader, klass, monkeypatch):
+    calls = []
+
+    class Client:
+        def set_metadata(self, key, value):
+            calls.append((key, value))
+
+    import distributed
+
+    monkeypatch.setattr(distributed, "get_client", lambda: Client())
+    monkeypatch.setattr(grader, "grade", lambda path, *a, **k: calls.append(("graded", path.name)) or {})
+    executors.grade_bytes(grader, b"{}", "s.ipynb", "ch1_pinhole", None, None, "grade-7-1")
+    assert calls == [("grade-7-1", executors.STARTED), ("graded", "s.ipynb")]
 
 
 def test_without_a_cluster_dask_is_not_imported():

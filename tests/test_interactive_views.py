@@ -85,7 +85,8 @@ def test_missing_iframe_targets_are_found(tmp_path):
 def test_a_missing_view_is_a_build_warning(monkeypatch, tmp_path):
     warnings = []
     monkeypatch.setattr(ext, "logger", SimpleNamespace(warning=lambda msg, **kw: warnings.append((msg, kw))))
-    app = SimpleNamespace(builder=SimpleNamespace(format="html"), outdir=str(_site(tmp_path)))
+    app = SimpleNamespace(builder=SimpleNamespace(format="html"), outdir=str(_site(tmp_path)), confdir=str(tmp_path),
+                          config=SimpleNamespace(html_extra_path=[]))
     ext._check_iframes(app, None)
     assert len(warnings) == 2 and "gone.html" in warnings[0][0] and warnings[0][1]["subtype"] == "iframe"
     warnings.clear()
@@ -122,3 +123,20 @@ def test_a_missing_view_fails_a_sphinx_build_with_W(monkeypatch, tmp_path):
     (named / "view.html").write_text("<html></html>")  # what a chapter's figure would have written
     assert build_main([str(src), str(tmp_path / "out2"), "-W", "-q", "-b", "html"]) == 0
     assert (tmp_path / "out2" / "interactive" / "view.html").is_file()
+    # A view no page embeds any more (a chapter stopped drawing it) is left out of the build and deleted.
+    (named / "stale.html").write_text("<html></html>")
+    assert build_main([str(src), str(tmp_path / "out3"), "-W", "-q", "-b", "html"]) == 0
+    assert sorted(p.name for p in (tmp_path / "out3" / "interactive").iterdir()) == ["view.html"]
+    assert not (named / "stale.html").exists() and (named / "view.html").is_file()
+
+
+def test_a_view_only_linked_to_is_still_referenced(tmp_path):
+    site = tmp_path / "site"
+    (site / "interactive").mkdir(parents=True)
+    (site / "book").mkdir()
+    for name in ("embedded", "linked", "stale"):
+        (site / "interactive" / f"{name}.html").write_text(f'<a href="{name}.html">itself</a>')
+    (site / "book" / "page.html").write_text('<iframe src="../interactive/embedded.html"></iframe>'
+                                             '<a href="/interactive/linked.html#top">open alone</a>'
+                                             '<a href="https://example.org/interactive/stale.html">elsewhere</a>')
+    assert [p.name for p in ext.unreferenced_views(site)] == ["stale.html"]

@@ -8,6 +8,9 @@
 - At ``build-finished`` every ``<iframe src=...>`` of the HTML output that points into the build
   must name a file that exists. A missing one is a warning, so that ``-W`` fails the build instead
   of publishing a page whose view answers 404.
+- Then every view in the build that no page embeds or links to is deleted, from the build and from the
+  views folder: a chapter that stops drawing a view leaves no stale copy behind (a reader could still open it
+  by its address, and nothing would check it against the book).
 """
 
 import os
@@ -35,13 +38,14 @@ def views_dir(confdir, html_extra_path):
 class _IframeSources(HTMLParser):
     def __init__(self):
         super().__init__()
-        self.sources = []
+        self.sources, self.links = [], []
 
     def handle_starttag(self, tag, attrs):
-        if tag == "iframe":
-            src = dict(attrs).get("src")
-            if src:
-                self.sources.append(src)
+        attrs = dict(attrs)
+        if tag == "iframe" and attrs.get("src"):
+            self.sources.append(attrs["src"])
+        elif tag == "a" and attrs.get("href"):
+            self.links.append(attrs["href"])
 
 
 def iframe_sources(html):
@@ -49,6 +53,29 @@ def iframe_sources(html):
     parser = _IframeSources()
     parser.feed(html)
     return parser.sources
+
+
+def _local_target(outdir, page, url):
+    """The file inside the build that `url` (found on `page`) names, or None for another host or no path."""
+    parts = urlsplit(url)
+    if parts.scheme or parts.netloc or not parts.path:
+        return None
+    path = unquote(parts.path)
+    return (outdir / path.lstrip("/") if path.startswith("/") else page.parent / path).resolve()
+
+
+def unreferenced_views(outdir):
+    """The views in the build's ``interactive`` folder that no page (outside that folder) embeds or links to."""
+    outdir = Path(outdir).resolve()
+    views = outdir / VIEWS
+    used = set()
+    for page in outdir.rglob("*.html"):
+        if page.parent == views:
+            continue
+        parser = _IframeSources()
+        parser.feed(page.read_text(encoding="utf-8", errors="replace"))
+        used.update(_local_target(outdir, page, url) for url in parser.sources + parser.links)
+    return sorted(view for view in views.glob("*.html") if view.resolve() not in used)
 
 
 def missing_iframe_targets(outdir):
@@ -61,12 +88,8 @@ def missing_iframe_targets(outdir):
     missing = []
     for page in sorted(outdir.rglob("*.html")):
         for src in iframe_sources(page.read_text(encoding="utf-8", errors="replace")):
-            parts = urlsplit(src)
-            if parts.scheme or parts.netloc or not parts.path:
-                continue
-            path = unquote(parts.path)
-            target = outdir / path.lstrip("/") if path.startswith("/") else page.parent / path
-            if not target.is_file():
+            target = _local_target(outdir, page, src)
+            if target is not None and not target.is_file():
                 missing.append((page.relative_to(outdir).as_posix(), src))
     return missing
 
@@ -87,6 +110,12 @@ def _check_iframes(app, exception):
     for page, src in missing_iframe_targets(app.outdir):
         logger.warning(f"{page}: the iframe's target {src!r} is not in the build (the interactive view was not "
                        f"written to ${INTERACTIVE_DIR_ENV})", type="camtheory", subtype="iframe")
+    source = views_dir(app.confdir, app.config.html_extra_path)
+    for view in unreferenced_views(app.outdir):
+        logger.info(f"interactive view {view.name}: no page embeds it any more; deleted")
+        view.unlink()
+        if source is not None:
+            (source / view.name).unlink(missing_ok=True)
 
 
 def setup(app):

@@ -10,26 +10,37 @@ On Dask the grader (the hidden tests with every reference and misconception
 answer already computed) travels to the workers once, scattered to all of
 them; each task then carries only one submission's bytes and its
 instructor-decided exercise. Workers need camtheory, numpy and sympy
-installed, not the course folder. A worker that dies in the middle of a
-submission costs a retry on another worker; a submission that ends
-workers ``MAX_ATTEMPTS`` times gets an error row of its own. When every
-worker that held the grader has died (a restarted worker starts empty), the
-grader is scattered again, and the submissions cancelled for the lost copy
-are resent without using an attempt. Dask is
-imported only here, and only when a cluster is asked for.
+installed, not the course folder.
+
+Faults are charged to the submission that caused them, and to no other. A
+task tells the scheduler that it has started (:func:`grade_bytes` sets the
+task's metadata) before any of its submission runs. When a worker dies,
+every submission that had started there uses one of its ``MAX_ATTEMPTS``
+attempts and is sent again; one that ends workers ``MAX_ATTEMPTS`` times
+gets an error row of its own. A submission that was only waiting on the
+dead worker (the scheduler hands a worker more than it runs at once) is
+sent again without using an attempt, at most ``MAX_RESENDS`` times. When
+every worker that held the grader has died (a restarted worker starts
+empty), the grader is scattered again. Dask is imported only here, and only
+when a cluster is asked for.
 """
 
 import sys
 import tempfile
-from concurrent.futures import CancelledError, ThreadPoolExecutor, as_completed
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from camtheory.grading.intake import IntakeError, open_regular
 
-#: Times a submission is sent to a worker before its row says it keeps ending workers.
+#: Deaths of a worker while it graded the submission, before its row says it keeps ending workers.
 MAX_ATTEMPTS = 3
-#: Times the grader is sent again when every worker holding it has died, before such losses count as attempts.
+#: Times a submission is sent again because it was lost before it started (its worker died, its grader copy
+#: was lost), before its row says it could not be graded.
+MAX_RESENDS = 20
+#: Times the grader is scattered again when every worker holding it has died.
 MAX_RESCATTERS = 20
+#: What a task sets as its metadata on the scheduler when it starts.
+STARTED = "started"
 
 
 def local(grader, items, jobs=1):
@@ -52,8 +63,16 @@ def _grade(grader, item):
                         decided_by=item.get("decided_by"))
 
 
-def grade_bytes(grader, data, name, exercise, student, decided_by):
-    """On a worker: grade one submission sent as bytes, as if it were the file `name`."""
+def grade_bytes(grader, data, name, exercise, student, decided_by, key=None):
+    """On a worker: grade one submission sent as bytes, as if it were the file `name`.
+
+    With `key` (the task's key), the task first tells the scheduler that it has started, and waits for the
+    answer, so that a worker's death during the grading is charged to this submission (and only then).
+    """
+    if key is not None:
+        from distributed import get_client
+
+        get_client().set_metadata(key, STARTED)  # cleaned up by the scheduler when the task is forgotten
     with tempfile.TemporaryDirectory(prefix="camtheory-worker-") as tmp:
         path = Path(tmp) / Path(name).name
         path.write_bytes(data)
@@ -75,6 +94,18 @@ def _register_hidden_tests(grader):
         module = sys.modules.get(f"camtheory_hidden_tests.{Path(ex.path).stem}")
         if module is not None:
             cloudpickle.register_pickle_by_value(module)
+
+
+def _times(n):
+    return "once" if n == 1 else f"{n} times"
+
+
+def _started(client, key):
+    """Whether the task `key` told the scheduler it had started (False when the scheduler cannot say)."""
+    try:
+        return client.get_metadata(key, default=None) == STARTED
+    except Exception:  # the scheduler itself is gone: the run ends with the client anyway
+        return False
 
 
 def parse_cluster(text):
@@ -124,14 +155,15 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
             if on_client is not None:
                 on_client(client)
             shared = client.scatter(grader, broadcast=True, hash=False)
-            futures, attempts = {}, {}
+            futures = {}
+            sends, attempts, resends = {}, {}, {}  # per submission: tasks sent; deaths charged; sent again free
 
             def submit(i):
                 item = items[i]
-                attempts[i] = attempts.get(i, 0) + 1
+                sends[i] = sends.get(i, 0) + 1
+                key = f"grade-{i}-{sends[i]}"
                 future = client.submit(grade_bytes, shared, item["data"], item["name"], item["exercise"],
-                                       item.get("student"), item.get("decided_by"), pure=False,
-                                       key=f"grade-{i}-{attempts[i]}")
+                                       item.get("student"), item.get("decided_by"), key, pure=False, key=key)
                 futures[future] = i
                 return future
 
@@ -165,18 +197,23 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
                     row = future.result()
                 except Exception as exc:  # the worker died, or the task could not run there
                     if shared.status != "finished" and rescattered < MAX_RESCATTERS:
-                        # Every worker that held the grader died (restarted workers start empty): send it
-                        # again. A submission cancelled for that lost copy was not at fault: no attempt used.
+                        # Every worker that held the grader died (restarted workers start empty): send it again.
                         rescattered += 1
                         shared = client.scatter(grader, broadcast=True, hash=False)
-                        if isinstance(exc, CancelledError):
-                            attempts[i] -= 1
-                    if attempts[i] < MAX_ATTEMPTS:
+                    if _started(client, future.key):
+                        attempts[i] = attempts.get(i, 0) + 1
+                    else:  # lost while it waited: not its fault
+                        resends[i] = resends.get(i, 0) + 1
+                    if attempts.get(i, 0) < MAX_ATTEMPTS and resends.get(i, 0) <= MAX_RESENDS:
                         queue.add(submit(i))
                         continue
-                    row = grader.error_row(items[i]["path"], items[i]["exercise"],
-                                           f"grading this submission ended the worker {attempts[i]} times "
-                                           f"({type(exc).__name__}); it was not graded")
+                    if attempts.get(i, 0) >= MAX_ATTEMPTS:
+                        reason = (f"grading this submission ended the worker {_times(attempts[i])} "
+                                  f"({type(exc).__name__}); it was not graded")
+                    else:
+                        reason = (f"this submission was lost {_times(resends[i])} before it started "
+                                  f"({type(exc).__name__}: its workers died or left); it was not graded")
+                    row = grader.error_row(items[i]["path"], items[i]["exercise"], reason)
                 items[i].pop("data", None)
                 yield i, row
                 yield from feed(1)
