@@ -41,6 +41,24 @@ MAX_RESENDS = 20
 MAX_RESCATTERS = 20
 #: What a task sets as its metadata on the scheduler when it starts.
 STARTED = "started"
+#: Dask settings of every run. Our own retries count each submission's attempts (the scheduler's
+#: allowed-failures 0: it gives up on a task at the first death and tells us), and a worker is handed about one
+#: submission per thread at a time (worker-saturation), so few wait behind the one that runs.
+RUN_CONFIG = {
+    "distributed.scheduler.allowed-failures": 0,
+    "distributed.scheduler.worker-saturation": 1.0,
+    "logging.distributed": "error",
+}
+#: Settings of the workers that ``--cluster local:N`` starts, which share the machine with the sandboxes they
+#: run: no statistical profiler (it samples every thread of a worker every 10 ms; nobody reads it here), and the
+#: system and memory monitors run less often. On a cluster of your own, the same keys go in the workers'
+#: Dask configuration (exercises/README.md).
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.admin.system-monitor.disk": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+}
 
 
 def local(grader, items, jobs=1):
@@ -141,10 +159,7 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
         grader.prepare(ex)  # every answer computed here, once, before the grader travels
     _register_hidden_tests(grader)
     own = None
-    # Our own retries count the attempts of each submission (allowed-failures 0), and each worker holds only
-    # the submission it runs (worker-saturation 1.0), so a worker's death costs nobody else an attempt.
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0, "distributed.scheduler.worker-saturation": 1.0,
-                          "logging.distributed": "error"}):
+    with dask.config.set({**RUN_CONFIG, **(LOCAL_CLUSTER_CONFIG if cluster is not None else {})}):
         if cluster is not None:
             own = LocalCluster(n_workers=parse_cluster(cluster), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=40)
