@@ -181,6 +181,19 @@ def test_a_task_says_it_started_before_the_submission_runs(grader, klass, monkey
     assert calls == [("grade-7-1", executors.STARTED), ("graded", "s.ipynb")]
 
 
+def test_the_workers_of_a_local_cluster_run_without_the_profiler(grader):
+    seen = {}
+
+    def on_client(client):
+        import dask
+
+        seen.update(client.run(lambda: {k: dask.config.get(k) for k in executors.LOCAL_CLUSTER_CONFIG}))
+
+    assert list(executors.dask(grader, [], cluster="local:1", on_client=on_client)) == []
+    assert len(seen) == 1 and list(seen.values()) == [executors.LOCAL_CLUSTER_CONFIG]
+    assert executors.LOCAL_CLUSTER_CONFIG["distributed.worker.profile.enabled"] is False
+
+
 def test_without_a_cluster_dask_is_not_imported():
     import subprocess
     import sys
