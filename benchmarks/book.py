@@ -3,9 +3,10 @@
 The repository is copied to a temporary folder first (by default the committed
 tree, ``git archive HEAD``; or the working tree as it is), so the one-line
 change never touches the shared working tree, and the book is built into a
-private ``--path-output`` folder next to the copy::
+private ``--path-output`` folder next to the copy, the way ``make book`` builds it (jupyter-book's build with
+the pages read and executed in parallel, ``scripts/build_book.py``)::
 
-    jupyter-book build COPY --path-output OUT -W -n --keep-going
+    python COPY/scripts/build_book.py COPY --path-output OUT -W -n --keep-going
 
 with ``PYVISTA_OFF_SCREEN=true`` and ``PYTHONPATH=COPY``, so that the chapters
 import the copied camtheory (and its figures write their interactive pages
@@ -82,8 +83,8 @@ def _check_copy_is_imported(src, env):
 
 
 def _build(src, out, env, log):
-    jb = Path(sys.executable).with_name("jupyter-book")
-    cmd = [str(jb), "build", str(src), "--path-output", str(out), "-W", "-n", "--keep-going"]
+    cmd = [sys.executable, str(Path(src) / "scripts" / "build_book.py"), str(src), "--path-output", str(out),
+           "-W", "-n", "--keep-going"]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=src, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     dt = time.perf_counter() - t0
