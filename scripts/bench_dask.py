@@ -59,8 +59,9 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="camtheory-bench-dask-") as tmp:
         folder = Path(tmp)
         paths = build_submissions(folder, args.n)
+        paths_of_a_pair = ((local_runs, "local", ("--jobs", "2")), (dask_runs, "dask", ("--cluster", "local:2")))
         for k in range(args.pairs):
-            for runs, name, how in ((local_runs, "local", ("--jobs", "2")), (dask_runs, "dask", ("--cluster", "local:2"))):
+            for runs, name, how in paths_of_a_pair:
                 report = folder / f"{name}-{k}.json"
                 rc, seconds = grade(paths, report, *how)
                 rcs.append(rc)

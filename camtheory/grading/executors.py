@@ -51,8 +51,8 @@ RUN_CONFIG = {
 }
 #: Settings of the workers that ``--cluster local:N`` starts, which share the machine with the sandboxes they
 #: run: no statistical profiler (it samples every thread of a worker every 10 ms; nobody reads it here), and the
-#: system and memory monitors and the event loops' health check (every 20 ms) run less often. On a cluster of your own, the same keys go in the workers'
-#: Dask configuration (exercises/README.md).
+#: system and memory monitors and the event loops' health check (every 20 ms) run less often. On a cluster of
+#: your own, the same keys go in the workers' Dask configuration (exercises/README.md).
 LOCAL_CLUSTER_CONFIG = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.system-monitor.interval": "2s",
