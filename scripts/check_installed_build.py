@@ -45,10 +45,11 @@ CHECK = """
 import json, sys
 from pathlib import Path
 sys.path.insert(0, sys.argv[2])
-from interactive_views import iframe_sources, missing_iframe_targets
+from interactive_views import missing_iframe_targets, page_urls
 html = Path(sys.argv[1])
-embedded = sorted({src for page in html.rglob("*.html") for src in iframe_sources(page.read_text(errors="replace"))})
-print(json.dumps({"missing": missing_iframe_targets(html), "embedded": embedded,
+pages = page_urls(html)
+embedded = sorted({src for _page, sources, _links in pages for src in sources})
+print(json.dumps({"missing": missing_iframe_targets(html, pages), "embedded": embedded,
                   "views": sorted(p.name for p in (html / "interactive").glob("*.html"))}))
 """
 

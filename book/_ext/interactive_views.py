@@ -55,6 +55,16 @@ def iframe_sources(html):
     return parser.sources
 
 
+def page_urls(outdir):
+    """``(page, iframe sources, link targets)`` of every HTML file under `outdir`, sorted, each read once."""
+    scanned = []
+    for page in sorted(Path(outdir).rglob("*.html")):
+        parser = _IframeSources()
+        parser.feed(page.read_text(encoding="utf-8", errors="replace"))
+        scanned.append((page, parser.sources, parser.links))
+    return scanned
+
+
 def _local_target(outdir, page, url):
     """The file inside the build that `url` (found on `page`) names, or None for another host or no path."""
     parts = urlsplit(url)
@@ -64,30 +74,31 @@ def _local_target(outdir, page, url):
     return (outdir / path.lstrip("/") if path.startswith("/") else page.parent / path).resolve()
 
 
-def unreferenced_views(outdir):
-    """The views in the build's ``interactive`` folder that no page (outside that folder) embeds or links to."""
-    outdir = Path(outdir).resolve()
+def unreferenced_views(outdir, pages=None):
+    """The views in the build's ``interactive`` folder that no page (outside that folder) embeds or links to.
+
+    `pages` is :func:`page_urls` of `outdir`, when the caller has it already.
+    """
+    outdir = Path(outdir)
     views = outdir / VIEWS
     used = set()
-    for page in outdir.rglob("*.html"):
-        if page.parent == views:
-            continue
-        parser = _IframeSources()
-        parser.feed(page.read_text(encoding="utf-8", errors="replace"))
-        used.update(_local_target(outdir, page, url) for url in parser.sources + parser.links)
+    for page, sources, links in page_urls(outdir) if pages is None else pages:
+        if page.parent != views:
+            used.update(_local_target(outdir, page, url) for url in sources + links)
     return sorted(view for view in views.glob("*.html") if view.resolve() not in used)
 
 
-def missing_iframe_targets(outdir):
+def missing_iframe_targets(outdir, pages=None):
     """``(page, src)`` for every iframe of the HTML files under `outdir` whose target file is missing.
 
     Only targets inside the build are checked: a ``src`` with a scheme or a host
-    (``https://...``, ``//host/...``) is not the build's to serve.
+    (``https://...``, ``//host/...``) is not the build's to serve. `pages` is :func:`page_urls` of
+    `outdir`, when the caller has it already.
     """
     outdir = Path(outdir)
     missing = []
-    for page in sorted(outdir.rglob("*.html")):
-        for src in iframe_sources(page.read_text(encoding="utf-8", errors="replace")):
+    for page, sources, _links in page_urls(outdir) if pages is None else pages:
+        for src in sources:
             target = _local_target(outdir, page, src)
             if target is not None and not target.is_file():
                 missing.append((page.relative_to(outdir).as_posix(), src))
@@ -107,11 +118,12 @@ def _name_views_dir(app, config):
 def _check_iframes(app, exception):
     if exception is not None or app.builder.format != "html":
         return
-    for page, src in missing_iframe_targets(app.outdir):
+    pages = page_urls(app.outdir)  # every page parsed once, for both checks
+    for page, src in missing_iframe_targets(app.outdir, pages):
         logger.warning(f"{page}: the iframe's target {src!r} is not in the build (the interactive view was not "
                        f"written to ${INTERACTIVE_DIR_ENV})", type="camtheory", subtype="iframe")
     source = views_dir(app.confdir, app.config.html_extra_path)
-    for view in unreferenced_views(app.outdir):
+    for view in unreferenced_views(app.outdir, pages):
         logger.info(f"interactive view {view.name}: no page embeds it any more; deleted")
         view.unlink()
         if source is not None:
