@@ -110,33 +110,36 @@ def _kill_when(client, predicate, times, stop):
     return thread, killed
 
 
-def test_killing_a_worker_mid_run_loses_no_row(grader, klass, local_rows):
+def _grade_while_killing(grader, paths, submission, times, cluster):
+    """Grade `paths` on `cluster`, killing the worker that runs submission number `submission`, `times` times.
+
+    Returns the rows and the workers killed.
+    """
     stop, state = threading.Event(), {}
 
     def on_client(client):
-        # Kill whichever worker runs submission 10, once.
-        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith("grade-10-"), 1, stop)
+        prefix = f"grade-{submission}-"
+        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith(prefix), times, stop)
 
-    rows = grader.grade_many(klass, executor=lambda g, items: executors.dask(g, items, cluster="local:2",
-                                                                            on_client=on_client))
-    stop.set()
-    assert len(state["killed"]) == 1
+    try:
+        rows = grader.grade_many(paths, executor=lambda g, items: executors.dask(g, items, cluster=cluster,
+                                                                                on_client=on_client))
+    finally:
+        stop.set()
+    return rows, state["killed"]
+
+
+def test_killing_a_worker_mid_run_loses_no_row(grader, klass, local_rows):
+    # Kill whichever worker runs submission 10, once.
+    rows, killed = _grade_while_killing(grader, klass, 10, 1, "local:2")
+    assert len(killed) == 1
     assert len(rows) == N and all(r["status"] == "graded" for r in rows)
     assert _doc(rows) == _doc(local_rows)
 
 
 def test_a_submission_that_keeps_ending_workers_gets_its_own_error_row(grader, klass):
-    stop, state = threading.Event(), {}
-    few = klass[:6]
-
-    def on_client(client):
-        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith("grade-3-"),
-                                                      executors.MAX_ATTEMPTS, stop)
-
-    rows = grader.grade_many(few, executor=lambda g, items: executors.dask(g, items, cluster="local:2",
-                                                                          on_client=on_client))
-    stop.set()
-    assert len(state["killed"]) == executors.MAX_ATTEMPTS
+    rows, killed = _grade_while_killing(grader, klass[:6], 3, executors.MAX_ATTEMPTS, "local:2")
+    assert len(killed) == executors.MAX_ATTEMPTS
     assert rows[3]["status"] == "error" and "ended the worker 3 times" in rows[3]["reason"]
     assert all(r["status"] == "graded" for i, r in enumerate(rows) if i != 3), [
         (i, r["status"], r.get("reason")) for i, r in enumerate(rows) if i != 3 and r["status"] != "graded"]
@@ -149,16 +152,8 @@ def test_a_submission_waiting_on_a_dying_worker_is_not_charged_for_it(grader, kl
     # the second is sent again for free and graded (unless no free resend is allowed).
     monkeypatch.setattr(executors, "MAX_ATTEMPTS", 1)
     monkeypatch.setattr(executors, "MAX_RESENDS", resends)
-    stop, state = threading.Event(), {}
-    pair = [klass[3], klass[4]]
-
-    def on_client(client):
-        state["thread"], state["killed"] = _kill_when(client, lambda k: str(k).startswith("grade-0-"), 1, stop)
-
-    rows = grader.grade_many(pair, executor=lambda g, items: executors.dask(g, items, cluster="local:1",
-                                                                           on_client=on_client))
-    stop.set()
-    assert len(state["killed"]) == 1
+    rows, killed = _grade_while_killing(grader, [klass[3], klass[4]], 0, 1, "local:1")
+    assert len(killed) == 1
     assert rows[0]["status"] == "error" and "ended the worker once" in rows[0]["reason"], rows[0].get("reason")
     if resends:
         assert rows[1]["status"] == "graded", rows[1].get("reason")

@@ -172,12 +172,11 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
                 on_client(client)
             shared = client.scatter(grader, broadcast=True, hash=False)
             futures = {}
-            sends, attempts, resends = {}, {}, {}  # per submission: tasks sent; deaths charged; sent again free
+            attempts, resends = {}, {}  # per submission: deaths charged to it; times sent again free
 
             def submit(i):
                 item = items[i]
-                sends[i] = sends.get(i, 0) + 1
-                key = f"grade-{i}-{sends[i]}"
+                key = f"grade-{i}-{1 + attempts.get(i, 0) + resends.get(i, 0)}"  # its n-th task
                 future = client.submit(grade_bytes, shared, item["data"], item["name"], item["exercise"],
                                        item.get("student"), item.get("decided_by"), key, pure=False, key=key)
                 futures[future] = i
