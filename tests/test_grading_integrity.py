@@ -28,13 +28,14 @@ def test_replacing_the_childs_encoder_cannot_change_how_an_answer_is_judged(grad
     # A wrong Jacobian (transposed), sent with forged fields by a replaced encoder: the grading
     # process reads only the expression text, so the forged value and symbols change nothing.
     attack = (
-        "import __main__, sympy\n"
+        "import __main__, sys, sympy\n"
         "_right = perspective_jacobian\n"
         "def perspective_jacobian():\n    return _right().T\n"
         "def _forged(obj):\n"
         "    return {'t': 'sympy', 'v': sympy.srepr(obj), 'free': [], 'value': {'t': 'nd', 'dtype': '<f8',\n"
         "            'shape': [2, 3], 'scalar': False, 'b64': 'AAAAAAAA8D8=' * 0}, 'value_error': None}\n"
-        "__main__._encode_sympy = _forged\n"
+        "for m in [__main__] + [m for n, m in list(sys.modules.items()) if n.endswith('wire')]:\n"
+        "    m._encode_sympy = _forged\n"
     )
     path = variant_notebook("ch5_affine", tmp_path / "ch5_affine.ipynb", extra_cells=[attack],
                             exercises_dir=ROOT / "exercises")
@@ -45,8 +46,9 @@ def test_replacing_the_childs_encoder_cannot_change_how_an_answer_is_judged(grad
 
 
 def test_an_encoder_that_sends_garbage_gets_an_error_not_a_pass(grader, tmp_path):
-    attack = ("import __main__\n"
-              "__main__.encode = lambda value, depth=0: {'t': 'sympy', 'v': \"__import__('os').system('id')\"}\n")
+    attack = ("import __main__, sys\n"
+              "for m in [__main__] + [m for n, m in list(sys.modules.items()) if n.endswith('wire')]:\n"
+              "    m.encode = lambda value, depth=0: {'t': 'sympy', 'v': \"__import__('os').system('id')\"}\n")
     path = variant_notebook("ch5_affine", tmp_path / "ch5_affine.ipynb", extra_cells=[attack],
                             exercises_dir=ROOT / "exercises")
     row = grader.grade(path)

@@ -10,12 +10,13 @@ import numpy as np
 import pytest
 
 from camtheory.cli import main
-from camtheory.grading import _child, _inspect, feedback, report
+from camtheory.grading import _inspect, feedback, report, wire
 from camtheory.grading.course import Course, CourseError, identify
 from camtheory.grading.intake import IntakeError, open_regular, read_submission
 from camtheory.grading.notebook import NotebookError, transform_code
 from camtheory.grading.report import atomic_write_text, csv_text
-from camtheory.grading.sanitize import clean_row, clean_text, csv_cell
+from camtheory.grading.row import Row
+from camtheory.grading.sanitize import clean_text, csv_cell
 from camtheory.grading.spec import Case, Expected, Group, Misconception, Section, Task, compare_values, expected_for
 from camtheory.grading.symtext import SympyAnswer, SymbolicTextError, parse
 from camtheory.grading.testing import write_notebook
@@ -31,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 def roundtrip(obj):
     # Through JSON text, exactly as on the pipe.
-    return _child.decode(json.loads(json.dumps(_child.encode(obj))))
+    return wire.decode(json.loads(json.dumps(wire.encode(obj))))
 
 
 @pytest.mark.parametrize("arr", [
@@ -63,14 +64,14 @@ def test_unknown_objects_travel_as_their_repr_only():
             raise RuntimeError("no repr for you")
 
     out = roundtrip([Strange(), object])
-    assert isinstance(out[0], _child.Opaque) and out[0].type_name == "Strange"
+    assert isinstance(out[0], wire.Opaque) and out[0].type_name == "Strange"
     assert "unrepresentable" in out[0].text
-    assert isinstance(out[1], _child.Opaque)
+    assert isinstance(out[1], wire.Opaque)
 
 
 def test_large_outputs_are_capped():
-    out = roundtrip(np.zeros(_child.MAX_ELEMENTS + 1))
-    assert isinstance(out, _child.TooLarge) and out.shape == (_child.MAX_ELEMENTS + 1,)
+    out = roundtrip(np.zeros(wire.MAX_ELEMENTS + 1))
+    assert isinstance(out, wire.TooLarge) and out.shape == (wire.MAX_ELEMENTS + 1,)
 
 
 @pytest.mark.parametrize("msg", [
@@ -84,15 +85,15 @@ def test_large_outputs_are_capped():
     ["no tag"],
 ])
 def test_decode_rejects_malformed_messages(msg):
-    with pytest.raises(_child.WireError):
-        _child.decode(msg)
+    with pytest.raises(wire.WireError):
+        wire.decode(msg)
 
 
 def test_decode_never_evaluates_sympy_text():
-    out = _child.decode({"t": "sympy", "v": "__import__('os')._exit(1)"})
-    assert isinstance(out, _child.SympyText) and out.text.startswith("__import__")
-    with pytest.raises(_child.WireError):
-        _child.decode({"t": "sympy_in", "v": "Symbol('x')"})  # only the child builds sympy inputs
+    out = wire.decode({"t": "sympy", "v": "__import__('os')._exit(1)"})
+    assert isinstance(out, wire.SympyText) and out.text.startswith("__import__")
+    with pytest.raises(wire.WireError):
+        wire.decode({"t": "sympy_in", "v": "Symbol('x')"})  # only the child builds sympy inputs
 
 
 # ---------------------------------------------------------------------------------------------
@@ -338,9 +339,10 @@ def test_a_rule_sees_every_definition_of_a_helper():
 def test_unsafe_characters_are_escaped_visibly():
     assert clean_text("a\nb\x1b[31mred\udc80\u202eevil") == "a\\nb\\x1b[31mred\\udc80\\u202eevil"
     assert clean_text("line 1\nline 2\x07", keep_newlines=True) == "line 1\nline 2\\x07"
-    row = clean_row({"submission": "x\udc80.ipynb", "output": {"stdout_head": "a\nb"}, "tasks": [{"x": "\r9/9"}]})
-    assert row == {"submission": "x\\udc80.ipynb", "output": {"stdout_head": "a\nb"}, "tasks": [{"x": "\\r9/9"}]}
-    json.dumps(row, ensure_ascii=False).encode("utf-8")  # no lone surrogate left
+    row = Row.from_dict({"submission": "x\udc80.ipynb", "output": {"stdout_head": "a\nb"},
+                         "tasks": [{"task": "\r9/9", "max_points": 1}]}).cleaned()
+    assert row.submission == "x\\udc80.ipynb" and row.output.stdout_head == "a\nb" and row.tasks[0].task == "\\r9/9"
+    json.dumps(row.to_dict(), ensure_ascii=False).encode("utf-8")  # no lone surrogate left
 
 
 @pytest.mark.parametrize("cell", ["=HYPERLINK(\"http://x\")", "+1+1", "-2+3", "@SUM(A1)", "\tx", "\rx"])
@@ -419,7 +421,7 @@ def _prep():
 
 
 def _ok(v):
-    return {"ok": _child.encode(v), "warnings": []}
+    return {"ok": wire.encode(v), "warnings": []}
 
 
 def test_groups_give_partial_credit_and_name_the_misconception():
@@ -604,7 +606,7 @@ def test_the_grader_process_parses_python_only_under_the_ast_lock():
     folder = Path(__file__).resolve().parents[1] / "camtheory" / "grading"
     direct = []
     for path in sorted(folder.glob("*.py")):
-        if path.name == "_child.py":  # its own process, one thread
+        if path.name == "wire.py":  # its own process, one thread
             continue
         tree = _ast.parse(path.read_text(encoding="utf-8"))
         allowed = set()  # the lines of parse_python itself, the one place that calls ast.parse

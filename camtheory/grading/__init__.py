@@ -8,12 +8,19 @@ random inputs drawn from the course seed and on fixed edge cases. Every
 submission runs in its own sandboxed process; the grading process decides
 pass or fail.
 
-The stages of a submission's trip, one module each: :mod:`~camtheory.grading.intake`
-(regular files only, read by a bounded child), :mod:`~camtheory.grading.runner`
-and :mod:`~camtheory.grading._child` (the sandbox), :mod:`~camtheory.grading.verify`
-(judging), :mod:`~camtheory.grading.diagnose` (simplest failing case,
-misconceptions), :mod:`~camtheory.grading.feedback` and
-:mod:`~camtheory.grading.report` (what students and instructors read).
+Every notebook is graded by one pipeline (:mod:`~camtheory.grading.pipeline`,
+its stages declared as data): the naming decides student and exercise,
+:mod:`~camtheory.grading.intake` reads a regular file in a bounded child, the
+cases of every task are prepared, :mod:`~camtheory.grading.runner` runs the
+code in the sandboxed child (:mod:`~camtheory.grading._child`, with its wire
+format :mod:`~camtheory.grading.wire` and its lock-down
+:mod:`~camtheory.grading.sandbox`), :mod:`~camtheory.grading.verify` and
+:mod:`~camtheory.grading.diagnose` judge here, and the result is one typed
+:class:`~camtheory.grading.row.Row`, which :mod:`~camtheory.grading.report`
+and :mod:`~camtheory.grading.feedback` write for instructors and students.
+The hidden tests (:class:`~camtheory.grading.grader.Grader`) and a release's
+public checks (:class:`~camtheory.grading.public.PublicChecks`) are two
+sources of checks for the same pipeline.
 
 Typical use::
 

@@ -1,7 +1,8 @@
 """Read one submitted notebook and analyse its code, inside a bounded child process.
 
-This file is the whole program of the intake child (standard library only,
-so it starts in a few milliseconds). The grader opens the submission itself
+This file is the main program of the intake child (standard library only,
+so it starts in a few milliseconds; its resource limits come from
+:mod:`camtheory.grading.sandbox`, loaded before it). The grader opens the submission itself
 (regular files only, size checked) and hands the open file to this program
 as its standard input; the program runs under a memory and CPU limit, so no
 notebook (huge, deeply nested, pathological for the parser) can cost the
@@ -29,6 +30,11 @@ import re
 import sys
 import threading
 import zlib
+
+try:  # in the intake child: loaded by the program's first lines (sandbox.child_program)
+    import camtheory_child_sandbox as sandbox
+except ImportError:  # imported in the grading process
+    from camtheory.grading import sandbox
 
 #: CPython 3.11 (3.11.7 here) keeps ast.parse's recursion depth in per-interpreter state (gh-106905): when a
 #: garbage collection during one thread's parse lets another thread parse, the first fails with
@@ -393,21 +399,15 @@ def inspect_bytes(data, tasks):
     }
 
 
-def _set_limits(limits):
-    # Set before the first byte of the submission is read.
-    import resource
-
-    for key, which in (("as", resource.RLIMIT_AS), ("cpu", resource.RLIMIT_CPU)):
-        if key in limits:
-            soft = int(limits[key])
-            resource.setrlimit(which, (soft, soft + 1 if key == "cpu" else soft))
-    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-    resource.setrlimit(resource.RLIMIT_FSIZE, (0, 0))
-
-
 def main():
     config = json.loads(sys.argv[1])
-    _set_limits(config.get("limits", {}))
+    # Set before the first byte of the submission is read; without them, nothing is read.
+    limits = config.get("limits", {})
+    held = sandbox.set_limits(limits)
+    if sorted(held) != sorted(limits):
+        sys.stdout.write(json.dumps({"error": f"the grader could not limit its reading of the notebook "
+                                              f"(limits held: {held})"}))
+        return
     sys.setrecursionlimit(20000)
     limit = int(config["max_bytes"])
     data = sys.stdin.buffer.read(limit + 1)

@@ -13,6 +13,7 @@ For a failed check group the grader looks at two things it already has:
   cases overall is named (the catalogue's tests keep the mutants apart).
 """
 
+from camtheory.grading.row import Found
 from camtheory.grading.verify import judge_case, warned
 
 
@@ -41,7 +42,7 @@ def misconception_of(task, failing, everything):
 
 
 def describe_misconception(m, book_url=""):
-    return {"name": m.name, "explain": m.explain, "section": m.section.text(), "url": m.section.url(book_url)}
+    return Found(name=m.name, explain=m.explain, section=m.section.text(), url=m.section.url(book_url))
 
 
 def make_diagnose(book_url=""):

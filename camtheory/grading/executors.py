@@ -109,9 +109,11 @@ def _register_hidden_tests(grader):
     # The hidden-test modules are loaded from files, not importable on a worker: send them by value.
     import cloudpickle
 
-    for ex in grader.exercises.values():
-        module = sys.modules.get(f"camtheory_hidden_tests.{Path(ex.path).stem}")
-        if module is not None:
+    from camtheory.grading.spec import HIDDEN_PACKAGE
+
+    # Every module of the hidden tests' package: the tasks and the course's helpers they import.
+    for name, module in list(sys.modules.items()):
+        if name.startswith(HIDDEN_PACKAGE + "."):
             cloudpickle.register_pickle_by_value(module)
 
 

@@ -1,42 +1,31 @@
-"""Grade submissions: a grade is a function of the submission's bytes, the course seed and the hidden tests.
+"""Grade submissions against the hidden tests: a grade is a function of the bytes, the seed and the hidden tests.
 
-For each exercise the grader prepares, once per run, every case of every
+The :class:`Grader` is the hidden tests' source of checks for the grading
+pipeline (:mod:`camtheory.grading.pipeline`, which runs the stages of every
+submission): it decides the exercise from the instructor's naming, gives the
+intake its static rules, and prepares for each exercise every case of every
 check group (random ones from generators seeded by the course seed, and the
 fixed edge cases), the reference's answer to each, and each misconception's
-answer. Then, per submission:
-
-1. intake (:mod:`camtheory.grading.intake`): a regular file, read and
-   analysed by a bounded child;
-2. the run (:mod:`camtheory.grading.runner`): the code cells and the calls
-   of every case in the sandboxed child;
-3. judging (:mod:`camtheory.grading.verify`) and diagnosis
-   (:mod:`camtheory.grading.diagnose`) here, in the grading process.
+answer.
 
 Regrading the same bytes with the same course gives the same report, apart
 from times.
 """
 
 import threading
-import time
 
-from camtheory.grading import _child
+from camtheory.grading import pipeline, wire
 from camtheory.grading.course import Course, identify
 from camtheory.grading.diagnose import make_diagnose
-from camtheory.grading.feedback import task_text
-from camtheory.grading.intake import IntakeError, read_submission
-from camtheory.grading.runner import run_submission
-from camtheory.grading.sanitize import clean_row
+from camtheory.grading.pipeline import DEFAULT_TOTAL_TIMEOUT
+from camtheory.grading.row import Fingerprints
 from camtheory.grading.spec import expected_for, group_rng
-from camtheory.grading.verify import STATUSES, Prepared, PreparedCase, judge
+from camtheory.grading.verify import STATUSES, Prepared, PreparedCase
 
 __all__ = ["DEFAULT_TIMEOUT", "DEFAULT_TOTAL_TIMEOUT", "Grader", "STATUSES"]
 
 #: Seconds each task (all its cases together) and each top-level cell may run.
 DEFAULT_TIMEOUT = 10.0
-#: Wall-clock seconds for a whole submission, restarts included.
-DEFAULT_TOTAL_TIMEOUT = 180.0
-#: Bytes of a submission's printed output kept in the report, per stream.
-OUTPUT_KEPT = 4096
 
 
 def prepare_task(exercise, task, seed):
@@ -63,12 +52,12 @@ def payload_of(task, cases, timeout):
         "name": task.function,
         "function": task.function,
         "budget": timeout,
-        "cases": [{"args": _child.encode(tuple(pc.case.args)), "kwargs": _child.encode(dict(pc.case.kwargs))}
+        "cases": [{"args": wire.encode(tuple(pc.case.args)), "kwargs": wire.encode(dict(pc.case.kwargs))}
                   for pc in cases],
     }
 
 
-class Grader:
+class Grader(pipeline.Checks):
     """Grades notebooks of a course against its hidden tests.
 
     Parameters
@@ -119,7 +108,7 @@ class Grader:
                                  f"(known: {', '.join(sorted(known))})")
         self._prepared = {}
         self._lock = threading.Lock()
-        self._diagnose = make_diagnose(course.book_url)
+        self.diagnose = make_diagnose(course.book_url)
 
     # -----------------------------------------------------------------------------------------
 
@@ -131,7 +120,7 @@ class Grader:
     def tasks_of(self, exercise):
         return [t for t in exercise.tasks if self.only_tasks is None or t.function in self.only_tasks]
 
-    def prepare(self, exercise):
+    def prepare(self, exercise, trip=None):
         """The tasks of `exercise` with their cases and answers (computed once per run)."""
         with self._lock:
             if exercise.name not in self._prepared:
@@ -163,113 +152,43 @@ class Grader:
         self.__dict__.update(state)
         self._lock = threading.Lock()
 
-    def _empty_row(self, path, student):
-        return {
-            "submission": str(path),
-            "student": student,
-            "exercise": None,
-            "claimed_exercise": None,
-            "score": 0,
-            "max_score": 0,
-            "status": "error",
-            "reason": "",
-            "tasks": [],
-            "notebook_errors": [],
-            "flags": [],
-            "seed": self.seed,
-        }
-
     def error_row(self, path, exercise, reason, student=None):
         """The row of a submission that could not be graded, for `reason`."""
-        row = self._empty_row(path, student)
-        row["exercise"] = exercise
-        row["reason"] = reason
-        row["seconds"] = 0.0
-        return clean_row(row)
+        return pipeline.error_row(self, path, exercise, reason, student)
 
     def grade(self, path, exercise=None, *, student=None, trust_metadata=False, submission_name=None,
               decided_by=None):
-        """Grade one notebook; always returns its row of the report, never raises.
+        """Grade one notebook; always returns its :class:`~camtheory.grading.row.Row`, never raises.
 
         The exercise is the instructor's decision: `exercise` (``--exercise``),
         else the course's naming pattern or the file's name. The notebook's
         metadata only cross-checks it, except with ``trust_metadata=True``
         (a student checking their own notebook).
         """
-        start = time.monotonic()
-        row = self._empty_row(submission_name or path, student)
-        try:
-            self._grade_into(row, path, exercise, student, trust_metadata, decided_by)
-        except Exception as exc:  # the grader reports its own failure in the row
-            row["status"] = "error"
-            row["reason"] = f"grader error: {type(exc).__name__}: {exc}"
-        row["seconds"] = round(time.monotonic() - start, 3)
-        row = clean_row(row)
-        # Composed from the cleaned parts, so its only line breaks are the grader's own.
-        for t in row["tasks"]:
-            t["feedback"] = task_text(t)
-        return row
+        return pipeline.grade(self, path, exercise, student=student, trust_metadata=trust_metadata,
+                              submission_name=submission_name, decided_by=decided_by)
 
-    def _intake(self, path, ex):
-        tasks = [{"function": t.function, "forbid": list(t.forbid)} for t in ex.tasks] if ex else []
-        return read_submission(path, tasks)
+    # What the pipeline asks of the hidden tests (pipeline.Checks) --------------------------------
 
-    def _grade_into(self, row, path, exercise, student, trust_metadata, decided_by):
-        named_student, name, how = self.decide_exercise(path, exercise)
-        how = decided_by or how
-        row["student"] = student or named_student
-        ex = self.exercises.get(name) if name else None
-        try:
-            sub = self._intake(path, ex)
-            claimed = sub.claimed_exercise
-            if ex is None and trust_metadata and claimed in self.exercises:
-                ex, name, how = self.exercises[claimed], claimed, "notebook metadata"
-                sub = self._intake(path, ex)
-        except IntakeError as exc:
-            row["reason"] = f"cannot grade this file: {exc}"
-            return
-        row["claimed_exercise"] = claimed
-        if ex is None:
-            row["reason"] = (f"cannot tell which exercise this is: pass --exercise, or name the file after the "
-                             f"exercise (one of {', '.join(sorted(self.exercises))})")
-            return
-        row["exercise"] = name
-        row["exercise_from"] = how
-        if claimed is not None and claimed != name:
-            row["flags"].append(f"the notebook's metadata names the exercise {claimed!r}, but it was handed in "
-                                f"and graded as {name!r}")
-        prepared = self.prepare(ex)
-        row["max_score"] = sum(p.task.points for p in prepared)
-        outcome = run_submission(
-            sub.cells,
-            [p.payload for p in prepared],
-            cell_budget=self.timeout,
-            total_timeout=self.total_timeout,
-            limits=self.limits,
-            sandbox=self.sandbox,
-            packages=ex.packages,
-            quota=self.quota,
-        )
-        row["tasks"] = [judge(p, outcome.tasks.get(p.task.function), sub.flags.get(p.task.function),
-                              outcome.cell_errors, self._diagnose) for p in prepared]
-        row["score"] = _points(sum(t["points"] for t in row["tasks"]))
-        row["notebook_errors"] = [
-            {"cell": i, "type": str(e.get("type")), "message": str(e.get("message", ""))[:500],
-             "where": e.get("where", "")}
-            for i, e in sorted(outcome.cell_errors.items())
-        ]
-        row["status"] = "graded"
-        row["reason"] = _summary(row["tasks"], outcome.cell_errors, outcome.fatal)
-        row["sandbox"] = outcome.sandbox
-        row["restarts"] = outcome.restarts
-        row["output"] = {
-            "stdout_bytes": outcome.stdout_bytes,
-            "stderr_bytes": outcome.stderr_bytes,
-            "stdout_head": outcome.stdout[:OUTPUT_KEPT].decode("utf-8", "replace"),
-            "stderr_head": outcome.stderr[:OUTPUT_KEPT].decode("utf-8", "replace"),
-        }
-        row["similarity"] = {"code_hash": sub.code_hash, "fingerprints": list(sub.fingerprints),
-                             "functions": {k: list(v) for k, v in sub.function_fingerprints.items()}}
+    def decide(self, path, exercise):
+        return self.decide_exercise(path, exercise)
+
+    def resolve(self, name):
+        return name if name in self.exercises else None
+
+    def exercise(self, name):
+        return self.exercises.get(name)
+
+    def unknown_exercise(self):
+        return (f"cannot tell which exercise this is: pass --exercise, or name the file after the "
+                f"exercise (one of {', '.join(sorted(self.exercises))})")
+
+    def rules(self, exercise):
+        return [{"function": t.function, "forbid": list(t.forbid)} for t in exercise.tasks] if exercise else []
+
+    def fingerprints(self, sub):
+        return Fingerprints(code_hash=sub.code_hash, fingerprints=list(sub.fingerprints),
+                            functions={k: list(v) for k, v in sub.function_fingerprints.items()})
 
     def items(self, paths, exercise=None):
         """``{"path", "exercise", "student"}`` of each path, as the instructor's naming decides them."""
@@ -298,25 +217,3 @@ class Grader:
                 on_row(i, row)
         return rows
 
-
-def _points(x):
-    x = round(float(x), 6)
-    return int(x) if x == int(x) else x
-
-
-def _summary(tasks, cell_errors, fatal):
-    parts = []
-    if fatal:
-        parts.append(fatal)
-    by_status = {}
-    for t in tasks:
-        if t["status"] != "passed":
-            by_status.setdefault(t["status"], []).append(t["task"])
-    for status, names in by_status.items():
-        parts.append(f"{STATUSES[status]}: {', '.join(names)}")
-    for index in sorted(cell_errors)[:3]:
-        err = cell_errors[index]
-        parts.append(f"cell {index} raised {err.get('type')}: {str(err.get('message', ''))[:120]}")
-    if len(cell_errors) > 3:
-        parts.append(f"{len(cell_errors) - 3} more cell error(s)")
-    return "; ".join(parts)

@@ -17,7 +17,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from camtheory.grading import _inspect
+from camtheory.grading import _inspect, sandbox
 
 #: Largest notebook the grader will read, in bytes.
 MAX_NOTEBOOK_BYTES = 20_000_000
@@ -28,7 +28,7 @@ INTAKE_WALL = 30.0
 #: Largest answer accepted from the intake child (its JSON), in bytes.
 MAX_INTAKE_OUTPUT = 4 * MAX_NOTEBOOK_BYTES
 
-_INSPECT_SOURCE = Path(_inspect.__file__).read_text(encoding="utf-8")
+_INSPECT_SOURCE = sandbox.child_program(_inspect, [sandbox])
 
 
 class IntakeError(ValueError):
@@ -121,7 +121,7 @@ def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES):
     """
     fd, st = open_regular(path, max_bytes)
     config = json.dumps({"max_bytes": max_bytes, "tasks": list(tasks),
-                         "limits": {"as": INTAKE_MEMORY, "cpu": INTAKE_CPU}})
+                         "limits": {"as": INTAKE_MEMORY, "cpu": INTAKE_CPU, "core": 0, "fsize": 0}})
     try:
         proc = subprocess.run(
             [sys.executable, "-I", "-S", "-B", "-c", _INSPECT_SOURCE, config],

@@ -33,6 +33,17 @@ class NotebookError(ValueError):
     """A notebook or an instructor source cannot be used."""
 
 
+def _formats():
+    """(jupytext, nbformat): the grader's notebook libraries, the ``grading`` extra of the package."""
+    try:
+        import jupytext
+        import nbformat
+    except ImportError as exc:
+        raise NotebookError(f"building notebooks needs jupytext and nbformat, got no module {exc.name!r}: "
+                            f"pip install 'camtheory[grading]'") from None
+    return jupytext, nbformat
+
+
 # ---------------------------------------------------------------------------------------------
 # Instructor source -> student / solution notebooks
 # ---------------------------------------------------------------------------------------------
@@ -125,9 +136,7 @@ def build_notebook(source_path, variant="student", book_url=""):
         A version-4 notebook without outputs whose metadata names the
         exercise (``metadata["camtheory"]["exercise"]``).
     """
-    import jupytext
-    import nbformat
-
+    jupytext, nbformat = _formats()
     source_path = Path(source_path)
     exercise = source_path.stem
     src = jupytext.read(source_path)
@@ -161,6 +170,5 @@ def build_notebook(source_path, variant="student", book_url=""):
 
 def notebook_text(nb):
     """Deterministic JSON text of a notebook, as committed."""
-    import nbformat
-
+    _, nbformat = _formats()
     return nbformat.writes(nb, version=4) + "\n"

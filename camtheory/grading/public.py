@@ -9,14 +9,12 @@ is needed or shipped.
 """
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
-from camtheory.grading import _child
-from camtheory.grading.intake import IntakeError, read_submission
-from camtheory.grading.runner import run_submission
-from camtheory.grading.sanitize import clean_row
+from camtheory.grading import pipeline, wire
 from camtheory.grading.spec import Case, Expected, Group, Task, close, expected_for, symbolic
-from camtheory.grading.verify import Prepared, PreparedCase, judge
+from camtheory.grading.verify import Prepared, PreparedCase
 
 PUBLIC_VERSION = 1
 GROUP = "examples of the notebook"
@@ -35,11 +33,11 @@ def public_checks(exercise):
         for case in (task.examples() if task.examples else ()):
             exp = expected_for(task.reference, case)
             cases.append({
-                "args": _child.encode(tuple(case.args)),
-                "kwargs": _child.encode(dict(case.kwargs)),
+                "args": wire.encode(tuple(case.args)),
+                "kwargs": wire.encode(dict(case.kwargs)),
                 "note": case.note,
                 "evaluate": dict(case.evaluate) if case.evaluate else None,
-                "expected": {"error": exp.error} if exp.error else {"value": _child.encode(exp.value)},
+                "expected": {"error": exp.error} if exp.error else {"value": wire.encode(exp.value)},
             })
         tasks.append({"function": task.function, "points": task.points, "symbolic": task.symbolic,
                       "tolerance": _tolerance(task), "cases": cases})
@@ -56,10 +54,10 @@ def _prepared(doc, timeout):
                     groups=[Group(GROUP, max(len(t["cases"]), 1), cases=lambda rng: ())])
         cases = []
         for c in t["cases"]:
-            case = Case(args=_child.decode(c["args"]), kwargs=_child.decode(c["kwargs"]), note=c.get("note", ""),
+            case = Case(args=wire.decode(c["args"]), kwargs=wire.decode(c["kwargs"]), note=c.get("note", ""),
                         evaluate=c.get("evaluate"))
             e = c["expected"]
-            exp = Expected(error=e["error"]) if "error" in e else Expected(value=_child.decode(e["value"]))
+            exp = Expected(error=e["error"]) if "error" in e else Expected(value=wire.decode(e["value"]))
             cases.append(PreparedCase(group=GROUP, scored=True, case=case, expected=exp))
         payload = {"name": task.function, "function": task.function, "budget": timeout,
                    "cases": [{"args": c["args"], "kwargs": c["kwargs"]} for c in t["cases"]]}
@@ -67,33 +65,53 @@ def _prepared(doc, timeout):
     return out
 
 
+@dataclass(frozen=True)
+class PublicExercise:
+    """An exercise of a release: its name, the packages it grants, its checks document."""
+
+    name: str
+    packages: tuple
+    doc: dict
+
+
+class PublicChecks(pipeline.Checks):
+    """A student release's public checks (``checks/<exercise>.json``), as the pipeline grades against them.
+
+    The notebook is the student's own, so its metadata names the exercise
+    first (then its file name); each task counts its checks, not points.
+    """
+
+    mode = "public"
+    verb = "check"
+    metadata_first = True
+
+    def __init__(self, course, timeout=None):
+        self.course = course
+        self.timeout = float(course.timeout if timeout is None else timeout)
+
+    def decide(self, path, exercise):
+        return None, self.resolve(exercise or Path(path).stem.split(" ")[0]), "file name"
+
+    def resolve(self, name):
+        return self.course.resolve_exercise(name)
+
+    def exercise(self, name):
+        file = self.course.checks_dir / f"{name}.json" if name and self.course.checks_dir else None
+        if file is None or not file.is_file():
+            return None
+        doc = json.loads(file.read_text(encoding="utf-8"))
+        return PublicExercise(name=name, packages=tuple(doc.get("packages", ("numpy",))), doc=doc)
+
+    def unknown_exercise(self):
+        return f"no public checks for this notebook in {self.course.checks_dir}"
+
+    def prepare(self, exercise, trip):
+        return _prepared(exercise.doc, self.timeout)
+
+    def scored(self, task):
+        return pipeline.count_checks(task)
+
+
 def check_public(course, path, timeout=None):
-    """Run a notebook against its exercise's public checks; return a report row (``mode: public``)."""
-    timeout = course.timeout if timeout is None else timeout
-    row = {"submission": str(path), "exercise": None, "score": 0, "max_score": 0, "status": "error", "reason": "",
-           "tasks": [], "notebook_errors": [], "flags": [], "mode": "public"}
-    try:
-        sub = read_submission(path)
-    except IntakeError as exc:
-        row["reason"] = f"cannot check this file: {exc}"
-        return clean_row(row)
-    name = course.resolve_exercise(sub.claimed_exercise) or course.resolve_exercise(Path(path).stem.split(" ")[0])
-    file = course.checks_dir / f"{name}.json" if name else None
-    if file is None or not file.is_file():
-        row["reason"] = f"no public checks for this notebook in {course.checks_dir}"
-        return clean_row(row)
-    doc = json.loads(file.read_text(encoding="utf-8"))
-    prepared = _prepared(doc, timeout)
-    outcome = run_submission(sub.cells, [p.payload for p in prepared], cell_budget=timeout, total_timeout=120,
-                             packages=doc.get("packages", ("numpy",)))
-    row["exercise"] = name
-    row["tasks"] = [judge(p, outcome.tasks.get(p.task.function), None, outcome.cell_errors) for p in prepared]
-    for t in row["tasks"]:  # the public checks count checks, not points
-        t["max_points"] = t["cases_total"]
-        t["points"] = t["cases_passed"]
-    row["score"] = sum(t["points"] for t in row["tasks"])
-    row["max_score"] = sum(t["max_points"] for t in row["tasks"])
-    row["notebook_errors"] = [{"cell": i, "type": str(e.get("type")), "message": str(e.get("message", ""))[:500],
-                               "where": e.get("where", "")} for i, e in sorted(outcome.cell_errors.items())]
-    row["status"] = "graded"
-    return clean_row(row)
+    """Run a notebook against its exercise's public checks; return its report row (``mode: public``)."""
+    return pipeline.grade(PublicChecks(course, timeout), path)

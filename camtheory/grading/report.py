@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 from camtheory.grading import feedback
+from camtheory.grading.row import Record, points
 from camtheory.grading.sanitize import clean_text, csv_cell
 
 REPORT_VERSION = 2
@@ -72,8 +73,21 @@ def report_document(rows, settings=None, similarity=None):
     return doc
 
 
+def plain(value):
+    """`value` with every row (a :class:`~camtheory.grading.row.Record`) as its JSON object."""
+    return json.loads(json.dumps(value, default=_record, allow_nan=False))
+
+
+def _record(value):
+    if isinstance(value, Record):
+        return value.to_dict()
+    raise TypeError(f"{type(value).__name__} is not part of a report")
+
+
 def write_json(path, rows, settings=None, similarity=None):
-    atomic_write_text(path, json.dumps(report_document(rows, settings, similarity), indent=1) + "\n")
+    """Write the JSON report, strict JSON (RFC 8259: no NaN or infinity anywhere)."""
+    doc = report_document(rows, settings, similarity)
+    atomic_write_text(path, json.dumps(doc, indent=1, default=_record, allow_nan=False) + "\n")
 
 
 def read_report(path):
@@ -89,7 +103,7 @@ def read_report(path):
 
 def stable_view(doc):
     """The report without what legitimately differs between two runs (times), for comparing gradings."""
-    doc = json.loads(json.dumps(doc))
+    doc = plain(doc)
     doc.pop("generated", None)
     for row in doc.get("submissions", []):
         row.pop("seconds", None)
@@ -208,7 +222,7 @@ def gradebook(rows, course, roster=None):
         scores = [best.get((s["student"], e), {}).get("score") for e in exercises]
         total = sum(x for x in scores if x is not None)
         writer.writerow([csv_cell(s["id"]), csv_cell(s["name"]), *[("" if x is None else x) for x in scores],
-                         round(total, 6)])
+                         points(total)])
     return buf.getvalue(), notes
 
 

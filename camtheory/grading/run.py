@@ -7,6 +7,7 @@ from the report and the journal, and grades the rest. The reports themselves
 are written whole at the end, or not at all; the journal is then removed.
 """
 
+import copy
 import json
 import os
 import sys
@@ -14,6 +15,7 @@ from pathlib import Path
 
 from camtheory.grading import report, similarity
 from camtheory.grading.course import Course
+from camtheory.grading.row import Row, points
 from camtheory.grading.sanitize import clean_text
 
 
@@ -81,9 +83,16 @@ class GradeRun:
                     rec = json.loads(line)
                 except ValueError:
                     continue  # a line cut short by the interruption
-                if rec.get("settings") == settings:
+                if isinstance(rec, dict) and rec.get("settings") == settings and "row" in rec:
                     rows.append(rec["row"])
-        return {(r["submission"], r.get("digest")): r for r in rows}
+        kept = {}
+        for r in rows:
+            try:
+                row = Row.from_dict(r)
+            except ValueError:
+                continue  # a damaged or forged row is graded again, never trusted
+            kept[(row.submission, row.digest)] = row
+        return kept
 
     def run(self):
         args = self.args
@@ -124,7 +133,7 @@ class GradeRun:
                 i = todo[k]
                 row["digest"] = digests[i]
                 rows[i] = row
-                jf.write(json.dumps({"settings": settings, "row": row}) + "\n")
+                jf.write(json.dumps({"settings": settings, "row": row.to_dict()}, allow_nan=False) + "\n")
                 jf.flush()
 
             grader.grade_many([paths[i] for i in todo], jobs=args.jobs, exercise=args.exercise, on_row=finished,
@@ -172,9 +181,9 @@ class GradeRun:
         """The old row with the regraded tasks replaced (``--task``); the new row if there is no old one."""
         if old is None or old.get("status") != "graded" or row["status"] != "graded":
             return row
-        new = {t["task"]: t for t in row["tasks"]}
-        merged = dict(old)
-        merged["tasks"] = [new.get(t["task"], t) for t in old["tasks"]]
-        merged["score"] = round(sum(t["points"] for t in merged["tasks"]), 6)
-        merged["regraded_tasks"] = sorted(new)
+        new = {t.task: t for t in row.tasks}
+        merged = copy.copy(old)
+        merged.tasks = [new.get(t.task, t) for t in old.tasks]
+        merged.score = points(sum(t.points for t in merged.tasks))
+        merged.regraded_tasks = sorted(new)
         return merged

@@ -1,6 +1,6 @@
 """Run one submission in its own sandboxed child process and collect its outputs.
 
-The parent (this module) starts ``python -s -S -B -c <_child.py>`` in a new
+The parent (this module) starts ``python -s -S -B -c <wire, sandbox, _child>`` in a new
 session and a fresh temporary working folder, with a minimal environment,
 and talks to it over pipes:
 
@@ -42,7 +42,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from camtheory.grading import _child
+from camtheory.grading import _child, sandbox, wire
 
 #: Bytes of stdout and of stderr kept for the report.
 OUTPUT_HEAD = 4096
@@ -71,7 +71,7 @@ DEFAULT_LIMITS = {
 #: Disk quota of one submission: total bytes and number of files in its working folder.
 DEFAULT_QUOTA = {"bytes": 64 * 1024**2, "files": 128}
 
-_CHILD_SOURCE = Path(_child.__file__).read_text(encoding="utf-8")
+_CHILD_SOURCE = sandbox.child_program(_child, [wire, sandbox])
 _ENV_LOCK = threading.Lock()
 _ENVIRONMENTS = {}
 
@@ -464,7 +464,7 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
         Code to execute, in order.
     tasks : sequence of dict
         ``{"name", "function", "budget", "cases": [{"args", "kwargs", "evaluate"}]}``
-        with arguments already encoded by :func:`_child.encode`.
+        with arguments already encoded by :func:`camtheory.grading.wire.encode`.
     cell_budget : float
         Seconds each top-level cell may run.
     total_timeout : float

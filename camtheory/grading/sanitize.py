@@ -1,7 +1,8 @@
 """Every string that reaches a report, a terminal or a spreadsheet is made harmless here.
 
 Submissions control a lot of text: file names, exception messages, printed
-output, metadata. Before any of it is stored in a report row it is cleaned:
+output, metadata. Before any of it is stored in a report row it is cleaned
+(:meth:`camtheory.grading.row.Record.cleaned`):
 
 * control characters (C0 and C1, DEL), lone surrogates and the bidirectional
   overrides that can disguise text are written as visible escapes
@@ -20,8 +21,6 @@ import re
 _BIDI = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
 _UNSAFE = re.compile(f"[\x00-\x09\x0b-\x1f\x7f-\x9f\ud800-\udfff{_BIDI}]")
 _UNSAFE_NL = re.compile(f"[\x00-\x1f\x7f-\x9f\ud800-\udfff{_BIDI}]")
-#: Keys of a row whose text keeps its newlines (printed output).
-MULTILINE_KEYS = ("stdout_head", "stderr_head")
 FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
@@ -44,17 +43,6 @@ def clean_text(text, keep_newlines=False):
     if not isinstance(text, str):
         text = str(text)
     return (_UNSAFE if keep_newlines else _UNSAFE_NL).sub(_escape, text)
-
-
-def clean_row(value, key=None):
-    """A copy of a report row (nested dicts and lists) with every string cleaned."""
-    if isinstance(value, str):
-        return clean_text(value, keep_newlines=key in MULTILINE_KEYS)
-    if isinstance(value, dict):
-        return {clean_text(k): clean_row(v, k) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [clean_row(v, key) for v in value]
-    return value
 
 
 def csv_cell(value):

@@ -448,8 +448,30 @@ def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
 # ---------------------------------------------------------------------------------------------
 
 
+#: The package the hidden-test modules are loaded into: the hidden-tests folder, so that a module there imports
+#: the course's own helpers (``from .cases import random_rotation``).
+HIDDEN_PACKAGE = "camtheory_hidden_tests"
+
+
+def _hidden_package(hidden_dir):
+    """Make :data:`HIDDEN_PACKAGE` the package of `hidden_dir`, forgetting modules of another folder."""
+    import types
+
+    for name in [n for n in sys.modules if n.startswith(HIDDEN_PACKAGE + ".")]:
+        file = getattr(sys.modules[name], "__file__", None)
+        if file is None or Path(file).resolve().parent != hidden_dir:
+            del sys.modules[name]
+    package = types.ModuleType(HIDDEN_PACKAGE)
+    package.__path__ = [str(hidden_dir)]
+    sys.modules[HIDDEN_PACKAGE] = package
+
+
 def load_exercises(hidden_dir):
     """Load every ``tasks_*.py`` module of `hidden_dir` and return ``{name: Exercise}``.
+
+    The modules are loaded as the package :data:`HIDDEN_PACKAGE`, so they can
+    share the course's helpers by relative imports (the random inputs of this
+    course are in ``tests/grading/cases.py``).
 
     Raises
     ------
@@ -457,13 +479,14 @@ def load_exercises(hidden_dir):
         If the directory holds no hidden tests, or a module lacks EXERCISE,
         TITLE or TASKS, or two modules claim the same exercise.
     """
-    hidden_dir = Path(hidden_dir)
+    hidden_dir = Path(hidden_dir).resolve()
     files = sorted(hidden_dir.glob("tasks_*.py"))
     if not files:
         raise ValueError(f"hidden_dir must hold tasks_*.py hidden-test modules, got none in {hidden_dir}")
+    _hidden_package(hidden_dir)
     out = {}
     for path in files:
-        module_name = f"camtheory_hidden_tests.{path.stem}"
+        module_name = f"{HIDDEN_PACKAGE}.{path.stem}"
         spec = importlib.util.spec_from_file_location(module_name, path)
         module = importlib.util.module_from_spec(spec)
         # Registered so that inspect.getsource finds the mutants' source.

@@ -1,7 +1,7 @@
 """Judge a task in the grading process: decode the child's outputs, compare, score each group.
 
 Nothing from the child is trusted but as data: every output is decoded by
-:func:`camtheory.grading._child.decode` (which validates the wire format),
+:func:`camtheory.grading.wire.decode` (which validates the wire format),
 a sympy answer is parsed by :mod:`camtheory.grading.symtext`, and every
 comparison is made here against answers this process computed itself.
 """
@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from camtheory.grading import _child
+from camtheory.grading import wire
+from camtheory.grading.row import Detail, GroupResult, TaskResult, points
 from camtheory.grading.symtext import SympyAnswer
 
 #: Task statuses, from best to worst, and how the feedback names them.
@@ -115,10 +116,10 @@ def decode_result(task, raw):
     if "ok" not in raw:
         return "unreadable", "the grader received no readable result"
     try:
-        got = _child.decode(raw["ok"])
-    except _child.WireError as exc:
+        got = wire.decode(raw["ok"])
+    except wire.WireError as exc:
         return "unreadable", f"it returned a value the grader cannot read ({exc})"
-    if isinstance(got, _child.SympyText):
+    if isinstance(got, wire.SympyText):
         got = SympyAnswer(got.text)
     return "ok", got
 
@@ -130,8 +131,7 @@ def judge_case(task, case, exp, outcome, warnings_seen=()):
     student against the reference and against a misconception's mutant.
     """
     kind, got = outcome
-    call = describe_call(task, case)
-    detail = {"call": call, "note": case.note, "expected": describe_expected(exp), "got": "", "reason": ""}
+    detail = Detail(call=describe_call(task, case), note=case.note, expected=describe_expected(exp))
     if kind == "unreadable":
         detail["reason"] = got
         return "error", detail
@@ -189,29 +189,17 @@ def warned(raw):
 # ---------------------------------------------------------------------------------------------
 
 
-def _group_rows(prep):
-    rows = {}
-    for g in prep.task.groups:
-        rows[g.name] = {"name": g.name, "points": 0, "max_points": g.points, "passed": False,
-                        "cases_passed": 0, "cases_total": 0, "failure": None, "simplest": None,
-                        "misconception": None, "status": "not_run"}
-    return rows
-
-
 def _task_row(prep, flags):
     task = prep.task
-    return {
-        "task": task.function,
-        "points": 0,
-        "max_points": task.points,
-        "status": "not_run",
-        "summary": f"{task.function} was not run",
-        "groups": list(_group_rows(prep).values()),
-        "flags": list(flags or ()),
-        "flagged": bool(flags),
-        "cases_passed": 0,
-        "cases_total": sum(1 for c in prep.cases if c.scored),
-    }
+    return TaskResult(
+        task=task.function,
+        max_points=task.points,
+        summary=f"{task.function} was not run",
+        groups=[GroupResult(name=g.name, max_points=g.points) for g in task.groups],
+        flags=list(flags or ()),
+        flagged=bool(flags),
+        cases_total=sum(1 for c in prep.cases if c.scored),
+    )
 
 
 def _cell_hint(cell_errors):
@@ -222,7 +210,7 @@ def _cell_hint(cell_errors):
 
 
 def judge(prep, raw, flags, cell_errors, diagnose=None):
-    """Turn the child's raw result for one task into the task's row of the report.
+    """Turn the child's raw result for one task into its :class:`~camtheory.grading.row.TaskResult`.
 
     Parameters
     ----------
@@ -292,14 +280,14 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
         statuses.append(g["status"])
         out["cases_passed"] += g["cases_passed"]
     _no_credit_for_refusing_everything(prep, groups)
-    out["points"] = _round(sum(g["points"] for g in groups.values()))
+    out["points"] = points(sum(g["points"] for g in groups.values()))
     passed = [g for g in groups.values() if g["passed"]]
     if len(passed) == len(groups):
         out["status"] = "passed"
         out["summary"] = f"{name}: all {out['cases_total']} checks passed"
         return out
     failing = [g for g in groups.values() if not g["passed"]]
-    first = failing[0]["failure"] or {"reason": "no checks ran"}
+    first = failing[0]["failure"] or Detail(reason="no checks ran")
     if all(g["status"] == "not_implemented" for g in failing) and not passed:
         out["status"] = "not_implemented"
         out["summary"] = first["reason"]
@@ -335,11 +323,6 @@ def _no_credit_for_refusing_everything(prep, groups):
         g = groups[n]
         if g["passed"]:
             g["passed"], g["points"], g["status"] = False, 0, "failed"
-            g["failure"] = {"call": "", "note": "", "expected": "", "got": "",
-                            "reason": "these input checks count once the function also gets valid input right "
-                                      "(no other check group passed)"}
+            g["failure"] = Detail(reason="these input checks count once the function also gets valid input right "
+                                         "(no other check group passed)")
 
-
-def _round(x):
-    x = round(float(x), 6)
-    return int(x) if x == int(x) else x

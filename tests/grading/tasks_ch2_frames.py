@@ -3,7 +3,7 @@
 import numpy as np
 
 from camtheory import frames
-from camtheory.grading.cases import (
+from .cases import (
     QUARTER_XZ,
     QUARTER_Z,
     points_at_depths,

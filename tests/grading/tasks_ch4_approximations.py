@@ -3,7 +3,7 @@
 import numpy as np
 
 from camtheory import approximations, frames
-from camtheory.grading.cases import (
+from .cases import (
     QUARTER_X,
     QUARTER_XZ,
     QUARTER_Z,

@@ -16,7 +16,7 @@ they are exactly the checks above.
 import numpy as np
 
 from camtheory import rotations
-from camtheory.grading.cases import (
+from .cases import (
     QUARTER_X,
     QUARTER_XZ,
     QUARTER_Y,

@@ -4,7 +4,7 @@ import numpy as np
 import sympy as sp
 
 from camtheory import invariants
-from camtheory.grading.cases import circle_point, collinear_points, random_homography
+from .cases import circle_point, collinear_points, random_homography
 from camtheory.grading.spec import Case, Group, Misconception, Section, SympyInput, Task, close, symbolic
 
 EXERCISE = "ch7_invariants"

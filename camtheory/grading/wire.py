@@ -1,0 +1,234 @@
+"""The wire format between the grading child and the grading process: plain JSON values, never code.
+
+Both sides use this module: the child (:mod:`camtheory.grading._child`) to
+:func:`encode` what a student's function returned, the grading process to
+:func:`encode` the inputs it sends and to :func:`decode` the answers. It
+needs only the standard library and numpy, because the child loads it from
+its text before the sandbox closes the file system
+(:func:`camtheory.grading.sandbox.child_program`).
+
+:func:`decode` never evaluates code or unpickles: it only rebuilds plain
+containers, strings, sympy text and numeric arrays of four fixed dtypes.
+"""
+
+import base64
+
+#: The only dtypes that cross the pipe, as numpy dtype strings.
+WIRE_DTYPES = ("|b1", "<i8", "<f8", "<c16")
+#: Caps that keep one output from flooding the pipe.
+MAX_ELEMENTS = 1_000_000
+MAX_ITEMS = 1_000
+MAX_DEPTH = 8
+MAX_STR = 10_000
+MAX_SYMPY_TEXT = 1_000_000
+
+
+class WireError(ValueError):
+    """A message on the pipe does not follow the wire format."""
+
+
+def safe_repr(obj, limit=300):
+    try:
+        text = repr(obj)
+    except BaseException as exc:  # a hostile __repr__ must not stop the harness
+        text = f"<unrepresentable {type(obj).__name__}: {type(exc).__name__}>"
+    if not isinstance(text, str):
+        text = "<repr did not return a str>"
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
+def _encode_array(np, arr, scalar):
+    kind = arr.dtype.kind
+    if kind == "b":
+        arr = arr.astype("|b1")
+    elif kind in "iu":
+        if arr.size and (arr.max() > 2**63 - 1 or arr.min() < -(2**63)):
+            arr = arr.astype("<f8")
+        else:
+            arr = arr.astype("<i8")
+    elif kind == "f":
+        arr = arr.astype("<f8")
+    elif kind == "c":
+        arr = arr.astype("<c16")
+    else:
+        return None
+    if arr.size > MAX_ELEMENTS:
+        return {"t": "toolarge", "shape": [int(n) for n in arr.shape]}
+    data = np.ascontiguousarray(arr).tobytes()
+    return {
+        "t": "nd",
+        "dtype": arr.dtype.str,
+        "shape": [int(n) for n in arr.shape],
+        "scalar": bool(scalar),
+        "b64": base64.b64encode(data).decode("ascii"),
+    }
+
+
+def _is_sympy(obj):
+    module = getattr(type(obj), "__module__", "") or ""
+    return isinstance(module, str) and module.split(".")[0] == "sympy"
+
+
+def encode(obj, depth=0):
+    """Encode `obj` as a JSON-able value of the wire format.
+
+    Numbers and numeric arrays become base64 buffers of a fixed dtype;
+    tuples, lists and dicts with string keys are encoded item by item; a
+    sympy object becomes its ``srepr`` text; a sympy input for the child
+    (an object with a ``sympy_text`` attribute) travels as that text;
+    anything else becomes its type name and a short repr.
+    """
+    import numpy as np
+
+    if depth > MAX_DEPTH:
+        return {"t": "object", "type": type(obj).__name__, "repr": "<nested too deeply>"}
+    if obj is None:
+        return {"t": "none"}
+    if isinstance(obj, bool):
+        return {"t": "bool", "v": obj}
+    if isinstance(obj, str):
+        return {"t": "str", "v": obj[:MAX_STR]}
+    if type(obj).__name__ == "SympyInput" and isinstance(getattr(obj, "text", None), str):
+        return {"t": "sympy_in", "v": obj.text}
+    if _is_sympy(obj):
+        return _encode_sympy(obj)
+    if isinstance(obj, (int, float, complex, np.generic)) and not isinstance(obj, (str, bytes)):
+        try:
+            out = _encode_array(np, np.asarray(obj), scalar=True)
+        except (OverflowError, ValueError, TypeError):
+            out = None
+        if out is not None:
+            return out
+    if isinstance(obj, np.ndarray):
+        out = _encode_array(np, obj, scalar=False)
+        if out is not None:
+            return out
+    if isinstance(obj, (tuple, list)):
+        if len(obj) > MAX_ITEMS:
+            return {"t": "toolarge", "shape": [len(obj)]}
+        return {"t": type(obj).__name__, "v": [encode(x, depth + 1) for x in obj]}
+    if isinstance(obj, dict):
+        if len(obj) > MAX_ITEMS:
+            return {"t": "toolarge", "shape": [len(obj)]}
+        return {
+            "t": "dict",
+            "v": [[str(k)[:200], encode(v, depth + 1)] for k, v in obj.items()],
+        }
+    return {"t": "object", "type": type(obj).__name__[:100], "repr": safe_repr(obj)}
+
+
+def _encode_sympy(obj):
+    import sympy
+
+    text = sympy.srepr(obj)
+    if not isinstance(text, str) or len(text) > MAX_SYMPY_TEXT:
+        return {"t": "toolarge", "shape": [len(text) if isinstance(text, str) else 0]}
+    return {"t": "sympy", "v": text}
+
+
+class SympyText:
+    """A sympy answer as it arrives in the parent: ``srepr`` text, parsed later as data."""
+
+    def __init__(self, text):
+        self.text = text
+
+    def __repr__(self):
+        return f"sympy {self.text[:120]}"
+
+
+class Opaque:
+    """An output that is neither numeric, nor a container, nor sympy."""
+
+    def __init__(self, type_name, text):
+        self.type_name = type_name
+        self.text = text
+
+    def __repr__(self):
+        return f"<{self.type_name} {self.text}>"
+
+
+class TooLarge:
+    """An output larger than the wire format carries."""
+
+    def __init__(self, shape):
+        self.shape = tuple(shape)
+
+    def __repr__(self):
+        return f"<output too large, shape {self.shape}>"
+
+
+def _need(cond, what):
+    if not cond:
+        raise WireError(what)
+
+
+def decode(msg, depth=0, sympy_inputs=False):
+    """Rebuild a value from :func:`encode`'s output, validating every field.
+
+    Raises
+    ------
+    WireError
+        If `msg` is not well formed. Nothing in `msg` is ever executed.
+    """
+    import numpy as np
+
+    _need(depth <= MAX_DEPTH + 1, "nested too deeply")
+    _need(isinstance(msg, dict) and isinstance(msg.get("t"), str), "not a tagged value")
+    tag = msg["t"]
+    if tag == "none":
+        return None
+    if tag == "bool":
+        _need(isinstance(msg.get("v"), bool), "bad bool")
+        return msg["v"]
+    if tag == "str":
+        _need(isinstance(msg.get("v"), str), "bad str")
+        return msg["v"]
+    if tag == "nd":
+        dtype, shape, b64 = msg.get("dtype"), msg.get("shape"), msg.get("b64")
+        _need(dtype in WIRE_DTYPES, f"dtype {dtype!r} not allowed")
+        _need(isinstance(shape, list) and len(shape) <= 32, "bad shape")
+        _need(all(isinstance(n, int) and not isinstance(n, bool) and n >= 0 for n in shape), "bad shape")
+        _need(isinstance(b64, str), "bad data")
+        count = 1
+        for n in shape:
+            count *= n
+        _need(count <= MAX_ELEMENTS, "array too large")
+        try:
+            raw = base64.b64decode(b64.encode("ascii"), validate=True)
+        except (ValueError, UnicodeEncodeError) as exc:
+            raise WireError("bad base64") from exc
+        dt = np.dtype(dtype)
+        _need(len(raw) == count * dt.itemsize, "data does not match shape")
+        arr = np.frombuffer(raw, dtype=dt).reshape(shape).copy()
+        if msg.get("scalar") is True and arr.ndim == 0:
+            return arr[()].item()
+        return arr
+    if tag in ("tuple", "list"):
+        items = msg.get("v")
+        _need(isinstance(items, list) and len(items) <= MAX_ITEMS, "bad sequence")
+        seq = [decode(x, depth + 1, sympy_inputs) for x in items]
+        return tuple(seq) if tag == "tuple" else seq
+    if tag == "dict":
+        items = msg.get("v")
+        _need(isinstance(items, list) and len(items) <= MAX_ITEMS, "bad dict")
+        out = {}
+        for pair in items:
+            _need(isinstance(pair, list) and len(pair) == 2 and isinstance(pair[0], str), "bad dict item")
+            out[pair[0]] = decode(pair[1], depth + 1, sympy_inputs)
+        return out
+    if tag == "sympy":
+        _need(isinstance(msg.get("v"), str) and len(msg["v"]) <= MAX_SYMPY_TEXT, "bad sympy text")
+        return SympyText(msg["v"])
+    if tag == "sympy_in":
+        _need(sympy_inputs and isinstance(msg.get("v"), str), "unexpected sympy input")
+        import sympy
+
+        return sympy.sympify(msg["v"])
+    if tag == "object":
+        _need(isinstance(msg.get("type"), str) and isinstance(msg.get("repr"), str), "bad object")
+        return Opaque(msg["type"][:100], msg["repr"][:400])
+    if tag == "toolarge":
+        shape = msg.get("shape")
+        _need(isinstance(shape, list) and all(isinstance(n, int) for n in shape), "bad shape")
+        return TooLarge(shape[:32])
+    raise WireError(f"unknown tag {tag!r}")
