@@ -88,7 +88,7 @@ def _describe_exception(exc):
             line = (tb.tb_frame.f_code.co_filename, tb.tb_lineno)
         tb = tb.tb_next
     if line:
-        info["where"] = f"{line[0][1:-1]}, line {line[1]}"
+        info["where"] = f"{line[0][1:-1]}, line {line[1]}"[:200]
     return info
 
 
@@ -179,7 +179,8 @@ def main():
         try:
             code = compile(cell["source"], f"<cell {index}>", "exec")
         except SyntaxError as exc:
-            error = {"type": type(exc).__name__, "message": f"{exc.msg} (line {exc.lineno})", "syntax": True}
+            error = {"type": type(exc).__name__, "message": f"{str(exc.msg)[:400]} (line {exc.lineno})",
+                     "syntax": True}
         except (ValueError, OverflowError, MemoryError, RecursionError) as exc:
             error = {"type": type(exc).__name__, "message": str(exc)[:500], "syntax": True}
         else:

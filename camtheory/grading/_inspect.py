@@ -53,6 +53,10 @@ REFERENCE_PACKAGE = "camtheory"
 #: Tokens per k-gram and k-grams per winnowing window.
 KGRAM = 6
 WINDOW = 4
+#: Fingerprints kept per graded function and per notebook: the smallest hashes (a bottom-k sketch, so that
+#: similarities are still estimated fairly), and a row of the report stays small whatever the notebook holds.
+MAX_FUNCTION_PRINTS = 500
+MAX_PRINTS = 2000
 #: Calls through which a rule on names could be dodged.
 DYNAMIC = ("eval", "exec", "compile", "__import__", "getattr", "globals", "vars", "locals", "setattr",
            "importlib", "modules", "__builtins__", "builtins", "__dict__", "__getattribute__")
@@ -365,7 +369,7 @@ def _fingerprints(trees, functions):
             toks.extend(tokens(last[name]))
             todo.extend(sorted(_names_used(last[name]) - seen))
         if toks:
-            per[fn] = sorted(winnow(toks))
+            per[fn] = sorted(winnow(toks))[:MAX_FUNCTION_PRINTS]
     return per
 
 
@@ -393,7 +397,7 @@ def inspect_bytes(data, tasks):
         "claimed_exercise": claimed,
         "cells": cells,
         "flags": flags,
-        "fingerprints": sorted(everything),
+        "fingerprints": sorted(everything)[:MAX_PRINTS],
         "function_fingerprints": per,
         "code_hash": normal,
     }

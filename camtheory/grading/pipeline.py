@@ -26,6 +26,8 @@ from camtheory.grading.runner import run_submission
 DEFAULT_TOTAL_TIMEOUT = 180.0
 #: Bytes of a submission's printed output kept in the report, per stream.
 OUTPUT_KEPT = 4096
+#: Cell errors kept in a row (the reason counts the others).
+MAX_NOTEBOOK_ERRORS = 100
 
 
 class Stop(Exception):
@@ -186,11 +188,12 @@ def _run(checks, trip):
 
 
 def _judge(checks, trip):
-    from camtheory.grading.verify import judge
+    from camtheory.grading import verify
 
     outcome = trip.outcome
-    tasks = [checks.scored(judge(p, outcome.tasks.get(p.task.function), trip.sub.flags.get(p.task.function),
-                                 outcome.cell_errors, checks.diagnose)) for p in trip.prepared]
+    deadline = time.monotonic() + verify.JUDGE_SECONDS
+    tasks = [checks.scored(verify.judge(p, outcome.tasks.get(p.task.function), trip.sub.flags.get(p.task.function),
+                                        outcome.cell_errors, checks.diagnose, deadline)) for p in trip.prepared]
     trip.row.tasks = tasks
     trip.row.score = points(sum(t.points for t in tasks))
     trip.row.max_score = points(sum(t.max_points for t in tasks))
@@ -201,7 +204,7 @@ def _finish(checks, trip):
     row.notebook_errors = [
         NotebookError(cell=i, type=str(e.get("type")), message=str(e.get("message", ""))[:500],
                       where=str(e.get("where", "")))
-        for i, e in sorted(outcome.cell_errors.items())
+        for i, e in sorted(outcome.cell_errors.items())[:MAX_NOTEBOOK_ERRORS]
     ]
     row.status = "graded"
     row.reason = summary(row.tasks, outcome.cell_errors, outcome.fatal)

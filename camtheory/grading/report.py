@@ -84,9 +84,23 @@ def _record(value):
     raise TypeError(f"{type(value).__name__} is not part of a report")
 
 
+def writable(row):
+    """`row` as the JSON object the report holds, or an error row saying why it could not be written."""
+    from camtheory.grading.row import Row
+
+    try:
+        doc = row.to_dict() if isinstance(row, Record) else row
+        json.dumps(doc, allow_nan=False)
+        return doc
+    except (TypeError, ValueError, RecursionError) as exc:
+        name = row.get("submission") if hasattr(row, "get") else None
+        return Row(submission=clean_text(name if isinstance(name, str) else "?"),
+                   reason=f"this row could not be written ({type(exc).__name__})").to_dict()
+
+
 def write_json(path, rows, settings=None, similarity=None):
-    """Write the JSON report, strict JSON (RFC 8259: no NaN or infinity anywhere)."""
-    doc = report_document(rows, settings, similarity)
+    """Write the JSON report, strict JSON (RFC 8259: no NaN or infinity anywhere); a bad row costs only itself."""
+    doc = report_document([writable(r) for r in rows], settings, similarity)
     atomic_write_text(path, json.dumps(doc, indent=1, default=_record, allow_nan=False) + "\n")
 
 
@@ -265,7 +279,12 @@ def write_feedback(rows, folder):
             md, page = md.with_name(f"{md.stem}-{suffix}.md"), page.with_name(f"{page.stem}-{suffix}.html")
         used.add(md)
         md.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(md, feedback.markdown(row))
-        atomic_write_text(page, feedback.html_page(row))
+        try:
+            texts = feedback.markdown(row), feedback.html_page(row)
+        except Exception as exc:  # one row's feedback must not cost the others theirs
+            note = f"The feedback of this submission could not be written ({type(exc).__name__}).\n"
+            texts = note, f"<!DOCTYPE html>\n<html lang=\"en\"><body><p>{note}</p></body></html>\n"
+        atomic_write_text(md, texts[0])
+        atomic_write_text(page, texts[1])
         written += [md, page]
     return written

@@ -42,12 +42,15 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from camtheory.grading import _child, sandbox, wire
+from camtheory.grading import _child, wire
+from camtheory.grading import sandbox as lockdown
 
 #: Bytes of stdout and of stderr kept for the report.
 OUTPUT_HEAD = 4096
-#: Largest result stream accepted from one child, in bytes.
-MAX_RESULT_BYTES = 64_000_000
+#: Bytes one submission may send on the result pipe, all its child's restarts together.
+MAX_RESULT_BYTES = 16_000_000
+#: Longest line of every event but a task's results (a cell's end, a start, ready, done), in bytes.
+MAX_EVENT_LINE = 65_536
 #: Extra seconds granted beyond a budget before the watchdog kills.
 GRACE = 1.0
 #: Seconds a child may take to start (import numpy) and lock itself down.
@@ -71,7 +74,7 @@ DEFAULT_LIMITS = {
 #: Disk quota of one submission: total bytes and number of files in its working folder.
 DEFAULT_QUOTA = {"bytes": 64 * 1024**2, "files": 128}
 
-_CHILD_SOURCE = sandbox.child_program(_child, [wire, sandbox])
+_CHILD_SOURCE = lockdown.child_program(_child, [wire, lockdown])
 _ENV_LOCK = threading.Lock()
 _ENVIRONMENTS = {}
 
@@ -140,7 +143,7 @@ def _environment(packages):
 
 @dataclass
 class Outcome:
-    """Everything one child run (or a chain of restarts) reported."""
+    """Everything one child run (or a chain of restarts) reported, every event checked against its schema."""
 
     cell_errors: dict = field(default_factory=dict)
     tasks: dict = field(default_factory=dict)
@@ -154,9 +157,23 @@ class Outcome:
 
 
 @dataclass
+class Budget:
+    """What one submission may still cost, every restart of its child together: result bytes and time."""
+
+    deadline: float
+    result_bytes: int = MAX_RESULT_BYTES
+
+
+@dataclass
 class _Run:
+    plan: list  # (kind, key, budget, cases) of every cell and task, in the order the child runs them
+    budget: Budget
     events: list = field(default_factory=list)
+    ready: bool = False
+    cursor: int = 0  # the unit of the plan that runs or starts next
     current: tuple = ()  # ("cell", index) or ("task", name) while one is running
+    last: tuple = ()  # the unit that ran last: blamed for a message sent between two units
+    unit_deadline: float = 0.0
     done: bool = False
     killed: str = ""
     timed_out: bool = False
@@ -169,6 +186,22 @@ class _Run:
     quota: dict = None
     quota_checked: float = 0.0
     watch_quota: bool = True
+
+    def line_limit(self):
+        """Longest line the next event may be: only a task's results are large."""
+        return self.budget.result_bytes if self.expected()[0] == "end" and self.current[0] == "task" else MAX_EVENT_LINE
+
+    def expected(self):
+        """What the child must say next (see :func:`camtheory.grading.wire.check_event`)."""
+        if not self.ready:
+            return ("ready",)
+        if self.current:
+            kind, key, _, cases = self.plan[self.cursor]
+            return ("end", kind, key, cases)
+        if self.cursor == len(self.plan):
+            return ("done",)
+        kind, key, _, _ = self.plan[self.cursor]
+        return ("start", kind, key)
 
 
 def _describe_end(run):
@@ -201,9 +234,16 @@ def _kill(proc):
         pass
 
 
-def _spawn_and_talk(request, *, deadline, limits, sandbox, packages, quota):
+def _plan(request):
+    """(kind, key, budget, cases) of every unit the child will run for `request`, in its order."""
+    skip = set(request["skip_cells"])
+    plan = [("cell", c["index"], float(request["cell_budget"]), 0) for c in request["cells"] if c["index"] not in skip]
+    return plan + [("task", t["name"], float(t["budget"]), len(t["cases"])) for t in request["tasks"]]
+
+
+def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota):
     """Start one child, feed it `request`, and collect its events until it ends or is killed."""
-    run = _Run()
+    run = _Run(plan=_plan(request), budget=budget)
     workdir = tempfile.mkdtemp(prefix="camtheory-grade-")
     run.workdir, run.quota = workdir, quota
     sys_path, read_paths = _environment(packages)
@@ -247,9 +287,7 @@ def _spawn_and_talk(request, *, deadline, limits, sandbox, packages, quota):
         )
         os.close(w_fd)
         w_fd = -1
-        budgets = {("cell", c["index"]): request["cell_budget"] for c in request["cells"]}
-        budgets.update({("task", t["name"]): t["budget"] for t in request["tasks"]})
-        _talk(proc, r_fd, payload, run, deadline, budgets)
+        _talk(proc, r_fd, payload, run, budget)
     finally:
         if w_fd >= 0:
             os.close(w_fd)
@@ -302,7 +340,7 @@ QUOTA_INTERVAL = 0.2
 DRAIN_TIMEOUT = 2.0
 
 
-def _talk(proc, r_fd, payload, run, total_deadline, budgets):
+def _talk(proc, r_fd, payload, run, budget):
     sel = selectors.DefaultSelector()
     for f in (proc.stdin, proc.stdout, proc.stderr):
         os.set_blocking(f.fileno(), False)
@@ -313,7 +351,6 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
     sel.register(r_fd, selectors.EVENT_READ, "result")
     view = memoryview(payload)
     buf = bytearray()
-    received = 0
     activity_deadline = time.monotonic() + STARTUP_TIMEOUT
     drain_until = None
     open_streams = {"stdout", "stderr", "result"}
@@ -330,19 +367,18 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
                     run.killed = (f"the submission wrote more than its disk quota "
                                   f"({run.quota['bytes'] // 1024**2} MiB in at most {run.quota['files']} files)")
                     return
-            if now >= total_deadline:
+            if now >= budget.deadline:
                 run.killed = "the submission used up its total time limit"
                 run.timed_out = True
                 return
             if now >= activity_deadline:
-                what = run.current
-                if what:
-                    run.killed = f"{what[0]} {what[1]} did not finish within its time limit"
+                if run.current:
+                    run.killed = f"{run.current[0]} {run.current[1]} did not finish within its time limit"
                     run.timed_out = True
                 else:
                     run.killed = "the process stopped answering"
                 return
-            timeout = min(total_deadline, activity_deadline, drain_until or total_deadline) - now
+            timeout = min(budget.deadline, activity_deadline, drain_until or budget.deadline) - now
             if run.quota and run.watch_quota and not run.done:
                 timeout = min(timeout, QUOTA_INTERVAL)
             for key, _ in sel.select(timeout=timeout):
@@ -379,15 +415,24 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
                     else:
                         run.stderr_bytes += len(chunk)
                     continue
-                received += len(chunk)
-                if received > MAX_RESULT_BYTES:
-                    run.killed = "the process sent more output than the grader accepts"
+                budget.result_bytes -= len(chunk)
+                if budget.result_bytes < 0:
+                    run.killed = _over_budget()
                     return
+                # Only the new chunk is searched for line ends: a line without one costs no rescans.
+                start = len(buf)
                 buf.extend(chunk)
-                while b"\n" in buf:
-                    line, _, rest = bytes(buf).partition(b"\n")
-                    buf = bytearray(rest)
-                    new_deadline = _handle_event(line, run, budgets)
+                while (end := buf.find(b"\n", start)) >= 0 or len(buf) > run.line_limit():
+                    if end < 0 or end > run.line_limit():
+                        run.killed = (_over_budget() if run.line_limit() != MAX_EVENT_LINE else
+                                      f"the process sent a malformed or out-of-order message to the grader (a line "
+                                      f"of more than {MAX_EVENT_LINE} bytes where {run.expected()[0]} "
+                                      f"{' '.join(map(str, run.expected()[1:3]))} was due)")
+                        return
+                    line = bytes(buf[:end])
+                    del buf[:end + 1]
+                    start = 0
+                    new_deadline = _handle_event(line, run)
                     if run.killed:
                         return
                     if new_deadline is not None:
@@ -408,50 +453,46 @@ def _talk(proc, r_fd, payload, run, total_deadline, budgets):
         sel.close()
 
 
-def _handle_event(line, run, budgets):
-    """Apply one event line to `run`; return the next activity deadline, if it changes.
+def _over_budget():
+    return f"the process sent more than the {MAX_RESULT_BYTES // 10**6} MB of results the grader accepts from one submission"
 
-    Nothing in an event is trusted: the budget of a cell or task is the
-    parent's own (`budgets`), and an event naming an unknown cell or task, or
-    arriving out of order, ends the child.
+
+def _handle_event(line, run):
+    """Check one event line against its schema and the plan, apply it to `run`; return the next deadline.
+
+    Nothing in an event is trusted: it must be exactly the event the plan
+    expects next (each cell and task starts once, in order), every field
+    of it must follow its schema (types, sizes, nesting, finite numbers),
+    and the time limits are the parent's own. A unit's deadline is fixed
+    when it starts; an end event can only shorten the wait that follows.
+    Any other message ends the child, and the unit that ran is blamed.
     """
     try:
-        ev = json.loads(line.decode("utf-8"))
-        kind = ev["ev"]
-    except (ValueError, KeyError, TypeError, UnicodeDecodeError, RecursionError):
-        run.killed = "the process sent a malformed message to the grader"
+        ev = wire.parse_event(line)
+        wire.check_event(ev, run.expected())
+    except wire.WireError as exc:
+        run.killed = f"the process sent a malformed or out-of-order message to the grader ({exc})"
         return None
     now = time.monotonic()
-    if kind == "ready" and not run.events:
-        run.events.append(ev)
+    kind = ev["ev"]
+    if kind == "ready":
+        run.ready = True
         # Sent before any submission code runs, so it tells the truth about the quota.
-        sandbox = ev.get("sandbox") if isinstance(ev.get("sandbox"), dict) else {}
-        run.watch_quota = sandbox.get("quota") != "tmpfs"
-        return now + HARNESS_SLACK
-    if kind in ("cell", "task", "cell_end", "task_end"):
-        base = kind.split("_")[0]
-        key = ev.get("index") if base == "cell" else ev.get("name")
-        if not isinstance(key, (int, str)) or isinstance(key, bool) or (base, key) not in budgets:
-            run.killed = "the process sent a malformed message to the grader"
-            return None
-        if kind == base:
-            if run.current:
-                run.killed = "the process sent an out-of-order message to the grader"
-                return None
-            run.current = (base, key)
-            run.events.append(ev)
-            return now + float(budgets[(base, key)]) + GRACE
-        if run.current != (base, key):
-            run.killed = "the process sent an out-of-order message to the grader"
-            return None
-        run.current = ()
+        run.watch_quota = ev["sandbox"].get("quota") != "tmpfs"
         run.events.append(ev)
         return now + HARNESS_SLACK
-    if kind == "done" and not run.current:
+    if kind == "done":
         run.done = True
         return None
-    run.killed = "the process sent an unknown or out-of-order message to the grader"
-    return None
+    unit, key, budget, _ = run.plan[run.cursor]
+    run.events.append(ev)
+    if kind == unit:
+        run.current = run.last = (unit, key)
+        run.unit_deadline = now + budget + GRACE
+        return run.unit_deadline
+    run.current = ()
+    run.cursor += 1
+    return min(now, run.unit_deadline) + HARNESS_SLACK
 
 
 def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, sandbox=True, packages=("numpy",),
@@ -463,7 +504,7 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     cells : sequence of notebook.CodeCell
         Code to execute, in order.
     tasks : sequence of dict
-        ``{"name", "function", "budget", "cases": [{"args", "kwargs", "evaluate"}]}``
+        ``{"name", "function", "budget", "cases": [{"args", "kwargs"}]}``
         with arguments already encoded by :func:`camtheory.grading.wire.encode`.
     cell_budget : float
         Seconds each top-level cell may run.
@@ -482,11 +523,13 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     Returns
     -------
     Outcome
+        With the time limit and the result bytes (``MAX_RESULT_BYTES``)
+        shared by every restart of the child.
     """
     limits = dict(DEFAULT_LIMITS if limits is None else limits)
     quota = dict(DEFAULT_QUOTA if quota is None else quota)
     limits.setdefault("cpu", int(total_timeout) + 2)
-    deadline = time.monotonic() + total_timeout
+    budget = Budget(deadline=time.monotonic() + total_timeout)
     out = Outcome()
     pending = list(tasks)
     skip = []
@@ -494,49 +537,40 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     first = True
     while True:
         request = {"cells": cell_list, "skip_cells": skip, "cell_budget": cell_budget, "tasks": pending}
-        run = _spawn_and_talk(request, deadline=deadline, limits=limits, sandbox=sandbox, packages=packages,
-                              quota=quota)
+        run = _spawn_and_talk(request, budget=budget, limits=limits, sandbox=sandbox, packages=packages, quota=quota)
         if first:
             out.stdout, out.stderr = bytes(run.stdout), bytes(run.stderr)
             first = False
         out.stdout_bytes += run.stdout_bytes
         out.stderr_bytes += run.stderr_bytes
-        names = {t["name"] for t in pending}
         for ev in run.events:
             if ev["ev"] == "ready" and not out.sandbox:
-                out.sandbox = ev.get("sandbox") if isinstance(ev.get("sandbox"), dict) else {}
-            elif ev["ev"] == "cell_end":
-                error = ev.get("error")
-                if error and not isinstance(error, dict):
-                    error = {"type": "Unknown", "message": str(error)[:200]}
-                if ev["index"] not in out.cell_errors and error:
-                    out.cell_errors[ev["index"]] = error
-            elif ev["ev"] == "task_end" and ev["name"] in names:
+                out.sandbox = ev["sandbox"]
+            elif ev["ev"] == "cell_end" and ev.get("error") and ev["index"] not in out.cell_errors:
+                out.cell_errors[ev["index"]] = ev["error"]
+            elif ev["ev"] == "task_end":
                 out.tasks[ev["name"]] = ev
         pending = [t for t in pending if t["name"] not in out.tasks]
         if run.done or not pending:
             return out
         reason = _describe_end(run)
-        if time.monotonic() >= deadline:
+        if time.monotonic() >= budget.deadline:
             for t in pending:
                 out.tasks[t["name"]] = {"killed": "the submission used up its total time limit", "timeout": True}
             return out
-        kind, key = run.current if run.current else (None, None)
-        timed_out = run.timed_out
+        kind, key = run.current or run.last or (None, None)
         if kind == "cell":
-            kind_of_end = "Timeout" if timed_out else "Killed" if run.killed else "ProcessEnded"
-            out.cell_errors[key] = {"type": kind_of_end,
-                                    "message": f"{reason}; the cell was skipped", "fatal": True}
+            kind_of_end = "Timeout" if run.timed_out else "Killed" if run.killed else "ProcessEnded"
+            out.cell_errors[key] = {"type": kind_of_end, "message": f"{reason}; the cell was skipped", "fatal": True}
             skip.append(key)
-        elif kind == "task" and key in names:
-            out.tasks[key] = {"killed": reason, "timeout": timed_out}
+        elif kind == "task":  # also one whose (forged) end was taken: it is the one that ran
+            out.tasks[key] = {"killed": reason, "timeout": run.timed_out}
             pending = [t for t in pending if t["name"] != key]
             if not pending:
                 return out
         else:
             out.fatal = reason
             for t in pending:
-                out.tasks[t["name"]] = {"killed": reason, "timeout": timed_out}
+                out.tasks[t["name"]] = {"killed": reason, "timeout": run.timed_out}
             return out
         out.restarts += 1
-

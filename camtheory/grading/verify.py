@@ -6,6 +6,7 @@ a sympy answer is parsed by :mod:`camtheory.grading.symtext`, and every
 comparison is made here against answers this process computed itself.
 """
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -14,6 +15,8 @@ from camtheory.grading import wire
 from camtheory.grading.row import Detail, GroupResult, TaskResult, points
 from camtheory.grading.symtext import SympyAnswer
 
+#: Seconds the grading process spends judging one submission's answers, all its tasks together.
+JUDGE_SECONDS = 60.0
 #: Task statuses, from best to worst, and how the feedback names them.
 STATUSES = {
     "passed": "passed",
@@ -209,7 +212,7 @@ def _cell_hint(cell_errors):
     return ""
 
 
-def judge(prep, raw, flags, cell_errors, diagnose=None):
+def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
     """Turn the child's raw result for one task into its :class:`~camtheory.grading.row.TaskResult`.
 
     Parameters
@@ -223,6 +226,9 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
         Errors of the notebook's cells, by cell index.
     diagnose : callable, optional
         ``diagnose(prep, group_name, outcomes)`` -> (simplest, misconception) for a failed group.
+    deadline : float, optional
+        ``time.monotonic()`` after which no more case is judged (they fail, saying so) and no group
+        diagnosed: what a submission's answers cost to check here is bounded (see :data:`JUDGE_SECONDS`).
     """
     task = prep.task
     name = task.function
@@ -255,7 +261,11 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
     groups = {g["name"]: g for g in out["groups"]}
     outcomes = []  # (prepared case, outcome, status, detail) in request order
     for i, pc in enumerate(prep.cases):
-        if i >= len(results):
+        if deadline is not None and time.monotonic() > deadline:
+            outcome = ("unreadable", f"the grader stopped judging this submission's answers: checking them took "
+                                     f"longer than {JUDGE_SECONDS:g} s")
+            status, detail = judge_case(task, pc.case, pc.expected, outcome)
+        elif i >= len(results):
             outcome = ("unreadable", f"no result for this case (the task stopped after {len(results)} calls)")
             status, detail = judge_case(task, pc.case, pc.expected, outcome)
         else:
@@ -275,7 +285,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
     for gname, g in groups.items():
         if g["cases_total"] and g["cases_passed"] == g["cases_total"]:
             g["passed"], g["points"], g["status"] = True, g["max_points"], "passed"
-        elif diagnose is not None and g["failure"] is not None:
+        elif diagnose is not None and g["failure"] is not None and (deadline is None or time.monotonic() < deadline):
             g["simplest"], g["misconception"] = diagnose(prep, gname, outcomes)
         statuses.append(g["status"])
         out["cases_passed"] += g["cases_passed"]

@@ -232,3 +232,166 @@ def decode(msg, depth=0, sympy_inputs=False):
         _need(isinstance(shape, list) and all(isinstance(n, int) for n in shape), "bad shape")
         return TooLarge(shape[:32])
     raise WireError(f"unknown tag {tag!r}")
+
+
+# --------------------------------------------------------------------------------------
+# Events: what the child may say on the result pipe, checked by the grading process
+# --------------------------------------------------------------------------------------
+
+#: Largest event line the grading process reads, and the deepest nesting and most values it accepts in one.
+MAX_EVENT_DEPTH = 2 * MAX_DEPTH + 12
+MAX_EVENT_VALUES = 4 * MAX_ITEMS * MAX_ITEMS
+#: Longest text of each field of an error description (the child cuts its texts shorter).
+ERROR_TEXT = {"type": 120, "message": 600, "stub": 120, "exit": 120, "where": 200}
+ERROR_FLAGS = ("timeout", "not_implemented", "value_error", "syntax")
+#: What the child may report about its sandbox (ready event).
+SANDBOX_LIMITS = ("cpu", "as", "fsize", "nproc", "nofile", "core")
+
+
+def _reject_constant(name):
+    raise WireError(f"{name} is not a number of the wire format")
+
+
+def _finite_float(text):
+    value = float(text)
+    if value != value or value in (float("inf"), float("-inf")):
+        raise WireError(f"the number {text[:40]} is not finite")
+    return value
+
+
+def parse_event(line):
+    """The JSON object of one event line, strictly: no NaN or infinity, bounded nesting and size.
+
+    Raises
+    ------
+    WireError
+        If the line is not such an object.
+    """
+    import json
+
+    try:
+        ev = json.loads(line.decode("utf-8"), parse_constant=_reject_constant, parse_float=_finite_float)
+    except WireError:
+        raise
+    except (ValueError, UnicodeDecodeError, RecursionError, MemoryError) as exc:
+        raise WireError(f"not a JSON line ({type(exc).__name__})") from None
+    _need(isinstance(ev, dict) and isinstance(ev.get("ev"), str), "not an event")
+    _bounded(ev)
+    return ev
+
+
+def _bounded(value):
+    """Raise WireError if `value` nests deeper than MAX_EVENT_DEPTH or holds more than MAX_EVENT_VALUES values."""
+    stack, count = [(value, 0)], 0
+    while stack:
+        item, depth = stack.pop()
+        count += 1
+        _need(depth <= MAX_EVENT_DEPTH, "nested too deeply")
+        _need(count <= MAX_EVENT_VALUES, "too many values")
+        if isinstance(item, dict):
+            stack.extend((v, depth + 1) for v in item.values())
+        elif isinstance(item, list):
+            stack.extend((v, depth + 1) for v in item)
+
+
+def _text(value, limit, what):
+    _need(isinstance(value, str) and len(value) <= limit, f"{what} must be text of at most {limit} characters")
+    return value
+
+
+def _only(ev, keys, what):
+    extra = sorted(set(ev) - set(keys))
+    _need(not extra, f"{what} has unknown fields {extra[:5]}")
+
+
+def check_error(err, what="error"):
+    """An error description of student code (as the child's ``_describe_exception`` makes it), checked."""
+    _need(isinstance(err, dict), f"{what} must be an object")
+    _only(err, (*ERROR_TEXT, *ERROR_FLAGS), what)
+    _text(err.get("type"), ERROR_TEXT["type"], f"{what}.type")
+    for key, limit in ERROR_TEXT.items():
+        if key in err:
+            _text(err[key], limit, f"{what}.{key}")
+    for key in ERROR_FLAGS:
+        if key in err:
+            _need(isinstance(err[key], bool), f"{what}.{key} must be true or false")
+    return err
+
+
+def _check_result(res, i):
+    what = f"result {i}"
+    _need(isinstance(res, dict), f"{what} must be an object")
+    _only(res, ("ok", "error", "seconds", "warnings"), what)
+    _need(("ok" in res) != ("error" in res), f"{what} must hold either ok or error")
+    if "error" in res:
+        check_error(res["error"], f"{what}.error")
+    else:
+        _need(isinstance(res["ok"], dict) and isinstance(res["ok"].get("t"), str), f"{what}.ok must be a value")
+    seconds = res.get("seconds", 0.0)
+    _need(isinstance(seconds, (int, float)) and not isinstance(seconds, bool) and seconds >= 0,
+          f"{what}.seconds must be a non-negative number")
+    warned = res.get("warnings", [])
+    _need(isinstance(warned, list) and len(warned) <= 20, f"{what}.warnings must be a list of at most 20")
+    for names in warned:
+        _need(isinstance(names, list) and len(names) <= 8 and all(isinstance(n, str) and len(n) <= 100 for n in names),
+              f"{what}.warnings must list class names")
+
+
+def check_sandbox(held):
+    """The child's description of its sandbox (ready event), checked."""
+    _need(isinstance(held, dict), "sandbox must be an object")
+    _only(held, ("limits", "capabilities", "landlock", "seccomp", "quota"), "sandbox")
+    limits = held.get("limits", [])
+    _need(isinstance(limits, list) and all(n in SANDBOX_LIMITS for n in limits), "sandbox.limits must name limits")
+    for key in ("capabilities", "seccomp"):
+        _need(isinstance(held.get(key, False), bool), f"sandbox.{key} must be true or false")
+    landlock = held.get("landlock", 0)
+    _need(isinstance(landlock, int) and not isinstance(landlock, bool) and 0 <= landlock < 100,
+          "sandbox.landlock must be an ABI version")
+    _need(held.get("quota", "watchdog") in ("tmpfs", "watchdog"), "sandbox.quota must be tmpfs or watchdog")
+    return held
+
+
+def check_event(ev, expected):
+    """Check event `ev` (from :func:`parse_event`) against what the grading process expects next.
+
+    `expected` is ``("ready",)``, ``("start", kind, key)`` (the next cell or
+    task may start, or ``("done",)`` once every one has run) or ``("end",
+    kind, key, cases)``; an event that is not exactly the expected one, or
+    whose fields do not follow the schema, raises WireError.
+    """
+    kind = ev["ev"]
+    if expected[0] == "ready":
+        _need(kind == "ready", f"{kind} before ready")
+        _only(ev, ("ev", "sandbox"), "ready")
+        check_sandbox(ev.get("sandbox"))
+        return
+    if expected[0] == "done":
+        _need(kind == "done", f"{kind} after the last task")
+        _only(ev, ("ev",), "done")
+        return
+    unit, key = expected[1], expected[2]
+    field = "index" if unit == "cell" else "name"
+    if expected[0] == "start":
+        _need(kind == unit, f"{kind} where {unit} {key} should start")
+        _only(ev, ("ev", field, "budget"), kind)
+        _need(ev.get(field) == key and type(ev.get(field)) is type(key), f"{kind} names another {unit}")
+        return
+    _need(kind == f"{unit}_end", f"{kind} while {unit} {key} runs")
+    _need(ev.get(field) == key and type(ev.get(field)) is type(key), f"{kind} names another {unit}")
+    if unit == "cell":
+        _only(ev, ("ev", "index", "error"), kind)
+        if ev.get("error") is not None:
+            check_error(ev["error"], "error")
+        return
+    _only(ev, ("ev", "name", "results", "missing", "not_callable", "module"), kind)
+    results = ev.get("results", [])
+    _need(isinstance(results, list) and len(results) <= expected[3], f"results must list at most {expected[3]}")
+    for i, res in enumerate(results):
+        _check_result(res, i)
+    if "missing" in ev:
+        _need(ev["missing"] is True, "missing must be true")
+    if "not_callable" in ev:
+        _text(ev["not_callable"], 120, "not_callable")
+    if "module" in ev:
+        _text(ev["module"], 220, "module")
