@@ -4,7 +4,7 @@ A course (:mod:`camtheory.grading.course`, a folder with a ``course.toml``)
 holds the exercise notebooks and their hidden tests
 (``tests/grading/tasks_<exercise>.py``), which compare the student's
 functions with the ``camtheory`` reference, check group by check group, on
-random inputs drawn from the course seed and on fixed edge cases. Every
+random inputs drawn for each submission from the course seed and on fixed edge cases. Every
 submission runs in its own sandboxed process; the grading process decides
 pass or fail.
 

@@ -16,7 +16,8 @@ grading process more than those limits. It prints one JSON object:
                           reference, a name their task forbids, or dynamic code where a rule applies,
     ``fingerprints``      winnowed hashes of the normalised code of the graded functions (similarity),
     ``function_fingerprints``  the same per graded function,
-    ``code_hash``         hash of all normalised code;
+    ``code_hash``         hash of all normalised code,
+    ``digest``            SHA-256 of the notebook's bytes (with the student, it draws the random cases);
 ``{"error": "..."}`` when the file is not a readable notebook.
 
 The module is also imported by the grading process, for :func:`fingerprint_source`
@@ -400,6 +401,7 @@ def inspect_bytes(data, tasks):
         "fingerprints": sorted(everything)[:MAX_PRINTS],
         "function_fingerprints": per,
         "code_hash": normal,
+        "digest": hashlib.sha256(data).hexdigest(),
     }
 
 

@@ -6,11 +6,12 @@ row back. An executor only decides where that runs and yields ``(index,
 row)`` as submissions finish, so the report, the journal and ``--resume``
 work the same on one machine and on a cluster.
 
-On Dask the grader (the hidden tests with every reference and misconception
-answer already computed) travels to the workers once, scattered to all of
-them; each task then carries only one submission's bytes and its
-instructor-decided exercise. Workers need camtheory, numpy and sympy
-installed, not the course folder.
+On Dask the grader (the hidden tests, with the answers of every case that
+all submissions share already computed) travels to the workers once,
+scattered to all of them; each task then carries only one submission's
+bytes and its instructor-decided exercise, and the worker draws that
+submission's random cases and computes their answers. Workers need
+camtheory, numpy and sympy installed, not the course folder.
 
 Faults are charged to the submission that caused them, and to no other. A
 task tells the scheduler that it has started (:func:`grade_bytes` sets the
@@ -159,7 +160,7 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
     if (scheduler is None) == (cluster is None):
         raise ValueError("give exactly one of scheduler (an address) and cluster (local:N)")
     for ex in grader.exercises.values():
-        grader.prepare(ex)  # every answer computed here, once, before the grader travels
+        grader.plans(ex)  # the cases every submission shares, with their answers: computed here, once
     _register_hidden_tests(grader)
     own = None
     with dask.config.set({**RUN_CONFIG, **(LOCAL_CLUSTER_CONFIG if cluster is not None else {})}):

@@ -3,16 +3,21 @@
 The :class:`Grader` is the hidden tests' source of checks for the grading
 pipeline (:mod:`camtheory.grading.pipeline`, which runs the stages of every
 submission): it decides the exercise from the instructor's naming, gives the
-intake its static rules, and prepares for each exercise every case of every
-check group (random ones from generators seeded by the course seed, and the
-fixed edge cases), the reference's answer to each, and each misconception's
-answer.
+intake its static rules, and prepares every case of every check group with
+the reference's answer to it and each misconception's answer: once per run
+the cases every submission shares (fixed edge cases, the ladders of simple
+inputs), and for each submission its own random cases, drawn from the course
+seed, the student and the notebook's bytes, so that nobody can replay them.
 
-Regrading the same bytes with the same course gives the same report, apart
-from times.
+Regrading the same bytes of the same student with the same course gives the
+same report, apart from times.
 """
 
+import hashlib
+import json
 import threading
+from dataclasses import dataclass
+from typing import Optional
 
 from camtheory.grading import pipeline, wire
 from camtheory.grading.course import Course, identify
@@ -28,23 +33,91 @@ __all__ = ["DEFAULT_TIMEOUT", "DEFAULT_TOTAL_TIMEOUT", "Grader", "STATUSES"]
 DEFAULT_TIMEOUT = 10.0
 
 
-def prepare_task(exercise, task, seed):
-    """The task's cases (scored groups, then each group's ladder), with reference and mutant answers."""
-    mutants = [m.mutant(task.reference) for m in task.misconceptions]
-    cases = []
+class _Recorder:
+    """A case generator's random generator that remembers whether anything was drawn from it."""
+
+    def __init__(self, rng):
+        self._rng = rng
+        self.drawn = False
+
+    def __getattr__(self, name):
+        self.drawn = True
+        return getattr(self._rng, name)
+
+
+def _prepared_cases(task, group, cases, scored, mutants, public):
+    return [PreparedCase(
+        group=group.name,
+        scored=scored,
+        case=case,
+        expected=expected_for(task.reference, case),
+        mutants=tuple(expected_for(m, case, reference=False) for m in mutants),
+        hidden=_call_key(case) not in public,
+    ) for case in cases]
+
+
+def _call_key(case):
+    return json.dumps([wire.encode(tuple(case.args)), wire.encode(dict(case.kwargs))], sort_keys=True)
+
+
+@dataclass(frozen=True)
+class _GroupPlan:
+    """One check group of a task as every submission gets it: its fixed cases, or None when they are random."""
+
+    group: object
+    fixed: Optional[tuple]
+    ladder: tuple
+
+
+@dataclass(frozen=True)
+class _TaskPlan:
+    task: object
+    mutants: tuple
+    public: frozenset
+    groups: tuple
+
+
+def plan_task(exercise, task, seed):
+    """What every submission shares of a task: the ladders and the groups whose generator draws nothing.
+
+    A group whose generator draws nothing from its random generator gives
+    every submission the same cases (its fixed edge cases): they and their
+    answers are prepared once. The others are drawn for each submission
+    (:func:`prepare_task`).
+    """
+    mutants = tuple(m.mutant(task.reference) for m in task.misconceptions)
+    public = frozenset(_call_key(c) for c in (task.examples() if task.examples else ()))
+    groups = []
     for group in task.groups:
-        rng = group_rng(seed, exercise.name, task.function, group.name)
-        scored = [(c, True) for c in group.cases(rng)]
-        ladder = [(c, False) for c in (group.simple() if group.simple else ())]
-        for case, is_scored in scored + ladder:
-            cases.append(PreparedCase(
-                group=group.name,
-                scored=is_scored,
-                case=case,
-                expected=expected_for(task.reference, case),
-                mutants=tuple(expected_for(m, case, reference=False) for m in mutants),
-            ))
+        rng = _Recorder(group_rng(seed, exercise.name, task.function, group.name))
+        cases = list(group.cases(rng))
+        fixed = None if rng.drawn else tuple(_prepared_cases(task, group, cases, True, mutants, public))
+        ladder = tuple(_prepared_cases(task, group, group.simple() if group.simple else (), False, mutants, public))
+        groups.append(_GroupPlan(group=group, fixed=fixed, ladder=ladder))
+    return _TaskPlan(task=task, mutants=mutants, public=public, groups=tuple(groups))
+
+
+def prepare_task(exercise, plan, seed, submission):
+    """The task's cases for one submission (each group's scored cases, then its ladder), with their answers.
+
+    The random cases are drawn from the course seed and `submission` (the
+    student and the notebook's bytes): the same notebook of the same student
+    gets the same cases in every run, a classmate or a changed notebook others.
+    """
+    cases = []
+    for g in plan.groups:
+        if g.fixed is None:
+            rng = group_rng(seed, exercise.name, plan.task.function, g.group.name, submission)
+            cases += _prepared_cases(plan.task, g.group, g.group.cases(rng), True, plan.mutants, plan.public)
+        else:
+            cases += g.fixed
+        cases += g.ladder
     return cases
+
+
+def submission_key(student, digest):
+    """The bytes that, with the course seed, draw a submission's random cases: its student and its notebook."""
+    return hashlib.sha256(f"{student or ''}\0{digest}".encode("utf-8", "replace")).digest()
 
 
 def payload_of(task, cases, timeout):
@@ -106,7 +179,7 @@ class Grader(pipeline.Checks):
             if unknown:
                 raise ValueError(f"task must name a graded function, got {', '.join(unknown)} "
                                  f"(known: {', '.join(sorted(known))})")
-        self._prepared = {}
+        self._plans = {}
         self._lock = threading.Lock()
         self.diagnose = make_diagnose(course.book_url)
 
@@ -120,17 +193,26 @@ class Grader(pipeline.Checks):
     def tasks_of(self, exercise):
         return [t for t in exercise.tasks if self.only_tasks is None or t.function in self.only_tasks]
 
-    def prepare(self, exercise, trip=None):
-        """The tasks of `exercise` with their cases and answers (computed once per run)."""
+    def plans(self, exercise):
+        """What every submission of `exercise` shares: ladders and fixed cases with their answers (once per run)."""
         with self._lock:
-            if exercise.name not in self._prepared:
-                prepared = []
-                for task in self.tasks_of(exercise):
-                    cases = tuple(prepare_task(exercise, task, self.seed))
-                    prepared.append(Prepared(task=task, cases=cases,
-                                             payload=payload_of(task, cases, self.timeout)))
-                self._prepared[exercise.name] = tuple(prepared)
-            return self._prepared[exercise.name]
+            if exercise.name not in self._plans:
+                self._plans[exercise.name] = tuple(plan_task(exercise, t, self.seed) for t in self.tasks_of(exercise))
+            return self._plans[exercise.name]
+
+    def prepare(self, exercise, trip=None):
+        """The tasks of `exercise` with the cases of the submission on `trip` and their answers.
+
+        Without a trip (or a notebook's digest), the cases of an anonymous
+        submission: what a test of the hidden tests needs.
+        """
+        sub = getattr(trip, "sub", None)
+        key = submission_key(trip.row.student if trip else None, getattr(sub, "digest", ""))
+        prepared = []
+        for plan in self.plans(exercise):
+            cases = tuple(prepare_task(exercise, plan, self.seed, key))
+            prepared.append(Prepared(task=plan.task, cases=cases, payload=payload_of(plan.task, cases, self.timeout)))
+        return tuple(prepared)
 
     def decide_exercise(self, path, exercise=None):
         """(student, exercise, how) that the instructor's naming decides for `path`."""

@@ -54,6 +54,7 @@ class Submission:
     fingerprints: tuple = ()
     function_fingerprints: dict = field(default_factory=dict)
     code_hash: str = ""
+    digest: str = ""
     size: int = 0
     identity: tuple = ()
 
@@ -150,6 +151,7 @@ def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES):
         fingerprints=tuple(ok["fingerprints"]),
         function_fingerprints={k: tuple(v) for k, v in ok["function_fingerprints"].items()},
         code_hash=ok["code_hash"],
+        digest=ok["digest"],
         size=st.st_size,
         identity=(st.st_dev, st.st_ino),
     )

@@ -58,7 +58,7 @@ def _prepared(doc, timeout):
                         evaluate=c.get("evaluate"))
             e = c["expected"]
             exp = Expected(error=e["error"]) if "error" in e else Expected(value=wire.decode(e["value"]))
-            cases.append(PreparedCase(group=GROUP, scored=True, case=case, expected=exp))
+            cases.append(PreparedCase(group=GROUP, scored=True, case=case, expected=exp, hidden=False))
         payload = {"name": task.function, "function": task.function, "budget": timeout,
                    "cases": [{"args": c["args"], "kwargs": c["kwargs"]} for c in t["cases"]]}
         out.append(Prepared(task=task, cases=tuple(cases), payload=payload))

@@ -17,8 +17,9 @@ A task is graded by named :class:`Group` s of checks, each with its points:
 "random poses" (1 point), "zbar <= 0 raises ValueError" (1 point). A group
 scores its points when every one of its cases passes, so a task earns partial
 credit group by group. Random cases come from a generator seeded by the
-course seed, so the same notebook always gets the same cases; edge cases are
-fixed and always run.
+course seed, the student and the notebook's bytes, so the same notebook
+always gets the same cases and another one others; edge cases are fixed and
+always run.
 
 Feedback is built from two more things a task may carry:
 
@@ -124,8 +125,8 @@ class Group:
         Points of the group (a task's points are the sum over its groups).
     cases
         ``cases(rng)`` yields the group's :class:`Case` objects; `rng` is the
-        task's seeded generator, so the cases are the same in every run with
-        the same course seed.
+        group's generator for one submission (see :func:`group_rng`), so the
+        cases are the same in every run for the same notebook and course seed.
     simple
         ``simple()`` yields the group's ladder: simple inputs, simplest first,
         never scored; the simplest one that fails is shown when the group fails.
@@ -318,10 +319,15 @@ def expected_for(fn, case, *, reference=True):
     return Expected(value=value, warned=any(issubclass(w.category, Warning) for w in caught))
 
 
-def group_rng(seed, exercise, function, group):
-    """Independent, reproducible generator for one group of one task: fixed by the course seed."""
+def group_rng(seed, exercise, function, group, submission=b""):
+    """Independent, reproducible generator for one group of one task: fixed by the course seed and `submission`.
+
+    `submission` (bytes, see :func:`camtheory.grading.grader.submission_key`)
+    names whose cases these are; empty, the generator is the course's own.
+    """
     key = zlib.crc32(f"{exercise}/{function}/{group}".encode())
-    return np.random.default_rng([int(seed) & 0xFFFFFFFF, (int(seed) >> 32) & 0xFFFFFFFF, key])
+    words = [int.from_bytes(submission[i:i + 4], "little") for i in range(0, len(submission), 4)]
+    return np.random.default_rng([int(seed) & 0xFFFFFFFF, (int(seed) >> 32) & 0xFFFFFFFF, key, *words])
 
 
 # ---------------------------------------------------------------------------------------------

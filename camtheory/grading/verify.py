@@ -39,6 +39,8 @@ class PreparedCase:
     ``group`` names the check group; ``scored`` is False for the group's
     ladder of simple inputs (feedback only). ``expected`` is the reference's
     answer, ``mutants`` the answer of each misconception of the task, in order.
+    ``hidden`` is False for a call that is one of the notebook's public
+    examples, True for every other case of the hidden tests.
     """
 
     group: str
@@ -46,6 +48,7 @@ class PreparedCase:
     case: object
     expected: object
     mutants: tuple = ()
+    hidden: bool = True
 
 
 @dataclass(frozen=True)
@@ -271,6 +274,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
         else:
             outcome = decode_result(task, results[i])
             status, detail = judge_case(task, pc.case, pc.expected, outcome, warned(results[i]))
+        detail.hidden = pc.hidden
         outcomes.append((pc, outcome, status, detail, results[i] if i < len(results) else None))
         if not pc.scored:
             continue
