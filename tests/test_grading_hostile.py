@@ -167,8 +167,11 @@ def hostile_notebooks(folder, sandbox):
     return paths
 
 
-@pytest.fixture(scope="module")
-def graded(tmp_path_factory, sandbox):
+@pytest.fixture(scope="module", params=[("--jobs", "2"), ("--cluster", "local:2")], ids=["jobs2", "cluster"])
+def graded(request, tmp_path_factory, sandbox):
+    # The same hostile class, graded locally and on a Dask cluster: every attack must cost the same there.
+    if request.param[0] == "--cluster":
+        pytest.importorskip("distributed")
     folder = tmp_path_factory.mktemp("hostile")
     paths = hostile_notebooks(folder, sandbox)
     names = list(paths)
@@ -179,7 +182,7 @@ def graded(tmp_path_factory, sandbox):
     try:
         with contextlib.redirect_stdout(io.StringIO()) as printed:
             rc = main(["grade", *[str(paths[n]) for n in names], "--report", str(report), "--csv", str(table),
-                       "--timeout", str(TIMEOUT), "--total-timeout", "60", "--jobs", "2", "--seed", "7",
+                       "--timeout", str(TIMEOUT), "--total-timeout", "60", *request.param, "--seed", "7",
                        "--exercise", EXERCISE, "--course", str(ROOT)])
     finally:
         os.chdir(cwd)
@@ -412,7 +415,10 @@ def test_copies_are_reported_to_the_instructor(graded):
 def test_a_lone_surrogate_cannot_break_the_reports(graded):
     row = graded["rows"]["surrogate"]
     assert "\\udc80" in row["reason"]
-    assert graded["rc"] == 0 and graded["csv"].read_text(encoding="utf-8").count("surrogate.ipynb") == 1
+    import csv as csvmod
+
+    table = list(csvmod.reader(io.StringIO(graded["csv"].read_text(encoding="utf-8"))))
+    assert graded["rc"] == 0 and [r[0].endswith("surrogate.ipynb") for r in table].count(True) == 1
 
 
 def test_terminal_escapes_cannot_draw_a_fake_line(graded):

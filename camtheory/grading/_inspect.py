@@ -14,8 +14,9 @@ grading process more than those limits. It prints one JSON object:
                           cells tagged ``skip-grading`` left out),
     ``flags``             ``{function: [reason, ...]}``: graded functions that use the camtheory
                           reference, a name their task forbids, or dynamic code where a rule applies,
-    ``fingerprints``      winnowed hashes of the normalised code of the graded functions (similarity),
-    ``function_fingerprints``  the same per graded function,
+    ``fingerprints``      winnowed hashes of the normalised live code of the graded functions and of
+                          every function they reach (similarity),
+    ``function_fingerprints``  the same per function, each on its own,
     ``code_hash``         hash of all normalised code,
     ``digest``            SHA-256 of the notebook's bytes (with the student, it draws the random cases);
 ``{"error": "..."}`` when the file is not a readable notebook.
@@ -28,6 +29,7 @@ import ast
 import hashlib
 import json
 import re
+import symtable
 import sys
 import threading
 import zlib
@@ -58,6 +60,8 @@ WINDOW = 4
 #: similarities are still estimated fairly), and a row of the report stays small whatever the notebook holds.
 MAX_FUNCTION_PRINTS = 500
 MAX_PRINTS = 2000
+#: Functions fingerprinted per notebook (the graded ones and what they reach).
+MAX_FUNCTIONS = 50
 #: Calls through which a rule on names could be dodged.
 DYNAMIC = ("eval", "exec", "compile", "__import__", "getattr", "globals", "vars", "locals", "setattr",
            "importlib", "modules", "__builtins__", "builtins", "__dict__", "__getattribute__")
@@ -150,8 +154,63 @@ def _docstrings(node):
     return out
 
 
-def _touches(node, forbidden):
-    """First (line, reason) where `node` uses the camtheory reference or a name of `forbidden`."""
+#: Calls whose first argument is code: a constant string there is read as code too.
+CODE_CALLS = ("exec", "eval", "compile")
+#: How deep code inside code (exec of a string that calls exec ...) is read.
+MAX_CODE_DEPTH = 4
+
+
+def fold_string(node):
+    """The text of an expression built from string constants only, or None.
+
+    ``"sym" + "py"``, f-strings of constants, ``"".join(["sym", "py"])`` and
+    ``"ab" * 2`` all fold; anything computed at run time does not.
+    """
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+        return node.value
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add):
+        left, right = fold_string(node.left), fold_string(node.right)
+        return left + right if left is not None and right is not None else None
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mult):
+        text, count = fold_string(node.left), node.right
+        if text is not None and isinstance(count, ast.Constant) and isinstance(count.value, int):
+            return text * count.value if 0 <= len(text) * count.value <= 100_000 else None
+        return None
+    if isinstance(node, ast.JoinedStr):
+        parts = [fold_string(v.value if isinstance(v, ast.FormattedValue) else v) for v in node.values]
+        return "".join(parts) if all(p is not None for p in parts) else None
+    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr == "join"
+            and len(node.args) == 1 and isinstance(node.args[0], (ast.List, ast.Tuple))):
+        sep = fold_string(node.func.value)
+        parts = [fold_string(e) for e in node.args[0].elts]
+        return sep.join(parts) if sep is not None and all(p is not None for p in parts) else None
+    return None
+
+
+def code_strings(node):
+    """(line, parsed code) of every ``exec``/``eval``/``compile`` call in `node` whose code is a constant string."""
+    out = []
+    for sub in ast.walk(node):
+        if (isinstance(sub, ast.Call) and sub.args and
+                (isinstance(sub.func, ast.Name) and sub.func.id in CODE_CALLS or
+                 isinstance(sub.func, ast.Attribute) and sub.func.attr in CODE_CALLS)):
+            text = fold_string(sub.args[0])
+            if text is None:
+                continue
+            try:
+                out.append((sub.lineno, parse_python(text)))
+            except (SyntaxError, ValueError, RecursionError, MemoryError):
+                continue
+    return out
+
+
+def _touches(node, forbidden, depth=0):
+    """First (line, reason) where `node` uses the camtheory reference or a name of `forbidden`.
+
+    Every construct counts (match, walrus, ``except*``, comprehensions, lambdas,
+    nested definitions, decorators, class bodies), and so does the code of a
+    constant string passed to exec, eval or compile.
+    """
     docs = _docstrings(node)
     for sub in ast.walk(node):
         if id(sub) in docs:
@@ -182,6 +241,11 @@ def _touches(node, forbidden):
             hit = [f for f in forbidden if f in sub.value]
             if hit:
                 return line, f"names {hit[0]} in a string, which this task forbids"
+    if depth < MAX_CODE_DEPTH:
+        for line, code in code_strings(node):
+            hit = _touches(code, forbidden, depth + 1)
+            if hit:
+                return line, f"{hit[1]} (in the code it passes to exec, eval or compile)"
     return None
 
 
@@ -193,67 +257,90 @@ def _dynamic(node):
     return None
 
 
-def _bound_names(stmt):
-    if isinstance(stmt, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
-        return [stmt.name]
-    if isinstance(stmt, (ast.Assign, ast.AnnAssign, ast.AugAssign)):
-        targets = stmt.targets if isinstance(stmt, ast.Assign) else [stmt.target]
-        out = []
-        for t in targets:
-            for sub in ast.walk(t):
-                if isinstance(sub, ast.Name):
-                    out.append(sub.id)
-        return out
-    if isinstance(stmt, (ast.Import, ast.ImportFrom)):
-        return [a.asname or a.name.split(".")[0] for a in stmt.names]
-    if isinstance(stmt, (ast.For, ast.With, ast.If, ast.Try, ast.While)):
-        out = []
-        for sub in ast.walk(stmt):
-            if isinstance(sub, (ast.FunctionDef, ast.ClassDef)):
-                out.append(sub.name)
-            elif isinstance(sub, ast.Name) and isinstance(sub.ctx, ast.Store):
-                out.append(sub.id)
-        return out
-    return []
+def scope_of(stmt):
+    """(names `stmt` binds at the top level, names it reads from there), as Python's own scoping has them.
+
+    From :mod:`symtable`, so a lambda's or a method's parameters, a
+    comprehension's variables and a nested function's locals are never
+    mistaken for the notebook's top-level names, and every way of binding
+    one is seen: assignments, imports, definitions, ``for`` targets, match
+    captures, walrus targets (in a comprehension too), ``except ... as``
+    names, and ``global`` declarations in functions.
+    """
+    table = symtable.symtable(ast.unparse(stmt), "<statement>", "exec")
+    binds, uses = set(), set()
+    for sym in table.get_symbols():
+        if sym.is_assigned() or sym.is_imported() or sym.is_namespace():
+            binds.add(sym.get_name())
+        if sym.is_referenced():
+            uses.add(sym.get_name())
+    stack = list(table.get_children())
+    while stack:
+        scope = stack.pop()
+        for sym in scope.get_symbols():
+            if sym.is_declared_global() and (sym.is_assigned() or sym.is_imported()):
+                binds.add(sym.get_name())
+            if sym.is_global() and sym.is_referenced():
+                uses.add(sym.get_name())
+        stack.extend(scope.get_children())
+    return binds, uses
 
 
-def _names_used(node):
-    """Names `node` reads that it does not bind itself (a function's free names)."""
-    loaded = {sub.id for sub in ast.walk(node) if isinstance(sub, ast.Name) and isinstance(sub.ctx, ast.Load)}
-    if not isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
-        return loaded
-    local = {a.arg for a in ast.walk(node.args) if isinstance(a, ast.arg)}
-    for sub in ast.walk(node):
-        if isinstance(sub, ast.Name) and isinstance(sub.ctx, (ast.Store, ast.Del)):
-            local.add(sub.id)
-        elif isinstance(sub, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)) and sub is not node:
-            local.add(sub.name)
-        elif isinstance(sub, (ast.Import, ast.ImportFrom)):
-            local.update(a.asname or a.name.split(".")[0] for a in sub.names)
-        elif isinstance(sub, ast.arg):
-            local.add(sub.arg)
-    # A name declared global is the module's, whatever the body does with it.
-    for sub in ast.walk(node):
-        if isinstance(sub, ast.Global):
-            local.difference_update(sub.names)
-    return loaded - local
+def _statements(trees):
+    """(where, statement, binds, uses) of every top-level statement, the code of exec'd constant strings too.
+
+    `where` is the cell index, or for code run by exec ``(cell index, line of the exec call)``.
+    """
+    out = []
+    for index, tree in trees:
+        todo = [(stmt, index, 0) for stmt in tree.body]
+        while todo:
+            stmt, where, depth = todo.pop(0)
+            try:
+                binds, uses = scope_of(stmt)
+            except (SyntaxError, ValueError, RecursionError, MemoryError):
+                continue
+            out.append((where, stmt, binds, uses))
+            if depth < MAX_CODE_DEPTH:
+                # exec("...") at the top level binds names at the top level: its code counts as statements.
+                outer = where if isinstance(where, tuple) else (where, None)
+                todo += [(inner, (outer[0], outer[1] or line), depth + 1) for line, code in code_strings(stmt)
+                         for inner in code.body]
+    return out
 
 
-def analyse(trees, tasks):
+def _place(where, line):
+    """'cell 3, line 2', or for code run by exec 'cell 3, line 2 (in the code it passes to exec)'."""
+    if isinstance(where, tuple):
+        return f"cell {where[0]}, line {where[1]} (in the code it passes to exec)"
+    return f"cell {where}, line {line}"
+
+
+def analyse(trees, tasks, statements=None):
     """``{function: [reason]}`` for the graded functions that break a rule.
+
+    The rule is checked on the function and on every top-level binding of
+    every name it reads, and so on (helpers, aliases, decorators, classes).
+    Where the notebook binds names in ways no reader can follow (exec of a
+    computed string, ``globals()``, ``setattr`` ...), a name the function
+    reads with no visible binding is flagged under a task's rule too.
 
     Parameters
     ----------
     trees : list of (cell index, ast.Module)
     tasks : list of {"function": name, "forbid": [names], "dynamic": bool}
     """
+    import builtins
+
     # Every top-level binding of a name, in order: later cells redefine earlier ones, but a
     # function that calls a name may see any of its bindings, so all of them are checked.
+    statements = _statements(trees) if statements is None else statements
     bindings = {}
-    for index, tree in trees:
-        for stmt in tree.body:
-            for name in _bound_names(stmt):
-                bindings.setdefault(name, []).append((index, stmt))
+    for index, stmt, binds, uses in statements:
+        for name in binds:
+            bindings.setdefault(name, []).append((index, stmt, uses))
+    # Code that binds names no reader can follow: exec of a computed string, globals(), setattr on a module ...
+    hidden_binder = next(((where, hit) for where, stmt, _, _ in statements if (hit := _dynamic(stmt))), None)
     out = {}
     for task in tasks:
         fn = task["function"]
@@ -263,21 +350,28 @@ def analyse(trees, tasks):
         todo = [(fn, (fn,))]
         while todo:
             name, path = todo.pop(0)
-            if name in seen or name not in bindings:
+            if name in seen:
                 continue
             seen.add(name)
-            for index, stmt in bindings[name]:
-                through = f" through {', '.join(path[1:-1])}" if len(path) > 2 else ""
-                via = "" if name == fn else f" (in {name}, which {fn} uses{through})"
+            through = f" through {', '.join(path[1:-1])}" if len(path) > 2 else ""
+            via = "" if name == fn else f" (in {name}, which {fn} uses{through})"
+            if name not in bindings:
+                if forbidden and hidden_binder and name != fn and not hasattr(builtins, name):
+                    where, (line, what) = hidden_binder
+                    reasons.append(f"{fn} uses {name}, which no cell binds visibly ({_place(where, line)} {what}): "
+                                   f"dynamic code cannot be checked against this task's rule "
+                                   f"(no {', '.join(sorted(forbidden))})")
+                continue
+            for where, stmt, uses in bindings[name]:
                 hit = _touches(stmt, forbidden)
                 if hit:
-                    reasons.append(f"cell {index}, line {hit[0]}: {hit[1]}{via}")
+                    reasons.append(f"{_place(where, hit[0])}: {hit[1]}{via}")
                 if forbidden and task.get("dynamic", True):
                     dyn = _dynamic(stmt)
                     if dyn:
-                        reasons.append(f"cell {index}, line {dyn[0]}: {dyn[1]}{via}: dynamic code cannot be "
+                        reasons.append(f"{_place(where, dyn[0])}: {dyn[1]}{via}: dynamic code cannot be "
                                        f"checked against this task's rule (no {', '.join(sorted(forbidden))})")
-                todo.extend((used, path + (used,)) for used in sorted(_names_used(stmt) - seen))
+                todo.extend((used, path + (used,)) for used in sorted(uses - seen))
         if reasons:
             out[fn] = sorted(set(reasons))[:5]
     return out
@@ -290,6 +384,95 @@ def analyse(trees, tasks):
 
 def _is_docstring(stmt):
     return isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Constant) and isinstance(stmt.value.value, str)
+
+
+class _DeadCode(ast.NodeTransformer):
+    """Removes what a function's behaviour does not depend on: the padding of a copy.
+
+    Decorators; docstrings and other bare constants; ``pass``; statements
+    after a ``return``, ``raise``, ``break`` or ``continue``; the branch of an
+    ``if`` (or the loop of a ``while``) on a constant that is never taken;
+    assignments without calls to local names nothing reads; nested functions
+    nothing calls.
+    """
+
+    def __init__(self, read):
+        self.read = read
+
+    def _block(self, body):
+        out = []
+        for stmt in body:
+            new = self.visit(stmt)
+            for s in new if isinstance(new, list) else [new] if new is not None else []:
+                out.append(s)
+                if isinstance(s, (ast.Return, ast.Raise, ast.Break, ast.Continue)):
+                    return out
+        return out
+
+    def generic_visit(self, node):
+        for name in ("body", "orelse", "finalbody"):
+            block = getattr(node, name, None)
+            if isinstance(block, list) and not isinstance(node, ast.IfExp):
+                new = self._block(block)
+                # A block that must hold a statement keeps one (the tree stays valid Python).
+                setattr(node, name, new or ([ast.Pass()] if name == "body" else []))
+        if isinstance(node, (ast.Try, ast.TryStar)):
+            node.handlers = [self.visit(h) for h in node.handlers]
+        if isinstance(node, ast.Match):
+            for case in node.cases:
+                case.body = self._block(case.body) or [ast.Pass()]
+        return node
+
+    def visit_FunctionDef(self, node):
+        node.decorator_list = []
+        return self.generic_visit(node)
+
+    visit_AsyncFunctionDef = visit_FunctionDef
+
+    def visit_ClassDef(self, node):
+        node.decorator_list = []
+        return self.generic_visit(node)
+
+    def visit_Expr(self, node):
+        return None if isinstance(node.value, ast.Constant) else node
+
+    def visit_Pass(self, node):
+        return None
+
+    def visit_If(self, node):
+        if isinstance(node.test, ast.Constant):
+            return self._block(node.body if node.test.value else node.orelse)
+        return self.generic_visit(node)
+
+    def visit_While(self, node):
+        if isinstance(node.test, ast.Constant) and not node.test.value:
+            return self._block(node.orelse)
+        return self.generic_visit(node)
+
+    def visit_Assign(self, node):
+        names = [t.id for t in node.targets if isinstance(t, ast.Name)]
+        pure = not any(isinstance(n, (ast.Call, ast.Yield, ast.YieldFrom, ast.Await, ast.NamedExpr))
+                       for n in ast.walk(node.value))
+        if pure and len(names) == len(node.targets) and not set(names) & self.read:
+            return None
+        return node
+
+
+def live(fn):
+    """A copy of function `fn` without its dead code and decorators (see :class:`_DeadCode`)."""
+    import copy
+
+    fn = copy.deepcopy(fn)
+    read = {n.id for n in ast.walk(fn) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+    nested = [n for n in ast.walk(fn) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n is not fn]
+    dead = {id(n) for n in nested if n.name not in read}
+    for node in ast.walk(fn):
+        for name in ("body", "orelse", "finalbody"):
+            block = getattr(node, name, None)
+            if isinstance(block, list) and not isinstance(node, ast.IfExp):
+                setattr(node, name, [s for s in block if id(s) not in dead])
+    cleaned = _DeadCode(read).visit(fn)
+    return cleaned
 
 
 def tokens(node):
@@ -309,7 +492,7 @@ def tokens(node):
             out.append("def")
             canon(n.name)
             body = [s for i, s in enumerate(n.body) if not (i == 0 and _is_docstring(s))]
-            children = [n.args] + body + list(n.decorator_list)
+            children = [n.args] + body
         elif isinstance(n, ast.Name):
             out.append(canon(n.id))
             continue
@@ -342,35 +525,59 @@ def winnow(toks, k=KGRAM, w=WINDOW):
     return {min(hashes[i:i + w]) for i in range(len(hashes) - w + 1)}
 
 
+def function_prints(fn):
+    """The fingerprints of one function: its live code (no dead code, no decorators), normalised, winnowed."""
+    return winnow(tokens(live(fn)))
+
+
+def definitions(node):
+    """Every function `node` defines at its own top level, also inside if/try/with/for/match blocks."""
+    out, stack = [], [node]
+    while stack:
+        n = stack.pop()
+        for child in ast.iter_child_nodes(n):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                out.append(child)
+            elif not isinstance(child, (ast.ClassDef, ast.Lambda, ast.expr)):
+                stack.append(child)
+    return out
+
+
 def fingerprint_source(source):
     """``{function name: fingerprints}`` of every top-level function of Python `source`."""
     try:
         tree = parse_python(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return {}
-    return {stmt.name: sorted(winnow(tokens(stmt))) for stmt in tree.body
-            if isinstance(stmt, (ast.FunctionDef, ast.AsyncFunctionDef))}
+    statements = _statements([(0, tree)])
+    return {fn.name: sorted(function_prints(fn)) for _, stmt, _, _ in statements for fn in definitions(
+        ast.Module(body=[stmt], type_ignores=[]))}
 
 
-def _fingerprints(trees, functions):
-    """Per graded function (and the helpers it calls), fingerprints of its last definition."""
+def _fingerprints(statements, functions):
+    """Fingerprints of every function the graded `functions` reach (each on its own, its last definition)."""
     last = {}
-    for _, tree in trees:
-        for stmt in tree.body:
-            for name in _bound_names(stmt):
-                last[name] = stmt
-    per = {}
-    for fn in functions:
-        seen, todo, toks = set(), [fn], []
-        while todo:
-            name = todo.pop()
-            if name in seen or name not in last:
-                continue
-            seen.add(name)
-            toks.extend(tokens(last[name]))
-            todo.extend(sorted(_names_used(last[name]) - seen))
-        if toks:
-            per[fn] = sorted(winnow(toks))[:MAX_FUNCTION_PRINTS]
+    for _, stmt, binds, uses in statements:
+        defs = {fn.name: fn for fn in definitions(ast.Module(body=[stmt], type_ignores=[]))}
+        for name in binds:
+            last[name] = (defs.get(name), uses)
+    per, seen, todo = {}, set(), list(functions)
+    while todo and len(per) < MAX_FUNCTIONS:
+        name = todo.pop(0)
+        if name in seen or name not in last:
+            continue
+        seen.add(name)
+        fn, uses = last[name]
+        if fn is not None:
+            body = live(fn)
+            prints = sorted(winnow(tokens(body)))[:MAX_FUNCTION_PRINTS]
+            if prints:
+                per[name] = prints
+            try:
+                uses = scope_of(body)[1]  # what the live code calls: not its decorators, not its dead code
+            except (SyntaxError, ValueError, RecursionError, MemoryError):
+                pass
+        todo.extend(sorted(uses - seen))
     return per
 
 
@@ -388,8 +595,16 @@ def inspect_bytes(data, tasks):
         except (SyntaxError, ValueError, RecursionError, MemoryError):
             continue  # the runner reports the cell's SyntaxError
     functions = [t["function"] for t in tasks]
-    flags = analyse(trees, tasks)
-    per = _fingerprints(trees, functions)
+    statements = _statements(trees)
+    try:
+        flags = analyse(trees, tasks, statements)
+    except Exception as exc:  # a rule that cannot be checked is not passed: its tasks are flagged (fail closed)
+        flags = {t["function"]: [f"the grader could not check this task's rules on the notebook "
+                                 f"({type(exc).__name__})"] for t in tasks if t.get("forbid")}
+    try:
+        per = _fingerprints(statements, functions)
+    except Exception:  # fingerprints only inform the similarity report
+        per = {}
     everything = set()
     for prints in per.values():
         everything.update(prints)

@@ -152,19 +152,24 @@ def _task_columns(rows):
 
 
 def csv_text(rows):
-    """One line per submission; one column per task (``exercise/task``, points), grouped by exercise."""
+    """One line per submission; one column per task (``exercise/task``, points), grouped by exercise.
+
+    ``flags`` are the rules a submission breaks (also in its feedback), ``similar`` what the similarity
+    report says of it: whom its code is close to (for the instructor only).
+    """
     columns = _task_columns(rows)
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(["submission", "student", "exercise", "score", "max_score", "status", "flags", "reason",
-                     *columns])
+                     "similar", *columns])
     for row in rows:
         try:
-            points = {f"{row['exercise']}/{t['task']}": t["points"] for t in row["tasks"]}
+            scores = {f"{row['exercise']}/{t['task']}": t["points"] for t in row["tasks"]}
             flags = list(row.get("flags", [])) + [f"{t['task']}: {'; '.join(t['flags'])}"
                                                   for t in row["tasks"] if t.get("flags")]
             cells = [row["submission"], row.get("student"), row.get("exercise"), row["score"], row["max_score"],
-                     row["status"], " | ".join(flags), row["reason"], *[points.get(c, "") for c in columns]]
+                     row["status"], " | ".join(flags), row["reason"], " | ".join(row.get("review") or []),
+                     *[scores.get(c, "") for c in columns]]
             line = io.StringIO()
             csv.writer(line, lineterminator="\n").writerow([csv_cell(c) for c in cells])
             buf.write(line.getvalue())

@@ -143,6 +143,7 @@ class GradeRun:
             rows = [self._merge(row, previous.get((row["submission"], row.get("digest")))) for row in rows]
         refs = similarity.references(course) if course.role == "instructor" else None
         sim = similarity.report(rows, refs)
+        similarity.review(rows, sim)
         report.write_json(args.report, rows, settings, sim)
         if args.csv:
             report.write_csv(args.csv, rows)

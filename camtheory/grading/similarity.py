@@ -1,28 +1,37 @@
 """Similarity report: submissions whose code is the same, or close to the instructor's or camtheory's.
 
 A report for the instructor to look at, never an automatic zero. Code is
-compared after normalisation (:func:`camtheory.grading._inspect.tokens`:
-identifiers renamed by order of first use, docstrings, comments and
-whitespace gone), as winnowed k-gram fingerprints (the method of MOSS). For
-each exercise it lists
+compared after normalisation (:func:`camtheory.grading._inspect.function_prints`:
+dead code and decorators dropped, identifiers renamed by order of first use,
+docstrings, comments and whitespace gone), as winnowed k-gram fingerprints (the
+method of MOSS), function by function. The intake reads functions wherever a
+notebook defines them: inside ``if``, ``try`` or ``match`` blocks, and in the
+code of a constant string passed to ``exec``. For each exercise it lists
 
-* pairs of submissions with identical normalised code, or with a Jaccard
-  similarity of their graded functions' fingerprints of at least
-  ``PAIR_THRESHOLD``;
-* graded functions close to the instructor's solution of the same task, or
-  contained in a function of camtheory's own code (containment at least
-  ``REFERENCE_THRESHOLD``).
+* pairs of submissions whose graded code (the graded functions and every
+  function they call) has a Jaccard similarity of at least ``PAIR_THRESHOLD``
+  (``identical`` when the fingerprints are the same);
+* functions close to the instructor's solution of the same task (Jaccard),
+  or contained in a function of camtheory's own code (containment), at least
+  ``REFERENCE_THRESHOLD``: the release installs camtheory, and the book
+  publishes its source.
 
-Fingerprints of the handed-out stubs are removed first, and short functions
-(fewer than ``MIN_PRINTS`` fingerprints) are not compared with references:
-a three-line function written by two students alike says nothing.
+The handout is subtracted first: fingerprints of the notebook as handed out
+(its stubs) never count, so two untouched notebooks are not similar. Short
+code (fewer than ``MIN_PRINTS`` fingerprints of its own) is not compared: a
+three-line function written by two students alike says nothing.
+
+Pairs and references name the students (their roster key, as the naming
+decided it, and the file), in the report, in the terminal summary and in the
+rows (``review``, which only the instructor sees: the CSV has it, student
+feedback never).
 """
 
 import ast
+import importlib
 import inspect
 from collections import Counter, defaultdict
 from itertools import combinations
-from pathlib import Path
 
 from camtheory.grading import _inspect
 
@@ -31,12 +40,9 @@ REFERENCE_THRESHOLD = 0.8
 MIN_PRINTS = 12
 #: A fingerprint shared by more submissions than this is boilerplate, not evidence.
 COMMON = 50
-CORE_MODULES = ("pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants")
-
-
-def _prints(row, stubs):
-    sim = row.get("similarity") or {}
-    return set(sim.get("fingerprints", ())) - stubs.get(row.get("exercise"), set())
+#: camtheory's modules whose functions a submission is compared with (the numeric core and its shared layer).
+CORE_MODULES = ("pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "conics",
+                "homographies", "_validate", "_numeric", "_depth", "_projective")
 
 
 def _notebook_functions(nb):
@@ -45,7 +51,7 @@ def _notebook_functions(nb):
 
 
 def references(course):
-    """(stub prints per exercise, solution prints per (exercise, task), camtheory prints per function)."""
+    """(handout prints per exercise, solution prints per (exercise, task), camtheory prints per function)."""
     from camtheory.grading.notebook import build_notebook
 
     stubs, solutions = {}, {}
@@ -56,22 +62,33 @@ def references(course):
                                 for p in prints}
             for fn, prints in _notebook_functions(build_notebook(path, "solution")).items():
                 solutions[(path.stem, fn)] = set(prints)
-    core = {}
-    import importlib
+    return stubs, solutions, core_prints()
 
+
+def core_prints():
+    """``{"camtheory.<module>.<function>": fingerprints}`` of camtheory's own functions (long enough to compare)."""
+    core = {}
     for name in CORE_MODULES:
         module = importlib.import_module(f"camtheory.{name}")
         try:
             source = inspect.getsource(module)
         except OSError:
             continue
-        tree = _inspect.parse_python(source)
-        for stmt in ast.walk(tree):
-            if isinstance(stmt, (ast.FunctionDef, ast.AsyncFunctionDef)):
-                prints = _inspect.winnow(_inspect.tokens(stmt))
+        for node in ast.walk(_inspect.parse_python(source)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                prints = _inspect.function_prints(node)
                 if len(prints) >= MIN_PRINTS:
-                    core[f"camtheory.{name}.{stmt.name}"] = prints
-    return stubs, solutions, core
+                    core[f"camtheory.{name}.{node.name}"] = prints
+    return core
+
+
+def _name(student, submission):
+    """How the report names a submission's author: the student and the file, or the file alone."""
+    return f"{student} ({submission})" if student else str(submission)
+
+
+def _own(prints, stub):
+    return set(prints) - stub
 
 
 def report(rows, refs=None):
@@ -83,7 +100,9 @@ def report(rows, refs=None):
             by_exercise[row["exercise"]].append(i)
     pairs = []
     for exercise, members in sorted(by_exercise.items()):
-        prints = {i: _prints(rows[i], stubs) for i in members}
+        stub = stubs.get(exercise, set())
+        prints = {i: _own(rows[i]["similarity"].get("fingerprints", ()), stub) for i in members}
+        members = [i for i in members if len(prints[i]) >= MIN_PRINTS]
         index = defaultdict(list)
         for i in members:
             for p in prints[i]:
@@ -93,47 +112,64 @@ def report(rows, refs=None):
             if len(ids) <= COMMON:
                 for a, b in combinations(ids, 2):
                     shared[(a, b)] += 1
-        hashes = defaultdict(list)
-        for i in members:
-            hashes[rows[i]["similarity"].get("code_hash")].append(i)
-        identical = {tuple(sorted(p)) for ids in hashes.values() if len(ids) > 1 for p in combinations(ids, 2)}
-        for a, b in sorted(set(shared) | identical):
-            n = shared.get((a, b), 0)
-            union = len(prints[a]) + len(prints[b]) - n
-            score = 1.0 if (a, b) in identical else (n / union if union else 0.0)
-            if (a, b) in identical or (score >= PAIR_THRESHOLD and min(len(prints[a]), len(prints[b])) >= MIN_PRINTS):
+        for (a, b), n in sorted(shared.items()):
+            score = n / (len(prints[a]) + len(prints[b]) - n)
+            if score >= PAIR_THRESHOLD:
                 pairs.append({"exercise": exercise, "a": rows[a]["submission"], "b": rows[b]["submission"],
-                              "similarity": round(score, 3), "identical": (a, b) in identical})
+                              "student_a": rows[a].get("student"), "student_b": rows[b].get("student"),
+                              "similarity": round(score, 3), "identical": prints[a] == prints[b]})
     found = []
     for row in rows:
-        sim = row.get("similarity") or {}
+        if row.get("status") != "graded" or not row.get("similarity"):
+            continue
         stub = stubs.get(row.get("exercise"), set())
-        for fn, fprints in sorted((sim.get("functions") or {}).items()):
-            mine = set(fprints) - stub
+        for fn, fprints in sorted((row["similarity"].get("functions") or {}).items()):
+            mine = _own(fprints, stub)
             if len(mine) < MIN_PRINTS:
                 continue
+            close = []
             sol = solutions.get((row.get("exercise"), fn))
             if sol:
-                j = len(mine & sol) / len(mine | sol)
-                if j >= REFERENCE_THRESHOLD:
-                    found.append({"submission": row["submission"], "function": fn,
-                                  "close_to": f"the instructor's solution of {fn}", "similarity": round(j, 3)})
-            for name, ref in core.items():
-                c = len(mine & ref) / len(mine)
-                if c >= REFERENCE_THRESHOLD:
-                    found.append({"submission": row["submission"], "function": fn, "close_to": name,
-                                  "similarity": round(c, 3)})
+                close.append((f"the instructor's solution of {fn}", len(mine & sol) / len(mine | sol)))
+            close += [(name, len(mine & ref) / len(mine)) for name, ref in core.items()]
+            for name, score in close:
+                if score >= REFERENCE_THRESHOLD:
+                    found.append({"submission": row["submission"], "student": row.get("student"), "function": fn,
+                                  "close_to": name, "similarity": round(score, 3)})
     pairs.sort(key=lambda p: (-p["similarity"], p["a"], p["b"]))
     return {"pairs": pairs, "references": found}
 
 
+def _pair_text(p, side):
+    other = "b" if side == "a" else "a"
+    whom = _name(p[f"student_{other}"], p[other])
+    kind = "identical code" if p["identical"] else f"similarity {p['similarity']:.2f}"
+    return f"similar to {whom} ({p['exercise']}): {kind}"
+
+
+def review(rows, sim):
+    """Put what the similarity report says about each submission into its row's ``review`` (instructor only)."""
+    by_submission = defaultdict(list)
+    for p in sim.get("pairs", []):
+        by_submission[p["a"]].append(_pair_text(p, "a"))
+        by_submission[p["b"]].append(_pair_text(p, "b"))
+    for r in sim.get("references", []):
+        by_submission[r["submission"]].append(f"{r['function']} is close to {r['close_to']} ({r['similarity']:.2f})")
+    for row in rows:
+        notes = by_submission.get(row["submission"])
+        if notes:
+            row["review"] = list(row.get("review") or []) + [n for n in notes if n not in (row.get("review") or [])]
+    return rows
+
+
 def describe(sim):
-    """Lines for the terminal summary."""
+    """Lines for the terminal summary, naming the students."""
     lines = []
     for p in sim.get("pairs", []):
         kind = "identical code" if p["identical"] else f"similarity {p['similarity']:.2f}"
-        lines.append(f"similar: {Path(p['a']).name} and {Path(p['b']).name} ({p['exercise']}): {kind}")
+        lines.append(f"similar: {_name(p.get('student_a'), p['a'])} and {_name(p.get('student_b'), p['b'])} "
+                     f"({p['exercise']}): {kind}")
     for r in sim.get("references", []):
-        lines.append(f"similar: {Path(r['submission']).name}: {r['function']} is close to {r['close_to']} "
-                     f"({r['similarity']:.2f})")
+        lines.append(f"similar: {_name(r.get('student'), r['submission'])}: {r['function']} is close to "
+                     f"{r['close_to']} ({r['similarity']:.2f})")
     return lines

@@ -413,14 +413,16 @@ def close(rtol=RTOL, atol=ATOL):
     return compare
 
 
-def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
+def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=(), max_parts=None):
     """Comparator for a sympy result: its value at ``case.evaluate`` must match the reference.
 
     The student's expression arrives as text, is parsed by
     :mod:`camtheory.grading.symtext` in the grading process (never evaluated
     as code) and evaluated there. `must_not_contain` lists symbol names the
     result may not depend on (they must cancel); `must_contain` lists names it
-    must still contain. Either may be a callable ``case -> names``.
+    must still contain. Either may be a callable ``case -> names``. With
+    `max_parts`, the result must be simplified: at most that many parts
+    (numbers, symbols and operations; :attr:`~camtheory.grading.symtext.SympyAnswer.size`).
     """
 
     def names(spec, case):
@@ -439,6 +441,9 @@ def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
         missing = sorted(set(names(must_contain, case)) - got.free)
         if missing:
             return f"the result no longer contains {', '.join(missing)}: it should depend on it here"
+        if max_parts is not None and got.size > max_parts:
+            return (f"the result is not simplified: it has {got.size} parts, where the simplified answer has at "
+                    f"most {max_parts}")
         try:
             value = got.evaluate(dict(case.evaluate or {}))
         except ValueError as exc:

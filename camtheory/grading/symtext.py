@@ -177,6 +177,18 @@ def _free(tree, out):
     return out
 
 
+def _size(tree):
+    count, stack = 0, [tree]
+    while stack:
+        node = stack.pop()
+        count += 1
+        if node[0] == "matrix":
+            stack.extend(e for row in node[1] for e in row)
+        elif node[0] not in ("num", "sym"):
+            stack.extend(node[1])
+    return count
+
+
 def _eval(tree, values):
     kind = tree[0]
     if kind == "num":
@@ -240,6 +252,8 @@ class SympyAnswer:
     ----------
     free : set of str
         Names of the symbols the expression contains.
+    size : int
+        How many parts (numbers, symbols, operations) the expression has: how simplified it is.
     error : str or None
         Why the text could not be read (then the answer is wrong).
     """
@@ -248,10 +262,12 @@ class SympyAnswer:
         self.text = text if isinstance(text, str) else ""
         self.error = None
         self.free = set()
+        self.size = 0
         self._tree = None
         try:
             self._tree = parse(text)
             self.free = _free(self._tree, set())
+            self.size = _size(self._tree)
         except SymbolicTextError as exc:
             self.error = f"the answer could not be read as a sympy expression: {exc}"
 

@@ -620,16 +620,29 @@ def _proof_reference(P, A, B, C, D, extra):
     return invariants.pencil_cross_ratio(extra["P_ref"], A, B, C, D)
 
 
+#: Parts (numbers, symbols, operations) a proof's answer may have: the cross ratio of four points of a conic, t
+#: cancelled, is a quotient of four differences of their parameters (about 25 parts; 33 expanded). A number put in
+#: for t leaves the whole determinant quotient, ten times that (and its 0/0 where P(t) meets A..D).
+SIMPLIFIED_PARTS = 100
+
+
 def compare_proof(expected, got, case):
     """The value must match; t must be gone ("t cancels") or still there ("t stays").
 
-    A misconception's answer may say otherwise about t: (value, t left in it).
+    Gone means cancelled: the answer must also be simplified (``SIMPLIFIED_PARTS``), which an expression
+    with a number substituted for t is not, whatever the number. A misconception's answer may say
+    otherwise about t: (value, t left in it); it is compared on the value and t alone.
     """
     kind, name = case.tags
-    value, keeps_t = expected if isinstance(expected, tuple) else (expected, kind == "t stays")
+    mutant = isinstance(expected, tuple)
+    value, keeps_t = expected if mutant else (expected, kind == "t stays")
     check = symbolic(rtol=1e-8, atol=1e-10, must_contain=(name,) if keeps_t else (),
-                     must_not_contain=() if keeps_t else (name,))
-    return check(value, got, case)
+                     must_not_contain=() if keeps_t else (name,),
+                     max_parts=None if keeps_t or mutant else SIMPLIFIED_PARTS)
+    reason = check(value, got, case)
+    if reason and "not simplified" in reason:
+        reason += f"; putting a number in for {name} proves nothing: cancel the {name}-dependent factors"
+    return reason
 
 
 compare_proof.tolerance = (1e-8, 1e-10)
