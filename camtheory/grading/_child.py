@@ -104,19 +104,42 @@ def _stub_owner(exc):
     return name
 
 
-def main():
-    config = json.loads(sys.argv[1])
-    result_fd = int(config["result_fd"])
-    # Bound now: the submission may later replace json.dumps or os.write.
-    write, dumps = os.write, json.dumps
+class _Harness:
+    """What the child's own code needs while the submission runs: bound at start-up, before any of it runs.
 
-    def send(obj):
-        data = (dumps(obj, allow_nan=False) + "\n").encode("utf-8")
+    (A submission may later replace ``json.dumps``, ``os.write`` or the signal module's functions.)
+    """
+
+    def __init__(self, result_fd):
+        import signal
+
+        self.result_fd = result_fd
+        self.write, self.dumps = os.write, json.dumps
+        self.setitimer, self.timer = signal.setitimer, signal.ITIMER_REAL
+
+    def send(self, obj):
+        data = (self.dumps(obj, allow_nan=False) + "\n").encode("utf-8")
         view = memoryview(data)
         while view:
-            n = write(result_fd, view)
-            view = view[n:]
+            view = view[self.write(self.result_fd, view):]
 
+    def run_with_limit(self, budget, fn, *args, **kwargs):
+        self.setitimer(self.timer, max(budget, 1e-3))
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            self.setitimer(self.timer, 0)
+
+    def flush(self):
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except BaseException:
+                pass
+
+
+def _start(config):
+    """Quota, imports, the request, the lock-down: everything before the submission's first line runs."""
     quota = config.get("quota") or {}
     tmpfs = False
     if quota and config.get("private_tmpfs", True):
@@ -126,8 +149,6 @@ def main():
     import numpy  # loaded before the sandbox closes the file system
     import random
     import signal
-    import time
-    import warnings
 
     request = json.loads(sys.stdin.buffer.read().decode("utf-8"))
     devnull = os.open(os.devnull, os.O_RDONLY)
@@ -136,14 +157,8 @@ def main():
 
     held = sandbox.lock_down(config)
     held["quota"] = "tmpfs" if tmpfs else "watchdog"
-    sys.meta_path.insert(
-        0,
-        _Blocker(
-            config.get("blocked_modules", []),
-            "{name} cannot be imported in a graded submission: write the function yourself with numpy",
-        ),
-    )
-    send({"ev": "ready", "sandbox": held})
+    message = "{name} cannot be imported in a graded submission: write the function yourself with numpy"
+    sys.meta_path.insert(0, _Blocker(config.get("blocked_modules", []), message))
     # The same notebook draws the same "random" numbers in every run.
     random.seed(0)
     numpy.random.seed(0)
@@ -152,93 +167,93 @@ def main():
         raise TimeLimitExceeded("time limit exceeded")
 
     signal.signal(signal.SIGALRM, on_alarm)
+    return request, held
 
-    def run_with_limit(budget, fn, *args, **kwargs):
-        signal.setitimer(signal.ITIMER_REAL, max(budget, 1e-3))
-        try:
-            return fn(*args, **kwargs)
-        finally:
-            signal.setitimer(signal.ITIMER_REAL, 0)
 
-    def flush():
-        for stream in (sys.stdout, sys.stderr):
+def _run_cell(harness, cell, budget, namespace):
+    """Execute one code cell; its error (or None), as plain data."""
+    index = cell["index"]
+    try:
+        code = compile(cell["source"], f"<cell {index}>", "exec")
+    except SyntaxError as exc:
+        return {"type": type(exc).__name__, "message": f"{str(exc.msg)[:400]} (line {exc.lineno})", "syntax": True}
+    except (ValueError, OverflowError, MemoryError, RecursionError) as exc:
+        return {"type": type(exc).__name__, "message": str(exc)[:500], "syntax": True}
+    try:
+        harness.run_with_limit(budget, exec, code, namespace)
+    except BaseException as exc:
+        return _describe_exception(exc)
+    return None
+
+
+def _run_task(harness, task, namespace):
+    """Call the task's function on each of its cases; the task_end event with every output encoded."""
+    import time
+    import warnings
+
+    out = {"ev": "task_end", "name": task["name"], "results": []}
+    fn = namespace.get(task["function"])
+    if fn is None:
+        out["missing"] = True
+        return out
+    if not callable(fn):
+        out["not_callable"] = wire.safe_repr(fn, 100)
+        return out
+    module = getattr(fn, "__module__", None)
+    out["module"] = module[:200] if isinstance(module, str) else wire.safe_repr(module, 200)
+    deadline = time.monotonic() + float(task["budget"])
+    for case in task["cases"]:
+        args = wire.decode(case["args"], sympy_inputs=True)
+        kwargs = wire.decode(case["kwargs"], sympy_inputs=True)
+        left = deadline - time.monotonic()
+        if left <= 0:
+            out["results"].append({"error": {"type": "TimeoutError", "message": "time limit exceeded",
+                                             "timeout": True}})
+            break
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            start = time.monotonic()
             try:
-                stream.flush()
-            except BaseException:
-                pass
+                value = harness.run_with_limit(left, fn, *args, **kwargs)
+                res = {"ok": harness.run_with_limit(max(deadline - time.monotonic(), 0.5), wire.encode, value)}
+            except BaseException as exc:
+                res = {"error": _describe_exception(exc)}
+            res["seconds"] = time.monotonic() - start
+            names = []
+            for w in caught[:20]:
+                try:
+                    names.append([c.__name__ for c in w.category.__mro__][:8])
+                except BaseException:
+                    pass
+            res["warnings"] = names
+        out["results"].append(res)
+        if res.get("error", {}).get("timeout"):
+            break
+    return out
 
+
+def main():
+    config = json.loads(sys.argv[1])
+    harness = _Harness(int(config["result_fd"]))
+    request, held = _start(config)
+    harness.send({"ev": "ready", "sandbox": held})
     namespace = {"__name__": "__main__", "__builtins__": __builtins__}
     skip = set(request.get("skip_cells", []))
-    cell_budget = float(request["cell_budget"])
+    budget = float(request["cell_budget"])
     for cell in request["cells"]:
-        index = cell["index"]
-        if index in skip:
+        if cell["index"] in skip:
             continue
-        send({"ev": "cell", "index": index, "budget": cell_budget})
-        error = None
-        try:
-            code = compile(cell["source"], f"<cell {index}>", "exec")
-        except SyntaxError as exc:
-            error = {"type": type(exc).__name__, "message": f"{str(exc.msg)[:400]} (line {exc.lineno})",
-                     "syntax": True}
-        except (ValueError, OverflowError, MemoryError, RecursionError) as exc:
-            error = {"type": type(exc).__name__, "message": str(exc)[:500], "syntax": True}
-        else:
-            try:
-                run_with_limit(cell_budget, exec, code, namespace)
-            except BaseException as exc:
-                error = _describe_exception(exc)
-        flush()
-        send({"ev": "cell_end", "index": index, "error": error})
-
+        harness.send({"ev": "cell", "index": cell["index"], "budget": budget})
+        error = _run_cell(harness, cell, budget, namespace)
+        harness.flush()
+        harness.send({"ev": "cell_end", "index": cell["index"], "error": error})
     for task in request["tasks"]:
-        name = task["name"]
-        budget = float(task["budget"])
-        send({"ev": "task", "name": name, "budget": budget})
-        fn = namespace.get(task["function"])
-        out = {"ev": "task_end", "name": name, "results": []}
-        if fn is None:
-            out["missing"] = True
-            send(out)
-            continue
-        if not callable(fn):
-            out["not_callable"] = wire.safe_repr(fn, 100)
-            send(out)
-            continue
-        module = getattr(fn, "__module__", None)
-        out["module"] = module[:200] if isinstance(module, str) else wire.safe_repr(module, 200)
-        deadline = time.monotonic() + budget
-        for case in task["cases"]:
-            args = wire.decode(case["args"], sympy_inputs=True)
-            kwargs = wire.decode(case["kwargs"], sympy_inputs=True)
-            left = deadline - time.monotonic()
-            if left <= 0:
-                out["results"].append({"error": {"type": "TimeoutError", "message": "time limit exceeded",
-                                                 "timeout": True}})
-                break
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always")
-                start = time.monotonic()
-                try:
-                    value = run_with_limit(left, fn, *args, **kwargs)
-                    res = {"ok": run_with_limit(max(deadline - time.monotonic(), 0.5), wire.encode, value)}
-                except BaseException as exc:
-                    res = {"error": _describe_exception(exc)}
-                res["seconds"] = time.monotonic() - start
-                names = []
-                for w in caught[:20]:
-                    try:
-                        names.append([c.__name__ for c in w.category.__mro__][:8])
-                    except BaseException:
-                        pass
-                res["warnings"] = names
-            out["results"].append(res)
-            if res.get("error", {}).get("timeout"):
-                break
-        flush()
-        send(out)
-    flush()
-    send({"ev": "done"})
+        harness.send({"ev": "task", "name": task["name"], "budget": float(task["budget"])})
+        out = _run_task(harness, task, namespace)
+        harness.flush()
+        harness.send(out)
+    harness.flush()
+    harness.send({"ev": "done"})
     # Skip interpreter shutdown: no atexit handler or __del__ of the submission runs.
     os._exit(EXIT_DONE)
 

@@ -110,12 +110,13 @@ class Trip:
 
     path: object
     row: Row
-    exercise: object = None  # the --exercise given, then the Exercise decided
+    given: object = None  # the exercise the caller gave (--exercise), if any
     decided_by: object = None
     trust_metadata: bool = False
     named: object = None  # the exercise the naming gave, before the notebook was read
     sub: object = None  # intake.Submission
     intake_for: object = None  # the exercise whose rules the intake applied
+    exercise: object = None  # the Exercise decided
     prepared: tuple = ()
     outcome: object = None  # runner.Outcome
 
@@ -130,7 +131,7 @@ class Stage:
 
 
 def _decide(checks, trip):
-    student, named, how = checks.decide(trip.path, trip.exercise)
+    student, named, how = checks.decide(trip.path, trip.given)
     trip.row.student = trip.row.student or student
     trip.named = named
     trip.decided_by = trip.decided_by or how
@@ -254,7 +255,7 @@ def grade(checks, path, exercise=None, *, student=None, trust_metadata=False, su
     """
     start = time.monotonic()
     row = Row(submission=str(submission_name or path), student=student, seed=checks.seed, mode=checks.mode)
-    trip = Trip(path=path, row=row, exercise=exercise, decided_by=decided_by, trust_metadata=trust_metadata)
+    trip = Trip(path=path, row=row, given=exercise, decided_by=decided_by, trust_metadata=trust_metadata)
     stage = None
     try:
         for stage in stages:

@@ -148,7 +148,10 @@ def _pair_text(p, side):
 
 
 def review(rows, sim):
-    """Put what the similarity report says about each submission into its row's ``review`` (instructor only)."""
+    """Put what the similarity report says about each submission into its row's ``review`` (instructor only).
+
+    The review is the report's, of this run: a row kept from an earlier run (``--resume``) gets it anew.
+    """
     by_submission = defaultdict(list)
     for p in sim.get("pairs", []):
         by_submission[p["a"]].append(_pair_text(p, "a"))
@@ -156,9 +159,7 @@ def review(rows, sim):
     for r in sim.get("references", []):
         by_submission[r["submission"]].append(f"{r['function']} is close to {r['close_to']} ({r['similarity']:.2f})")
     for row in rows:
-        notes = by_submission.get(row["submission"])
-        if notes:
-            row["review"] = list(row.get("review") or []) + [n for n in notes if n not in (row.get("review") or [])]
+        row["review"] = by_submission.get(row["submission"], [])
     return rows
 
 
