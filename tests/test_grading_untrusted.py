@@ -12,7 +12,6 @@ JSON (RFC 8259: no NaN), and a report whose size does not grow with the attack.
 import contextlib
 import io
 import json
-import os
 from pathlib import Path
 
 import pytest

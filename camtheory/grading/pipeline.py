@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from camtheory.grading.intake import IntakeError, read_submission
-from camtheory.grading.row import NotebookError, Output, Row, TaskResult, points
+from camtheory.grading.row import NotebookError, Output, Row, points
 from camtheory.grading.runner import run_submission
 
 #: Wall-clock seconds for a whole submission, restarts included.
@@ -319,4 +319,4 @@ def count_checks(task):
     return task
 
 
-__all__ = ["Checks", "DEFAULT_TOTAL_TIMEOUT", "STAGES", "Stage", "Stop", "TaskResult", "Trip", "grade"]
+__all__ = ["Checks", "DEFAULT_TOTAL_TIMEOUT", "STAGES", "Stage", "Stop", "Trip", "grade"]
