@@ -24,9 +24,16 @@ book: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest
 
-# JupyterLab on the exercise notebooks (http://localhost:8888; Ctrl-C twice to stop).
-lab: $(STAMP)
-	$(VENV)/bin/jupyter lab --notebook-dir=exercises $(if $(filter 0,$(shell id -u)),--allow-root,)
+# JupyterLab on the exercise notebooks (http://localhost:8888/lab/tree/exercises; Ctrl-C twice to stop). It serves
+# the whole repository, so that the notebooks' links to the built book (../_build/html/book/...) stay inside what
+# it serves; the book is built first when it is missing.
+LAB_ROOT := .
+lab: $(STAMP) _build/html/index.html
+	$(VENV)/bin/jupyter lab --ServerApp.root_dir=$(LAB_ROOT) --LabApp.default_url=/lab/tree/exercises \
+	    $(if $(filter 0,$(shell id -u)),--allow-root,)
+
+_build/html/index.html: | $(STAMP)
+	$(MAKE) book
 
 clean:
 	rm -rf _build

@@ -17,6 +17,7 @@ before a command runs, so ``camtheory --help`` answers at once.
 """
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -87,6 +88,8 @@ def _parser():
     e.add_argument("action", choices=["build", "check", "release"])
     e.add_argument("target", nargs="?", type=Path, default=None, help="release: the folder to write")
     e.add_argument("--course", type=Path, default=None, help="course folder (default: found from here)")
+    e.add_argument("--book-url", default=None, metavar="URL",
+                   help="release: where the book is served, for the hints' links (default: the course's book_url)")
     return parser
 
 
@@ -100,7 +103,9 @@ def _cmd_check(args):
     from camtheory.grading import check
     from camtheory.grading.feedback import text
 
-    row = check(args.notebook, course=args.course, timeout=args.timeout).row
+    from camtheory.grading.course import Course
+
+    row = check(args.notebook, course=Course.find(args.course), timeout=args.timeout).row
     print(text(row))
     return 0 if row["status"] == "graded" and row["score"] == row["max_score"] else 1
 
@@ -117,8 +122,10 @@ def _cmd_exercises(args):
             print("camtheory exercises release: name the folder to write, e.g. `release student-release`",
                   file=sys.stderr)
             return 2
-        written = release(course, args.target)
-        print(f"wrote {len(written)} files of the student release to {args.target}")
+        made = release(course, args.target, book_url=args.book_url)
+        for warning in made.warnings:
+            print(f"camtheory exercises release: warning: {warning}", file=sys.stderr)
+        print(f"wrote {len(made.files)} files of the student release to {args.target}")
         return 0
     if args.action == "build":
         written = exercises.build(course.exercises_dir, course.book_url)
@@ -132,20 +139,37 @@ def _cmd_exercises(args):
     return 1 if stale else 0
 
 
+def _run(args):
+    if args.command == "grade":
+        return _cmd_grade(args)
+    if args.command == "check":
+        return _cmd_check(args)
+    return _cmd_exercises(args)
+
+
 def main(argv=None):
     """Entry point of the ``camtheory`` command; returns the exit status."""
     args = _parser().parse_args(argv)
     try:
-        if args.command == "grade":
-            return _cmd_grade(args)
-        if args.command == "check":
-            return _cmd_check(args)
-        return _cmd_exercises(args)
+        return _run(args)
     except ValueError as exc:
         from camtheory.grading.sanitize import clean_text
 
         print(f"camtheory {args.command}: {clean_text(exc)}", file=sys.stderr)
         return 2
+    except ModuleNotFoundError as exc:
+        if not (exc.name or "").startswith("camtheory."):
+            raise
+        # The student checker ships only what `check` needs (camtheory.grading.checker).
+        print(f"camtheory {args.command}: not part of this installation (the student checker runs "
+              f"`camtheory check` only; {exc.name} is the instructor's)", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        # The reader went away (`camtheory check ... | head`): stop quietly, as other commands do; the output
+        # still buffered would raise again when Python flushes it at exit, so it goes to /dev/null.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
 
 
 if __name__ == "__main__":

@@ -4,8 +4,7 @@
 * partial credit by check groups; printed output is kept; a stubbed helper is named;
 * one grading run writes the JSON report, the CSV, an LMS gradebook and one feedback file per
   submission; ``--task`` regrades one task and keeps the rest; ``--resume`` keeps what is done;
-* the student release holds notebooks, public checks and a README, and nothing of the
-  solutions or the hidden tests; ``camtheory check`` in it runs the public checks.
+* the student release: tests/test_student_release.py.
 """
 
 import csv
@@ -17,10 +16,9 @@ from pathlib import Path
 import pytest
 
 from camtheory.cli import main
-from camtheory.grading import Grader, check
+from camtheory.grading import Grader
 from camtheory.grading.course import Course
 from camtheory.grading.exercises import sources, student_path
-from camtheory.grading.notebook import BEGIN, END
 from camtheory.grading.report import read_report, stable_view
 from camtheory.grading.testing import plant_notebook, variant_notebook
 
@@ -162,63 +160,6 @@ def test_a_stubbed_helper_is_named_not_the_function_that_calls_it(tmp_path):
     assert t["status"] == "not_implemented"
     assert "euler_to_matrix calls rotation_x, which is not implemented yet" in t["feedback"]
     assert "rotation_x is not implemented yet" in _task(row, "rotation_x")["feedback"]
-
-
-# ---------------------------------------------------------------------------------------------
-# The student release
-# ---------------------------------------------------------------------------------------------
-
-
-@pytest.fixture(scope="module")
-def release(tmp_path_factory):
-    target = tmp_path_factory.mktemp("rel") / "student-release"
-    assert main(["exercises", "release", str(target), "--course", str(ROOT)]) == 0
-    return target
-
-
-def test_the_release_holds_what_a_student_needs(release):
-    names = {s.stem for s in sources(EXERCISES)}
-    files = {p.relative_to(release).as_posix() for p in release.rglob("*") if p.is_file()}
-    assert files == ({f"{n}.ipynb" for n in names} | {f"checks/{n}.json" for n in names}
-                     | {"README.md", "requirements.txt", "course.toml"})
-    readme = (release / "README.md").read_text(encoding="utf-8")
-    assert "pip install -r requirements.txt" in readme and "jupyter lab" in readme
-    assert "jupyterlab==" in (release / "requirements.txt").read_text()
-    assert Course.find(release).role == "student" and not Course.find(release).has_hidden_tests
-
-
-def test_the_release_holds_nothing_of_the_solutions_or_hidden_tests(release):
-    everything = "\n".join(p.read_text(encoding="utf-8") for p in release.rglob("*") if p.is_file())
-    assert BEGIN not in everything and END not in everything
-    assert str(COURSE.seed) not in everything  # the course seed stays with the instructor
-    secret = []
-    for src in sources(EXERCISES):
-        text = src.read_text(encoding="utf-8")
-        for region in [part.split(END)[0] for part in text.split(BEGIN)[1:]]:
-            secret += [ln.strip() for ln in region.splitlines() if len(ln.strip()) > 25]
-    for hidden in (ROOT / "tests" / "grading").glob("*.py"):
-        secret += [ln.strip() for ln in hidden.read_text(encoding="utf-8").splitlines()
-                   if len(ln.strip()) > 40 and not ln.strip().startswith(("#", '"""', "from ", "import "))]
-    # A line the handed-out notebooks hold anyway (a function's signature) is no secret.
-    public = "\n".join(student_path(src).read_text(encoding="utf-8") for src in sources(EXERCISES))
-    secret = [line for line in secret if json.dumps(line)[1:-1] not in public and line not in public]
-    assert len(secret) > 100
-    leaked = [line for line in secret if line in everything or json.dumps(line)[1:-1] in everything]
-    assert leaked == []
-
-
-def test_check_in_the_release_runs_the_public_checks(release, capsys, monkeypatch):
-    monkeypatch.chdir(release)
-    # The untouched notebook: every public check fails, and it says that hidden checks come later.
-    assert main(["check", "ch4_approximations.ipynb"]) == 1
-    out = capsys.readouterr().out
-    assert "public checks" in out and "hidden checks" in out
-    # A finished notebook passes every public check.
-    solved = variant_notebook("ch4_approximations", release / "mine.ipynb", exercises_dir=EXERCISES)
-    row = check(solved).row
-    assert row["mode"] == "public" and row["score"] == row["max_score"] > 0
-    expected = sum(len(list(t.examples())) for t in TASKS4.tasks)
-    assert row["max_score"] == expected
 
 
 def test_the_committed_notebooks_are_the_released_ones():

@@ -54,8 +54,9 @@ def check(notebook=None, *, course=None, timeout=None):
     ----------
     notebook : str or Path, optional
         The ``.ipynb`` file; by default the notebook this code runs in, whatever its name.
-    course : str or Path, optional
-        The course folder (default: found from the notebook's folder upwards).
+    course : Course, str or Path, optional
+        The course, or its folder (default: found from the notebook's folder
+        upwards, else the course the student checker carries).
     timeout : float, optional
         Seconds each task may run.
 
@@ -76,7 +77,7 @@ def check(notebook=None, *, course=None, timeout=None):
         path = Path(notebook)
         if not path.is_file():
             raise ValueError(f"notebook must be a saved .ipynb file, got {notebook!r} (no such file)")
-    crs = Course.find(course, start=path.resolve().parent)
+    crs = course if isinstance(course, Course) else Course.find(course, start=path.resolve().parent)
     if crs.has_hidden_tests:
         row = Grader(crs, timeout=timeout).grade(path, trust_metadata=True)
     else:

@@ -4,7 +4,7 @@ A course is a folder with a ``course.toml`` at its top::
 
     [course]
     name = "camtheory"
-    seed = 20261217            # fixes every random case of every grading run
+    seed = 12345               # fixes every random case of every grading run
     exercises = "exercises"    # student notebooks, and instructor sources in exercises/src
     hidden_tests = "tests/grading"
     book_url = ""              # where the built book is served; feedback links to its sections
@@ -19,9 +19,11 @@ A course is a folder with a ``course.toml`` at its top::
 
 It is found from ``--course DIR``, else ``$CAMTHEORY_COURSE``, else the
 working directory or the nearest parent holding a ``course.toml``: never
-from where the camtheory package is installed. A student release
-(``camtheory exercises release``) is a course too, with ``role = "student"``:
-it has public checks instead of hidden tests.
+from where the camtheory package is installed, with one exception. A student
+release (``camtheory exercises release``) is a course too, with ``role =
+"student"`` and public checks instead of hidden tests, and the checker it
+installs carries that course inside the package, used when no folder names
+one (a notebook downloaded alone).
 """
 
 import os
@@ -35,6 +37,8 @@ from camtheory.grading.spec import load_exercises
 
 COURSE_FILE = "course.toml"
 COURSE_ENV = "CAMTHEORY_COURSE"
+#: Folder of camtheory/grading/ where the student checker keeps its course (course.toml and checks/).
+BUNDLED_COURSE = "_student_course"
 #: Seed of a course whose course.toml names none.
 DEFAULT_SEED = 0
 ROLES = ("instructor", "student")
@@ -42,6 +46,16 @@ ROLES = ("instructor", "student")
 
 class CourseError(ValueError):
     """The course folder or its course.toml cannot be used."""
+
+
+def bundled_course_file():
+    """The course.toml that the student checker carries (see :mod:`camtheory.grading.checker`), or None.
+
+    Only the wheel of a student release has one: there the package is the
+    course, so a notebook downloaded alone is checked as in the release.
+    """
+    file = Path(__file__).resolve().parent / BUNDLED_COURSE / COURSE_FILE
+    return file if file.is_file() else None
 
 
 @dataclass
@@ -90,8 +104,12 @@ class Course:
         for folder in (here, *here.parents):
             if (folder / COURSE_FILE).is_file():
                 return cls.load(folder / COURSE_FILE)
-        raise CourseError(f"no {COURSE_FILE} in {here} or any folder above it: run from inside the course folder, "
-                          f"pass --course DIR, or set ${COURSE_ENV}")
+        bundled = bundled_course_file()
+        if bundled is not None:
+            return cls.load(bundled)
+        raise CourseError(f"no {COURSE_FILE} in {here} or any folder above it. A student checks a notebook with the "
+                          f"student release installed (the book's Exercises page offers it); an instructor runs from "
+                          f"inside the course folder, passes --course DIR, or sets ${COURSE_ENV}")
 
     @classmethod
     def load(cls, file):

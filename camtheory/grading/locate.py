@@ -8,8 +8,11 @@ Tried in order, the first answer that names an existing ``.ipynb`` wins:
    the notebook's path, also after a rename;
 3. the Jupyter server gives each kernel ``JPY_SESSION_NAME``, the notebook's
    path when the kernel started;
-4. otherwise (a kernel started by a script), the most recently saved notebook
-   in the working folder whose metadata names a camtheory exercise.
+4. otherwise (a kernel started by a script, such as nbclient or papermill,
+   which name no notebook), the one notebook of the working folder whose
+   metadata names a camtheory exercise; with two or more there, check()
+   refuses to guess and asks for the file name. The outputs nbconvert writes
+   (``*.nbconvert.ipynb``) are never candidates.
 """
 
 import json
@@ -68,9 +71,16 @@ def _from_sessions(kernel_id, timeout=1.0):
     return None
 
 
-def _newest_exercise_notebook(folder):
-    best = None
-    for path in Path(folder).glob("*.ipynb"):
+#: Notebooks that tools write beside the one being run: never the student's own.
+TOOL_OUTPUTS = (".nbconvert.ipynb",)
+
+
+def _exercise_notebooks(folder):
+    """The notebooks of `folder` whose metadata names a camtheory exercise, sorted by name."""
+    found = []
+    for path in sorted(Path(folder).glob("*.ipynb")):
+        if path.name.endswith(TOOL_OUTPUTS):
+            continue
         try:
             if path.stat().st_size > 20_000_000:
                 continue
@@ -78,10 +88,8 @@ def _newest_exercise_notebook(folder):
         except (OSError, ValueError):
             continue
         if isinstance(meta, dict) and isinstance(meta.get("camtheory"), dict):
-            mtime = path.stat().st_mtime
-            if best is None or mtime > best[0]:
-                best = (mtime, path)
-    return best[1] if best else None
+            found.append(path)
+    return found
 
 
 def current_notebook():
@@ -105,8 +113,13 @@ def current_notebook():
         path = Path(env) if os.path.isabs(env) else Path.cwd() / Path(env).name
         if path.is_file():
             return path, "the Jupyter session"
-    newest = _newest_exercise_notebook(Path.cwd())
-    if newest is not None:
-        return newest, "the most recently saved exercise notebook in this folder"
+    candidates = _exercise_notebooks(Path.cwd())
+    if len(candidates) == 1:
+        return candidates[0], "the only exercise notebook in this folder"
+    if candidates:
+        names = ", ".join(p.name for p in candidates[:5]) + (", ..." if len(candidates) > 5 else "")
+        raise NotebookNotFound(f"cannot tell which notebook this is: nothing here names it, and this folder holds "
+                               f"{len(candidates)} exercise notebooks ({names}); call check('your_notebook.ipynb') "
+                               f"with its file name")
     raise NotebookNotFound("cannot tell which notebook this is: save it, then call check('your_notebook.ipynb') "
                            "with its file name")

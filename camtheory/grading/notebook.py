@@ -22,6 +22,8 @@ a submission is graded; reading submissions is :mod:`camtheory.grading.intake`'s
 import re
 from pathlib import Path
 
+from camtheory.grading.spec import book_pages
+
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
 SKIP_TAG = "skip-grading"
@@ -103,11 +105,14 @@ def _cell_id(exercise, index):
     return f"{exercise}-{index:02d}"[-64:]
 
 
-#: Where hints link the book when the course names no book_url: the build beside the exercises folder.
+#: Where hints link the book when the course names no book_url: the build beside the exercises folder, as
+#: ``make lab`` serves it (its server's root is the repository, so the link stays inside it).
 LOCAL_BOOK = "../_build/html"
+#: A link of a hint to the book: ``[text]({{ book }}/page.html#label)``.
+BOOK_LINK = re.compile(r"\[([^\]]+)\]\(\{\{ book \}\}/[^)\s]*\)")
 
 
-def build_notebook(source_path, variant="student", book_url=""):
+def build_notebook(source_path, variant="student", book_url="", links=True):
     """Build the student or solution notebook of an instructor source.
 
     Parameters
@@ -116,8 +121,13 @@ def build_notebook(source_path, variant="student", book_url=""):
         A jupytext MyST-markdown file, ``<exercise>.md``.
     variant : {"student", "solution"}
     book_url : str
-        Replaces ``{{ book }}`` in markdown cells (links of the hints to the
-        book's sections); empty: the locally built book, ``../_build/html``.
+        Where the built book is served (its root, holding ``index.html``):
+        ``{{ book }}`` in markdown cells (links of the hints to the book's
+        sections) becomes the folder of its pages. Empty: the locally built
+        book, ``../_build/html``.
+    links : bool
+        False writes each link to the book as its text alone (a release for a
+        course that names no book_url: a relative link would lead nowhere).
 
     Returns
     -------
@@ -150,7 +160,8 @@ def build_notebook(source_path, variant="student", book_url=""):
             text = transform_code(cell.source, variant, where=f"{source_path.name}, cell {i}")
             new = nbformat.v4.new_code_cell(text, metadata=metadata)
         elif cell.cell_type == "markdown":
-            text = cell.source.replace("{{ book }}", (book_url or LOCAL_BOOK).rstrip("/"))
+            text = cell.source if links else BOOK_LINK.sub(r"\1", cell.source)
+            text = text.replace("{{ book }}", book_pages(book_url or LOCAL_BOOK))
             new = nbformat.v4.new_markdown_cell(text, metadata=metadata)
         else:
             new = nbformat.v4.new_raw_cell(cell.source, metadata=metadata)
@@ -164,3 +175,18 @@ def notebook_text(nb):
     import nbformat
 
     return nbformat.writes(nb, version=4) + "\n"
+
+
+_MD_LINK = re.compile(r"\[([^\]]*)\]\(([^)\s]+)\)")
+
+
+def markdown_links(nb):
+    """``[(cell index, text, target)]`` of every Markdown link in the markdown cells of `nb` (a notebook's JSON)."""
+    out = []
+    for i, cell in enumerate(nb.get("cells", [])):
+        if cell.get("cell_type") != "markdown":
+            continue
+        source = cell.get("source", "")
+        source = "".join(source) if isinstance(source, list) else source
+        out += [(i, m.group(1), m.group(2)) for m in _MD_LINK.finditer(source)]
+    return out

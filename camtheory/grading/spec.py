@@ -137,6 +137,15 @@ class Group:
     simple: Optional[Callable[[], Iterable[Case]]] = None
 
 
+#: Folder of the chapter pages in a built book (jupyter-book keeps the sources' folder, book/).
+BOOK_PAGES = "book"
+
+
+def book_pages(book_url):
+    """Address of the folder of the chapter pages of a book built at `book_url` (a URL or a relative path)."""
+    return f"{book_url.rstrip('/')}/{BOOK_PAGES}"
+
+
 @dataclass(frozen=True)
 class Section:
     """A section of the book: the page (file stem under ``book/``), its label and its title."""
@@ -146,10 +155,10 @@ class Section:
     title: str
 
     def url(self, book_url):
-        """Link to the section in a built book at `book_url` (a folder URL), or None without one."""
+        """Link to the section in a built book served at `book_url` (its root), or None without one."""
         if not book_url:
             return None
-        return f"{book_url.rstrip('/')}/{self.page}.html#{self.label}"
+        return f"{book_pages(book_url)}/{self.page}.html#{self.label}"
 
     def text(self):
         chapter = self.page.split("_")[0].lstrip("0")
