@@ -2,11 +2,16 @@
 
 ::
 
-    camtheory grade SUBMISSION.ipynb|FOLDER ... --report grades.json [--csv grades.csv] [--gradebook book.csv]
-                    [--feedback DIR] [--roster roster.csv] [--pattern '{student}/{exercise}.ipynb']
-                    [--exercise NAME] [--task NAME ...] [--resume] [--jobs N] [--course DIR]
-    camtheory check [NOTEBOOK.ipynb]
-    camtheory exercises build | check | release DIR
+    camtheory grade [SUBMISSION.ipynb|FOLDER ...] [--report grades.json] [--csv grades.csv]
+                    [--gradebook book.csv] [--gradebook-layout plain|canvas|moodle|gradescope]
+                    [--feedback DIR] [--roster roster.csv] [--roster-key COLUMN]
+                    [--pattern '{student}/{exercise}.ipynb'] [--exercise NAME] [--jobs N]
+                    [--task NAME ...] [--resume] [--course DIR]
+    camtheory check NOTEBOOK.ipynb
+    camtheory exercises build | check | release DIR [--book-url URL]
+
+Every option of ``grade`` but ``--task``, ``--resume`` and the cluster's can
+be set in the course's ``course.toml`` (``[grading]``); a flag overrides its key.
 
 ``grade`` writes each report whole or not at all and exits 0 once every
 submission has its row (students' failures are in the report, not in the
@@ -20,6 +25,9 @@ import argparse
 import os
 import sys
 from pathlib import Path
+
+#: The gradebook layouts (camtheory.grading.course.GRADEBOOK_LAYOUTS; repeated so that --help imports nothing).
+GRADEBOOK_LAYOUTS = ("plain", "canvas", "moodle", "gradescope")
 
 
 def _positive_float(text):
@@ -52,15 +60,24 @@ def _parser():
         p.add_argument("--timeout", type=_positive_float, default=None,
                        help="seconds each task and each top-level cell may run (default: the course's, 10)")
 
-    g = sub.add_parser("grade", help="grade submissions and write the reports")
-    g.add_argument("submissions", nargs="+", type=Path, help="submitted .ipynb files, or folders of them")
-    g.add_argument("--report", type=Path, required=True, help="JSON report to write")
+    g = sub.add_parser("grade", help="grade submissions and write the reports",
+                       description="Grade submissions and write the reports. Every option but --task, --resume "
+                                   "and the cluster ones may also be set in course.toml's [grading] table; a flag "
+                                   "overrides its key.")
+    g.add_argument("submissions", nargs="*", type=Path,
+                   help="submitted .ipynb files, or folders of them (default: the course's [grading] submissions)")
+    g.add_argument("--report", type=Path, default=None, help="JSON report to write (default: the course's)")
     g.add_argument("--csv", type=Path, default=None, help="also write a CSV, one line per submission")
     g.add_argument("--gradebook", type=Path, default=None,
                    help="also write a gradebook CSV for an LMS: one row per student, one column per assignment")
+    g.add_argument("--gradebook-layout", default=None, choices=GRADEBOOK_LAYOUTS,
+                   help="the gradebook's layout: plain (default), canvas, moodle or gradescope")
     g.add_argument("--feedback", type=Path, default=None,
                    help="folder for one feedback file per submission (Markdown and HTML)")
-    g.add_argument("--roster", type=Path, default=None, help="roster CSV (columns student, id, name)")
+    g.add_argument("--roster", type=Path, default=None,
+                   help="roster CSV: an export of Canvas, Moodle or Gradescope, or columns student, id, name")
+    g.add_argument("--roster-key", default=None, metavar="COLUMN",
+                   help="the roster column that names students as the submissions do (default: found)")
     g.add_argument("--pattern", default=None,
                    help="how submissions are named, e.g. '{student}/{exercise}.ipynb' (default: the course's)")
     g.add_argument("--exercise", default=None, help="grade every submission as this exercise")
@@ -68,16 +85,18 @@ def _parser():
                    help="grade only this task (repeatable); the other tasks of an existing report are kept")
     g.add_argument("--resume", action="store_true",
                    help="keep the rows of an existing or interrupted report for unchanged submissions")
-    g.add_argument("--jobs", type=_positive_int, default=1, help="submissions graded in parallel (default 1)")
+    g.add_argument("--jobs", type=_positive_int, default=None,
+                   help="submissions graded in parallel (default: the course's, else 1)")
     g.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="grade on this Dask scheduler (tcp://host:8786) instead of local processes")
     g.add_argument("--cluster", default=None, metavar="local:N",
                    help="start a local Dask cluster of N workers for this run (a trial of --scheduler)")
-    g.add_argument("--total-timeout", type=_positive_float, default=180.0,
-                   help="wall-clock seconds for one submission (default 180)")
+    g.add_argument("--total-timeout", type=_positive_float, default=None,
+                   help="wall-clock seconds for one submission (default: the course's, else 180)")
     g.add_argument("--tests", type=Path, default=None, help="hidden tests to use instead of the course's")
     g.add_argument("--seed", type=int, default=None, help="seed of the random cases (default: the course's)")
-    g.add_argument("--quiet", action="store_true", help="do not print one line per submission")
+    g.add_argument("--quiet", action="store_true",
+                   help="no progress: neither the bar (on a terminal) nor one line per finished submission")
     common(g)
 
     c = sub.add_parser("check", help="check one notebook and print feedback for its author")

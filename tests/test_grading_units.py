@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from camtheory.cli import main
-from camtheory.grading import _child, _inspect, feedback, report
+from camtheory.grading import _child, _inspect, feedback, gradebook, report
 from camtheory.grading.course import Course, CourseError, identify
 from camtheory.grading.intake import IntakeError, open_regular, read_submission
 from camtheory.grading.notebook import NotebookError, transform_code
@@ -439,7 +439,7 @@ def test_groups_give_partial_credit_and_name_the_misconception():
     assert out["points"] == 0 and not numbers["passed"] and not bad["passed"]
     assert "count once the function also gets valid input right" in bad["failure"]["reason"]
     assert numbers["misconception"]["name"] == "tripled"
-    assert numbers["misconception"]["url"] == "https://book.example/01_pinhole.html#sec-x"
+    assert numbers["misconception"]["url"] == "https://book.example/book/01_pinhole.html#sec-x"  # the pages are under book/
     assert numbers["simplest"]["call"] == "f(0.5)"
 
 
@@ -512,10 +512,11 @@ def test_the_gradebook_has_one_row_per_student_from_the_roster(tmp_path):
 
     rows = [row("alice", "ch1_pinhole", 9), row("alice", "ch4_approximations", 4), row("alice", "ch4_approximations", 7),
             row("carol", "ch1_pinhole", 3)]
-    text, notes = report.gradebook(rows, course, report.read_roster(roster))
+    text, notes = gradebook.gradebook(rows, course, gradebook.read_roster(roster))
     table = list(csv.reader(io.StringIO(text)))
-    assert table == [["id", "name", "ch1_pinhole", "HW 4", "total"], ["1001", "Alice A", "9", "7", "16"],
-                     ["1002", "Bob B", "", "", "0"]]
+    assert table[0] == ["student", "id", "name", "ch1_pinhole", "HW 4", "total", "flags"]
+    assert table[2:] == [["alice", "1001", "Alice A", "9", "7", "16", ""],
+                         ["bob", "1002", "Bob B", "missing", "missing", "0", ""]]
     assert any("more than once" in n for n in notes) and any("carol is not on the roster" in n for n in notes)
 
 
@@ -559,10 +560,14 @@ def test_check_finds_its_notebook_whatever_its_name(tmp_path, monkeypatch):
         locate.current_notebook()
     a = write_notebook(tmp_path / "alice ch4 (1).ipynb", ["x = 1"], exercise="ch4_approximations")
     write_notebook(tmp_path / "scratch.ipynb", ["x = 1"])  # no exercise metadata: never chosen
+    # nbconvert's output of an earlier run (newer, same metadata): never the notebook being run
+    write_notebook(tmp_path / "alice ch4 (1).nbconvert.ipynb", ["x = 1"], exercise="ch4_approximations")
     assert locate.current_notebook()[0] == a
+    # Under a runner that names no notebook (nbclient, papermill), two candidates: no guess, both named.
     b = write_notebook(tmp_path / "other.ipynb", ["x = 2"], exercise="ch4_approximations")
     os.utime(a, (1, 1))
-    assert locate.current_notebook()[0] == b
+    with pytest.raises(locate.NotebookNotFound, match=r"2 exercise notebooks \(alice ch4 \(1\).ipynb, other.ipynb\)"):
+        locate.current_notebook()
     monkeypatch.setenv("JPY_SESSION_NAME", str(a))
     assert locate.current_notebook() == (a, "the Jupyter session")
     monkeypatch.setattr(locate, "_ipython_namespace", lambda: {"__vsc_ipynb_file__": str(b)})

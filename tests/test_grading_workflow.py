@@ -102,9 +102,11 @@ def test_partial_credit_and_the_misconception_are_in_the_report(graded):
 def test_the_gradebook_has_one_row_per_student_and_one_column_per_assignment(graded):
     _, first, _ = graded
     table = list(csv.reader(io.StringIO((first / "gradebook.csv").read_text())))
-    assert table[0] == ["id", "name", "ch1_pinhole", "ch4_approximations", "total"]
-    got = {r[0]: r[2:] for r in table[1:]}
-    assert got["s1"] == ["9", "9", "18"] and got["s2"] == ["", "8.5", "8.5"] and got["s4"] == ["", "", "0"]
+    assert table[0] == ["student", "id", "name", "ch1_pinhole", "ch4_approximations", "total", "flags"]
+    assert table[1] == ["(points possible)", "", "", "9", "9", "18", ""]
+    got = {r[1]: r[3:-1] for r in table[2:]}
+    assert got["s1"] == ["9", "9", "18"] and got["s2"] == ["missing", "8.5", "8.5"]
+    assert got["s4"] == ["missing", "missing", "0"]
 
 
 def test_each_submission_gets_a_feedback_file_with_what_check_shows(graded):

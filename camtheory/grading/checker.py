@@ -29,6 +29,7 @@ import zipfile
 from importlib import metadata
 from pathlib import Path
 
+from camtheory.grading._inspect import parse_python
 from camtheory.grading.course import BUNDLED_COURSE
 
 #: The package folder that holds the checker's modules (this package's parent).
@@ -109,7 +110,7 @@ def checker_modules(roots=ROOTS, shells=SHELLS):
             seen.add(module)
             if module == "camtheory":
                 continue
-            tree = ast.parse(_module_file(module).read_text(encoding="utf-8"), filename=str(_module_file(module)))
+            tree = parse_python(_module_file(module).read_text(encoding="utf-8"))
             todo += sorted(m for m in _imported(module, tree) if m not in seen)
     return sorted(seen)
 

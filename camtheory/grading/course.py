@@ -9,10 +9,22 @@ A course is a folder with a ``course.toml`` at its top::
     hidden_tests = "tests/grading"
     book_url = ""              # where the built book is served; feedback links to its sections
 
-    [grading]
+    [grading]                  # every key optional; a command-line flag overrides its key
     timeout = 10               # seconds per task and per top-level cell
-    pattern = "{student}/{exercise}.ipynb"   # how submissions are named (optional)
-    roster = "roster.csv"      # student, id (the LMS's), name (optional)
+    total_timeout = 180        # wall-clock seconds of one submission
+    jobs = 2                   # submissions graded at once
+    submissions = "submissions"               # what `camtheory grade` grades when given no path
+    pattern = "{student}/{exercise}.ipynb"   # how submissions are named
+    roster = "roster.csv"      # an LMS export, or student, id, name
+    roster_key = "SIS Login ID"   # the roster column that names students as the submissions do
+    report = "grading/grades.json"
+    csv = "grading/grades.csv"
+    gradebook = "grading/gradebook.csv"
+    gradebook_layout = "canvas"   # plain, canvas, moodle or gradescope
+    feedback = "grading/feedback"
+    show_hidden_cases = false  # may student feedback show a hidden case's inputs and values?
+
+Paths are relative to the course folder.
 
     [assignments]              # LMS column name -> exercise (optional)
     "Homework 4" = "ch4_approximations"
@@ -39,6 +51,11 @@ COURSE_FILE = "course.toml"
 COURSE_ENV = "CAMTHEORY_COURSE"
 #: Folder of camtheory/grading/ where the student checker keeps its course (course.toml and checks/).
 BUNDLED_COURSE = "_student_course"
+#: Keys of course.toml's [grading] table (see the module docstring).
+GRADING_KEYS = ("timeout", "total_timeout", "jobs", "submissions", "pattern", "roster", "roster_key", "report", "csv",
+                "gradebook", "gradebook_layout", "feedback", "show_hidden_cases")
+#: Layouts of the gradebook (camtheory.grading.gradebook.LAYOUTS, named here so that reading a course stays light).
+GRADEBOOK_LAYOUTS = ("plain", "canvas", "moodle", "gradescope")
 #: Seed of a course whose course.toml names none.
 DEFAULT_SEED = 0
 ROLES = ("instructor", "student")
@@ -73,6 +90,16 @@ class Course:
     timeout: float = 10.0
     pattern: Optional[str] = None
     roster: Optional[Path] = None
+    roster_key: Optional[str] = None
+    total_timeout: float = 180.0
+    jobs: int = 1
+    submissions: tuple = ()
+    report: Optional[Path] = None
+    csv: Optional[Path] = None
+    gradebook: Optional[Path] = None
+    gradebook_layout: str = "plain"
+    feedback: Optional[Path] = None
+    show_hidden_cases: bool = False
     assignments: dict = field(default_factory=dict)
     _exercises: Optional[dict] = field(default=None, repr=False)
 
@@ -139,9 +166,36 @@ class Course:
         role = course.get("role", "instructor")
         if role not in ROLES:
             raise CourseError(f"{file}: role must be one of {ROLES}, got {role!r}")
-        timeout = grading.get("timeout", 10.0)
-        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0:
-            raise CourseError(f"{file}: timeout must be a positive number of seconds, got {timeout!r}")
+        unknown = sorted(set(grading) - set(GRADING_KEYS))
+        if unknown:
+            raise CourseError(f"{file}: [grading] keys must be among {', '.join(GRADING_KEYS)}, got "
+                              f"{', '.join(unknown)}")
+
+        def seconds(key, default):
+            value = grading.get(key, default)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+                raise CourseError(f"{file}: {key} must be a positive number of seconds, got {value!r}")
+            return float(value)
+
+        timeout = seconds("timeout", 10.0)
+        total_timeout = seconds("total_timeout", 180.0)
+        jobs = grading.get("jobs", 1)
+        if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+            raise CourseError(f"{file}: jobs must be a positive whole number, got {jobs!r}")
+        submissions = grading.get("submissions", [])
+        submissions = [submissions] if isinstance(submissions, str) else submissions
+        if not isinstance(submissions, list) or not all(isinstance(x, str) for x in submissions):
+            raise CourseError(f"{file}: submissions must be a path or a list of paths, got {submissions!r}")
+        layout = grading.get("gradebook_layout", "plain")
+        if layout not in GRADEBOOK_LAYOUTS:
+            raise CourseError(f"{file}: gradebook_layout must be one of {', '.join(GRADEBOOK_LAYOUTS)}, "
+                              f"got {layout!r}")
+        for key in ("show_hidden_cases",):
+            if not isinstance(grading.get(key, False), bool):
+                raise CourseError(f"{file}: {key} must be true or false, got {grading[key]!r}")
+        roster_key = grading.get("roster_key")
+        if roster_key is not None and not (isinstance(roster_key, str) and roster_key.strip()):
+            raise CourseError(f"{file}: roster_key must name a column of the roster, got {roster_key!r}")
         pattern = grading.get("pattern")
         if pattern is not None:
             compile_pattern(pattern)
@@ -157,9 +211,19 @@ class Course:
             hidden_dir=folder("hidden_tests", "tests/grading" if role == "instructor" else None),
             checks_dir=folder("checks", "checks" if role == "student" else None),
             book_url=str(course.get("book_url", "")),
-            timeout=float(timeout),
+            timeout=timeout,
             pattern=pattern,
             roster=folder("roster", None, grading),
+            roster_key=roster_key,
+            total_timeout=total_timeout,
+            jobs=jobs,
+            submissions=tuple((root / x).resolve() for x in submissions),
+            report=folder("report", None, grading),
+            csv=folder("csv", None, grading),
+            gradebook=folder("gradebook", None, grading),
+            gradebook_layout=layout,
+            feedback=folder("feedback", None, grading),
+            show_hidden_cases=grading.get("show_hidden_cases", False),
             assignments=dict(assignments),
         )
 

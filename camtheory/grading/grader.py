@@ -304,6 +304,11 @@ def _points(x):
     return int(x) if x == int(x) else x
 
 
+def summary_of(tasks, notebook_errors):
+    """A row's reason from its task rows and its ``notebook_errors`` (as a report row holds them)."""
+    return _summary(tasks, {e["cell"]: e for e in notebook_errors}, None)
+
+
 def _summary(tasks, cell_errors, fatal):
     parts = []
     if fatal:

@@ -1,4 +1,4 @@
-"""Reports: the JSON report, the CSV of submissions, the LMS gradebook, feedback files.
+"""Reports: the JSON report, the CSV of submissions, feedback files (the gradebook: :mod:`camtheory.grading.gradebook`).
 
 Every file is written whole or not at all: to a temporary file in the same
 directory, flushed to disk, then renamed over the target with
@@ -148,74 +148,6 @@ def csv_text(rows):
 
 def write_csv(path, rows):
     atomic_write_text(path, csv_text(rows))
-
-
-# ---------------------------------------------------------------------------------------------
-# Gradebook: one row per student, one column per assignment (LMS import)
-# ---------------------------------------------------------------------------------------------
-
-
-def read_roster(path):
-    """``[{"student", "id", "name"}]`` from a roster CSV with a ``student`` column (``id``, ``name`` optional)."""
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            reader = csv.DictReader(fh)
-            if not reader.fieldnames or "student" not in reader.fieldnames:
-                raise ValueError(f"roster must be a CSV with a 'student' column, got columns {reader.fieldnames}")
-            out = []
-            for rec in reader:
-                key = (rec.get("student") or "").strip()
-                if key:
-                    out.append({"student": key, "id": (rec.get("id") or key).strip(),
-                                "name": (rec.get("name") or "").strip()})
-            return out
-    except OSError as exc:
-        raise ValueError(f"roster must be a readable CSV file, got {path} ({exc.strerror})") from None
-
-
-def gradebook(rows, course, roster=None):
-    """(CSV text, notes) of the gradebook: ``id``, ``name``, one column per assignment, ``total``.
-
-    Students come from the roster when there is one (in its order; students
-    without a submission get empty cells), else from the submissions. When a
-    student handed in one exercise twice, the higher score counts and a note
-    says so; submissions whose student is not on the roster are left out and
-    listed in the notes.
-    """
-    exercises = sorted({r["exercise"] for r in rows if r.get("exercise")})
-    columns = [course.assignment_of(e) for e in exercises]
-    best, notes = {}, []
-    for row in rows:
-        if row["status"] != "graded" or not row.get("student"):
-            continue
-        key = (row["student"], row["exercise"])
-        if key in best:
-            notes.append(f"{row['student']} handed in {row['exercise']} more than once: the higher score counts")
-            if row["score"] <= best[key]["score"]:
-                continue
-        best[key] = row
-    if roster is not None:
-        students = roster
-        known = {s["student"] for s in roster}
-        for student in sorted({k[0] for k in best} - known):
-            notes.append(f"{student} is not on the roster: left out of the gradebook")
-    else:
-        students = [{"student": s, "id": s, "name": ""} for s in sorted({k[0] for k in best})]
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(["id", "name", *columns, "total"])
-    for s in students:
-        scores = [best.get((s["student"], e), {}).get("score") for e in exercises]
-        total = sum(x for x in scores if x is not None)
-        writer.writerow([csv_cell(s["id"]), csv_cell(s["name"]), *[("" if x is None else x) for x in scores],
-                         round(total, 6)])
-    return buf.getvalue(), notes
-
-
-def write_gradebook(path, rows, course, roster=None):
-    text, notes = gradebook(rows, course, roster)
-    atomic_write_text(path, text)
-    return notes
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,10 +1,22 @@
 """``camtheory grade``: a whole class, from the submission folders to every report.
 
-Each finished row is appended to a journal beside the report
-(``grades.json.journal``), so an interrupted run loses nothing: ``--resume``
-keeps the rows of unchanged submissions (same bytes, same course settings)
-from the report and the journal, and grades the rest. The reports themselves
-are written whole at the end, or not at all; the journal is then removed.
+The settings of a run come from ``course.toml`` (its ``[grading]`` table:
+submissions, naming pattern, roster, outputs, limits) and each command-line
+flag overrides its key, so that every command of a course is short and the
+follow-up commands (``--task``, ``--resume``, ``--cluster``) write the same
+files as the first.
+
+Every row records the fingerprint of what decided it
+(:mod:`camtheory.grading.fingerprint`). Each finished row is appended to a
+journal beside the report (``grades.json.journal``), so an interrupted run
+loses nothing: ``--resume`` keeps the rows, from the report and the journal,
+whose fingerprint still matches (same bytes, same naming, same hidden tests,
+seed and limits), and grades the rest. ``--task NAME`` regrades that task in
+the submissions of the exercises that have it, keeping their other tasks only
+where their fingerprints match; every submission without such a row (a late
+hand-in, a changed notebook, changed hidden tests) is graded in full, so its
+maximum is always its exercise's. The reports are written whole at the end, or
+not at all; the journal is then removed.
 """
 
 import json
@@ -12,8 +24,9 @@ import os
 import sys
 from pathlib import Path
 
-from camtheory.grading import report, similarity
+from camtheory.grading import fingerprint, gradebook, report, similarity
 from camtheory.grading.course import Course
+from camtheory.grading.progress import Progress, row_line
 from camtheory.grading.sanitize import clean_text
 
 
@@ -63,97 +76,176 @@ class GradeRun:
         if not self.args.quiet:
             print(clean_text(text))
 
-    def _previous(self, settings):
-        """{(submission, digest): row} that --resume or --task may keep, from the report and its journal."""
+    # -----------------------------------------------------------------------------------------
+    # Settings: course.toml's [grading], each flag overriding its key
+    # -----------------------------------------------------------------------------------------
+
+    def options(self, course):
+        """The run's settings: ``{name: value}``, each from its flag if given, else from the course."""
+        a = self.args
+
+        def pick(flag, key):
+            value = getattr(a, flag, None)
+            return value if value is not None else getattr(course, key)
+
+        opts = {
+            "submissions": list(a.submissions) if a.submissions else list(course.submissions),
+            "report": pick("report", "report"),
+            "csv": pick("csv", "csv"),
+            "gradebook": pick("gradebook", "gradebook"),
+            "gradebook_layout": pick("gradebook_layout", "gradebook_layout"),
+            "feedback": pick("feedback", "feedback"),
+            "roster": pick("roster", "roster"),
+            "roster_key": pick("roster_key", "roster_key"),
+            "jobs": pick("jobs", "jobs"),
+            "total_timeout": pick("total_timeout", "total_timeout"),
+        }
+        if not opts["submissions"]:
+            raise ValueError("submissions must be named: give the files or folders to grade, or set "
+                             "[grading] submissions in course.toml")
+        if opts["report"] is None:
+            raise ValueError("report must be named: pass --report grades.json, or set [grading] report in "
+                             "course.toml")
+        # A folder named by the course is the course's to create; a flag's folder must exist (a typo stops here).
+        for name in ("report", "csv", "gradebook"):
+            target = opts[name]
+            if target is None:
+                continue
+            parent = Path(target).parent if str(Path(target).parent) else Path(".")
+            if getattr(a, name, None) is None:
+                parent.mkdir(parents=True, exist_ok=True)
+            elif not parent.is_dir():
+                raise ValueError(f"{name} must be in an existing directory, got {target} ({parent} does not exist)")
+        return opts
+
+    def _previous(self, report_path):
+        """{(submission, digest): row} that --resume or --task may keep, from the report and (--resume) its journal."""
         rows = []
-        path = self.args.report
-        if path.exists():
-            doc = report.read_report(path)
-            if {k: doc.get(k) for k in ("course", "seed")} == {k: settings[k] for k in ("course", "seed")}:
-                rows += doc["submissions"]
-            elif self.args.task:
-                raise ValueError(f"report {path} was graded with seed {doc.get('seed')}, not {settings['seed']}: "
-                                 f"--task can only update a report of the same course and seed")
-        journal = journal_path(path)
+        if report_path.exists():
+            rows += report.read_report(report_path)["submissions"]
+        journal = journal_path(report_path)
         if self.args.resume and journal.exists():
             for line in journal.read_text(encoding="utf-8").splitlines():
                 try:
                     rec = json.loads(line)
                 except ValueError:
                     continue  # a line cut short by the interruption
-                if rec.get("settings") == settings:
+                if isinstance(rec, dict) and isinstance(rec.get("row"), dict):
                     rows.append(rec["row"])
-        return {(r["submission"], r.get("digest")): r for r in rows}
+        return {(r.get("submission"), r.get("digest")): r for r in rows if isinstance(r, dict)}
+
+    # -----------------------------------------------------------------------------------------
 
     def run(self):
         args = self.args
         from camtheory.grading.grader import Grader
 
-        for target in [args.report, args.csv, args.gradebook]:
-            if target is None:
-                continue
-            parent = target.parent if str(target.parent) else Path(".")
-            if not parent.is_dir():
-                print(f"camtheory grade: the report directory {parent} does not exist", file=sys.stderr)
-                return 2
         course = Course.find(args.course)
         if args.pattern:
             course.pattern = args.pattern
-        grader = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=args.total_timeout,
-                        seed=args.seed, tasks=args.task)
-        settings = grader.settings()
-        paths = collect(args.submissions)
+        opts = self.options(course)
+        report_path = Path(opts["report"])
+        # The roster is read, and the submissions checked against it, before anything is graded.
+        roster = gradebook.read_roster(opts["roster"], opts["roster_key"]) if opts["roster"] else None
+        if roster is None and opts["gradebook"] and opts["gradebook_layout"] != "plain":
+            raise ValueError(f"roster must be given for a {opts['gradebook_layout']} gradebook (the LMS needs its "
+                             f"students' ids): pass --roster, or set [grading] roster in course.toml")
+        executor = self._executor()
+        grader = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
+                        seed=args.seed)
+        only = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
+                      seed=args.seed, tasks=args.task) if args.task else None
+        paths = collect(opts["submissions"])
+        items = grader.items(paths, args.exercise)
         digests = [_digest(p) for p in paths]
-        previous = self._previous(settings) if (args.resume or args.task) else {}
+        prints = [fingerprint.row_fingerprint(grader, item, d) for item, d in zip(items, digests)]
+        if roster is not None:
+            for note in gradebook.check_students(roster, [item["student"] for item in items]):
+                self._say(note)
+        previous = self._previous(report_path) if (args.resume or args.task) else {}
 
         rows = [None] * len(paths)
-        todo = []
+        full, partial, old_rows = [], [], {}
         for i, (p, d) in enumerate(zip(paths, digests)):
-            key = (clean_text(str(p)), d)
-            old = previous.get(key)
-            if args.resume and not args.task and old is not None and d is not None:
-                rows[i] = old
+            old = previous.get((clean_text(str(p)), d)) if d is not None else None
+            fp = prints[i]
+            if only is None:
+                if args.resume and old is not None and fingerprint.matches(old.get("fingerprint"), fp):
+                    rows[i] = old
+                else:
+                    full.append(i)
+                continue
+            regraded = [t for t in fp["tasks"] if t in only.only_tasks]
+            kept = [t for t in fp["tasks"] if t not in only.only_tasks]
+            if old is not None and old.get("status") == "graded" and \
+                    fingerprint.matches(old.get("fingerprint"), fp, tasks=kept):
+                if regraded:
+                    partial.append(i)
+                    old_rows[i] = old
+                else:
+                    rows[i] = old  # its exercise has no such task: nothing to run
             else:
-                todo.append(i)
-        if len(todo) < len(paths):
-            self._say(f"resuming: {len(paths) - len(todo)} submission(s) kept from the previous run")
+                full.append(i)
+        self._report_plan(len(paths), full, partial, rows)
 
-        journal = journal_path(args.report)
-        with open(journal, "a", encoding="utf-8") as jf:
-            def finished(k, row):
-                i = todo[k]
-                row["digest"] = digests[i]
-                rows[i] = row
-                jf.write(json.dumps({"settings": settings, "row": row}) + "\n")
-                jf.flush()
+        progress = Progress(len(full) + len(partial), quiet=args.quiet)
+        journal = journal_path(report_path)
+        try:
+            with open(journal, "a", encoding="utf-8") as jf:
+                def finished(todo, merge):
+                    def on_row(k, row):
+                        i = todo[k]
+                        row["digest"] = digests[i]
+                        if merge:
+                            row = _merge(row, old_rows[i], grader)
+                        row["fingerprint"] = prints[i]
+                        rows[i] = row
+                        jf.write(json.dumps({"row": row}) + "\n")
+                        jf.flush()
+                        progress.finished(row)
+                    return on_row
 
-            grader.grade_many([paths[i] for i in todo], jobs=args.jobs, exercise=args.exercise, on_row=finished,
-                              executor=self._executor())
+                for todo, who, merge in ((full, grader, False), (partial, only, True)):
+                    if todo:
+                        who.grade_many([paths[i] for i in todo], jobs=opts["jobs"], exercise=args.exercise,
+                                       on_row=finished(todo, merge), executor=executor)
+        finally:
+            progress.close()
 
-        if args.task:
-            rows = [self._merge(row, previous.get((row["submission"], row.get("digest")))) for row in rows]
         refs = similarity.references(course) if course.role == "instructor" else None
         sim = similarity.report(rows, refs)
-        report.write_json(args.report, rows, settings, sim)
-        if args.csv:
-            report.write_csv(args.csv, rows)
+        settings = (only or grader).settings()
+        settings["fingerprint"] = fingerprint.run_fingerprint(grader, opts["roster"])
+        report.write_json(report_path, rows, settings, sim)
+        if opts["csv"]:
+            report.write_csv(opts["csv"], rows)
         notes = []
-        if args.gradebook:
-            roster_path = args.roster or course.roster
-            roster = report.read_roster(roster_path) if roster_path else None
-            notes = report.write_gradebook(args.gradebook, rows, course, roster)
-        if args.feedback:
-            report.write_feedback(rows, args.feedback)
+        if opts["gradebook"]:
+            text, notes = gradebook.gradebook(rows, course, roster, opts["gradebook_layout"])
+            report.atomic_write_text(opts["gradebook"], text)
+        if opts["feedback"]:
+            report.write_feedback(rows, opts["feedback"])
         journal.unlink(missing_ok=True)
 
-        for row in rows:
-            status = f"{row['score']:g}/{row['max_score']:g}" if row["status"] == "graded" else "ERROR"
-            self._say(f"{status:>8}  {row['submission']}  {row['reason'][:100]}")
+        if progress.lines_at_the_end:
+            for row in rows:
+                self._say(row_line(row))
         for line in similarity.describe(sim) + notes:
             self._say(line)
         graded = sum(1 for r in rows if r["status"] == "graded")
-        print(f"graded {graded} of {len(rows)} submission(s); report written to {clean_text(args.report)}")
+        print(f"graded {graded} of {len(rows)} submission(s); report written to {clean_text(report_path)}")
         return 0
+
+    def _report_plan(self, total, full, partial, rows):
+        kept = sum(1 for r in rows if r is not None)
+        if self.args.task:
+            names = ", ".join(self.args.task)
+            self._say(f"--task {names}: regrading it in {len(partial)} submission(s); {kept} kept (their exercise "
+                      f"has no such task); {len(full)} graded in full (no matching row in the report: a late "
+                      f"hand-in, a changed notebook, changed hidden tests or settings)")
+        elif kept:
+            self._say(f"resuming: {kept} submission(s) kept from the previous run, {len(full)} to grade "
+                      f"(new, changed, or graded with other hidden tests or settings)")
 
     def _executor(self):
         """None (local threads), or the Dask executor the command line asks for."""
@@ -168,13 +260,25 @@ class GradeRun:
             executors.parse_cluster(cluster)  # refuse a bad value before anything is graded
         return lambda grader, items: executors.dask(grader, items, scheduler=scheduler, cluster=cluster)
 
-    def _merge(self, row, old):
-        """The old row with the regraded tasks replaced (``--task``); the new row if there is no old one."""
-        if old is None or old.get("status") != "graded" or row["status"] != "graded":
-            return row
-        new = {t["task"]: t for t in row["tasks"]}
-        merged = dict(old)
-        merged["tasks"] = [new.get(t["task"], t) for t in old["tasks"]]
-        merged["score"] = round(sum(t["points"] for t in merged["tasks"]), 6)
-        merged["regraded_tasks"] = sorted(new)
-        return merged
+
+def _merge(row, old, grader):
+    """The old row with the regraded tasks of `row` in place of its own (``--task``).
+
+    Only called for an old row of the same submission whose fingerprint matches
+    on every task kept, so every task of the exercise is in the result and the
+    maximum is the exercise's. A regrade that could not run returns its own
+    (error) row.
+    """
+    if row["status"] != "graded":
+        return row
+    from camtheory.grading.grader import summary_of
+
+    new = {t["task"]: t for t in row["tasks"]}
+    merged = dict(old)
+    merged["tasks"] = [new.get(t["task"], t) for t in old["tasks"]]
+    merged["score"] = round(sum(t["points"] for t in merged["tasks"]), 6)
+    merged["max_score"] = round(sum(t["max_points"] for t in merged["tasks"]), 6)
+    merged["regraded_tasks"] = sorted(new)
+    merged["reason"] = summary_of(merged["tasks"], merged.get("notebook_errors", []))
+    merged["seconds"] = row.get("seconds", 0.0)
+    return merged

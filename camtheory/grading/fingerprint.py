@@ -1,0 +1,166 @@
+"""What decides a grade, written down as digests, so that ``--resume`` and ``--task`` keep only rows that still hold.
+
+A submission's row is a function of
+
+* the submission's bytes, and the student and exercise the instructor's naming
+  decides for it (``--exercise``, the naming pattern);
+* for each task of that exercise: its prepared cases (the inputs drawn from the
+  seed, the reference's answers, each misconception's answers), its check groups
+  and points, its comparison, its rules (forbidden names, warnings);
+* the time limits, and the grader itself: its own code and the versions of
+  Python, numpy and sympy.
+
+:func:`row_fingerprint` digests all of it: ``{"base": ..., "tasks": {task:
+...}}``, one digest per task so that ``--task NAME`` can keep the other tasks of
+a row whose own tests are unchanged. A row is kept only when every digest it
+recorded matches the one computed now. The roster is recorded in the run's
+settings (:func:`run_fingerprint`) but decides no row: the gradebook is made
+anew from the rows in every run.
+"""
+
+import hashlib
+import json
+import sys
+from importlib import metadata
+from pathlib import Path
+
+from camtheory.grading import _child
+
+_ENGINE = None
+
+
+def digest(obj):
+    """SHA-256 (hex) of a JSON-able object, keys sorted."""
+    text = json.dumps(obj, sort_keys=True, separators=(",", ":"), default=_stable)
+    return hashlib.sha256(text.encode("utf-8", "surrogatepass")).hexdigest()
+
+
+def _stable(value):
+    """A value of a prepared case as text that is the same in every run (the wire format, or its repr)."""
+    try:
+        return json.dumps(_child.encode(value), sort_keys=True)
+    except Exception:  # not encodable (a sympy expression of an expected answer): its repr is deterministic
+        return repr(value)
+
+
+def _code(fn, seen=None):
+    """What a function computes: its code and constants, its closure, and the functions of its module it calls.
+
+    A comparison of a hidden-test module may call a helper of that module; the
+    helper's code is followed too (each function once), so that editing it
+    changes the digest although no expected answer changes.
+    """
+    if fn is None:
+        return None
+    seen = set() if seen is None else seen
+    code = getattr(fn, "__code__", None)
+    out = {"name": getattr(fn, "__qualname__", repr(fn)), "tolerance": list(getattr(fn, "tolerance", ()) or ())}
+    if code is None or id(code) in seen:
+        return out
+    seen.add(id(code))
+    out["code"] = _code_object(code)
+    out["closure"] = [_cell(c, seen) for c in (getattr(fn, "__closure__", None) or ())]
+    module, namespace = getattr(fn, "__module__", None), getattr(fn, "__globals__", {})
+    helpers = {}
+    for name in _names(code):
+        value = namespace.get(name)
+        if callable(value) and getattr(value, "__module__", None) == module and hasattr(value, "__code__"):
+            helpers[name] = _code(value, seen)
+    out["helpers"] = helpers
+    return out
+
+
+def _names(code):
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if hasattr(const, "co_code"):
+            names.update(_names(const))
+    return sorted(names)
+
+
+def _code_object(code):
+    consts = [_code_object(c) if hasattr(c, "co_code") else repr(c) for c in code.co_consts]
+    return {"co": code.co_code.hex(), "consts": consts, "names": list(code.co_names)}
+
+
+def _cell(cell, seen):
+    try:
+        value = cell.cell_contents
+    except ValueError:
+        return None
+    return _code(value, seen) if callable(value) else repr(value)
+
+
+def engine_digest():
+    """Digest of the grader's own code (every module of camtheory.grading) and of the versions that run it."""
+    global _ENGINE
+    if _ENGINE is None:
+        folder = Path(__file__).resolve().parent
+        sources = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.glob("*.py"))}
+        versions = {"python": list(sys.version_info[:3])}
+        for name in ("numpy", "sympy"):
+            try:
+                versions[name] = metadata.version(name)
+            except metadata.PackageNotFoundError:
+                versions[name] = None
+        _ENGINE = digest({"sources": sources, "versions": versions})
+    return _ENGINE
+
+
+def task_fingerprint(prepared):
+    """Digest of one prepared task (:class:`camtheory.grading.verify.Prepared`): everything its points depend on."""
+    task = prepared.task
+    cases = []
+    for pc in prepared.cases:
+        exp = pc.expected
+        cases.append({
+            "group": pc.group, "scored": pc.scored, "args": _stable(tuple(pc.case.args)),
+            "kwargs": _stable(dict(pc.case.kwargs)), "evaluate": _stable(pc.case.evaluate), "note": pc.case.note,
+            "expected": [_stable(exp.value), exp.error, exp.warned],
+            "mutants": [[_stable(m.value), m.error, m.warned] for m in pc.mutants],
+        })
+    return digest({
+        "function": task.function,
+        "groups": [[g.name, g.points] for g in task.groups],
+        "compare": _code(task.comparator()),
+        "warns": task.warns, "symbolic": task.symbolic, "forbid": list(task.forbid),
+        "misconceptions": [[m.name, m.explain, m.section.page, m.section.label] for m in task.misconceptions],
+        "budget": prepared.payload.get("budget"),
+        "cases": cases,
+    })
+
+
+def row_fingerprint(grader, item, submission_digest):
+    """``{"base", "tasks"}`` of the submission `item` (path, student, exercise, decided_by) as `grader` grades it."""
+    base = {
+        "engine": engine_digest(), "seed": grader.seed, "timeout": grader.timeout,
+        "total_timeout": grader.total_timeout, "pattern": grader.course.pattern, "student": item.get("student"),
+        "exercise": item.get("exercise"), "decided_by": item.get("decided_by"), "submission": submission_digest,
+    }
+    tasks = {}
+    ex = grader.exercises.get(item.get("exercise")) if item.get("exercise") else None
+    if ex is not None:
+        base["packages"] = list(ex.packages)
+        tasks = {p.task.function: task_fingerprint(p) for p in grader.prepare(ex)}
+    return {"base": digest(base), "tasks": tasks}
+
+
+def matches(old, new, tasks=None):
+    """Whether the recorded fingerprint `old` matches `new` on the base and on `tasks` (default: all, same set)."""
+    if not isinstance(old, dict) or old.get("base") != new["base"] or not isinstance(old.get("tasks"), dict):
+        return False
+    if tasks is None:
+        return old["tasks"] == new["tasks"]
+    return set(old["tasks"]) == set(new["tasks"]) and all(old["tasks"][t] == new["tasks"][t] for t in tasks)
+
+
+def run_fingerprint(grader, roster_path=None):
+    """The digests of a whole run, for its report: the engine, the seed, the limits, the naming, each exercise, the roster."""
+    roster = None
+    if roster_path is not None:
+        try:
+            roster = hashlib.sha256(Path(roster_path).read_bytes()).hexdigest()
+        except OSError:
+            roster = None
+    return {"engine": engine_digest(), "seed": grader.seed, "timeout": grader.timeout,
+            "total_timeout": grader.total_timeout, "pattern": grader.course.pattern, "roster": roster}
