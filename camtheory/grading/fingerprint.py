@@ -146,8 +146,11 @@ def row_fingerprint(grader, item, submission_digest):
 
 
 def matches(old, new, tasks=None):
-    """Whether the recorded fingerprint `old` matches `new` on the base and on `tasks` (default: all, same set)."""
-    if not isinstance(old, dict) or old.get("base") != new["base"] or not isinstance(old.get("tasks"), dict):
+    """Whether the recorded fingerprint `old` (a row's :class:`Decided`) matches `new` on the base and on `tasks`.
+
+    Without `tasks`, every task must match (and the same tasks be there).
+    """
+    if old is None or old.get("base") != new["base"] or not isinstance(old.get("tasks"), dict):
         return False
     if tasks is None:
         return old["tasks"] == new["tasks"]

@@ -18,9 +18,11 @@ the roster when there is one), a cell per assignment, each cell one of
 and then written in a layout (:data:`LAYOUTS`):
 
 ``plain``
-    ``student, id, name``, one column per assignment, ``total``, ``flags``; a
-    second line gives the points possible; the cells say ``missing``, ``error`` and
-    ``not graded`` in words. For reading, and for spreadsheets.
+    ``student, id, name``, one column per assignment, ``total``, ``flags`` (the
+    rows' flags, and what they list for the instructor's review: similar
+    submissions, code close to a solution); a second line gives the points
+    possible; the cells say ``missing``, ``error`` and ``not graded`` in words.
+    For reading, and for spreadsheets.
 ``canvas``
     Canvas's gradebook import: ``Student, ID, SIS User ID, SIS Login ID,
     Section``, then one column per assignment (named ``Name (id)`` as in the
@@ -33,7 +35,8 @@ and then written in a layout (:data:`LAYOUTS`):
     Moodle's grade import (CSV, users identified by ID number or email address):
     ``First name, Last name, ID number, Email address``, then per assignment its
     grade column and a ``(feedback)`` column, which Moodle imports as the grade's
-    feedback: it says missing, error or not graded, and the flags. Moodle has no
+    feedback: it says missing, error or not graded, and the flags the student's
+    own feedback shows (never the instructor's review). Moodle has no
     points-possible line (it would be read as a user).
 ``gradescope``
     Gradescope's gradebook layout: ``First Name, Last Name, SID, Email,
@@ -52,6 +55,7 @@ import re
 from dataclasses import dataclass, field
 
 from camtheory.grading.course import GRADEBOOK_LAYOUTS
+from camtheory.grading.row import points
 from camtheory.grading.sanitize import csv_cell
 
 LAYOUTS = GRADEBOOK_LAYOUTS
@@ -222,6 +226,7 @@ class Cell:
     score: float = None
     reason: str = ""
     flags: tuple = ()
+    review: tuple = ()
 
 
 @dataclass
@@ -235,9 +240,10 @@ class Table:
 
 
 def _flags(row):
-    out = list(row.get("flags") or [])
-    out += [f"{t['task']}: {'; '.join(t['flags'])}" for t in row.get("tasks") or [] if t.get("flags")]
-    return out
+    """What a row flags for the student (its own and its tasks' flags), and for the instructor only (review)."""
+    shown = list(row.get("flags") or [])
+    shown += [f"{t['task']}: {'; '.join(t['flags'])}" for t in row.get("tasks") or [] if t.get("flags")]
+    return tuple(shown), tuple(row.get("review") or [])
 
 
 def table(rows, course, roster=None):
@@ -277,21 +283,18 @@ def table(rows, course, roster=None):
             key = (s["key"], ex)
             if key in best:
                 row = best[key]
-                cells[key] = Cell("graded", row["score"], flags=tuple(_flags(row)))
+                shown, review = _flags(row)
+                cells[key] = Cell("graded", row["score"], flags=shown, review=review)
             elif key in errors:
                 row = errors[key]
-                cells[key] = Cell("error", reason=row.get("reason", ""), flags=tuple(_flags(row)))
+                shown, review = _flags(row)
+                cells[key] = Cell("error", reason=row.get("reason", ""), flags=shown, review=review)
             elif s["key"] in unattributed:
                 files = ", ".join(str(r["submission"]) for r in unattributed[s["key"]])
                 cells[key] = Cell("not graded", reason=f"a file that is no exercise was handed in ({files})")
             else:
                 cells[key] = Cell("missing")
     return Table(students=students, exercises=exercises, cells=cells, notes=notes)
-
-
-def _points(x):
-    x = round(float(x), 6)
-    return int(x) if x == int(x) else x
 
 
 def _split_name(entry):
@@ -308,7 +311,7 @@ def _split_name(entry):
 
 def _possible(course, exercise):
     try:
-        return _points(course.exercises()[exercise].max_score)
+        return points(course.exercises()[exercise].max_score)
     except Exception:  # a course without hidden tests (a report read elsewhere): nothing to say
         return ""
 
@@ -345,13 +348,13 @@ def render(tab, course, layout="plain", assignment_headers=None):
 
     if layout == "plain":
         put(["student", "id", "name", *columns, "total", "flags"])
-        put(["(points possible)", "", "", *possible, _points(sum(p for p in possible if p != "")), ""])
+        put(["(points possible)", "", "", *possible, points(sum(p for p in possible if p != "")), ""])
         for s in tab.students:
             cells = [tab.cells[(s["key"], ex)] for ex in tab.exercises]
-            shown = [_points(c.score) if c.state == "graded" else c.state for c in cells]
-            total = _points(sum(c.score for c in cells if c.state == "graded"))
+            shown = [points(c.score) if c.state == "graded" else c.state for c in cells]
+            total = points(sum(c.score for c in cells if c.state == "graded"))
             flags = " | ".join(f"{course.assignment_of(ex)}: {f}" for ex, c in zip(tab.exercises, cells)
-                               for f in c.flags)
+                               for f in c.flags + c.review)
             put([s["key"], s.get("id", ""), s.get("name", ""), *shown, total, flags])
         return buf.getvalue(), notes
 
@@ -388,7 +391,7 @@ def render(tab, course, layout="plain", assignment_headers=None):
 
 
 def _score(cell):
-    return _points(cell.score) if cell.state == "graded" else ""
+    return points(cell.score) if cell.state == "graded" else ""
 
 
 def gradebook(rows, course, roster=None, layout="plain"):

@@ -19,14 +19,15 @@ maximum is always its exercise's. The reports are written whole at the end, or
 not at all; the journal is then removed.
 """
 
+import copy
 import json
 import os
-import sys
 from pathlib import Path
 
 from camtheory.grading import fingerprint, gradebook, report, similarity
 from camtheory.grading.course import Course
 from camtheory.grading.progress import Progress, row_line
+from camtheory.grading.row import Decided, Row, points
 from camtheory.grading.sanitize import clean_text
 
 
@@ -130,9 +131,16 @@ class GradeRun:
                     rec = json.loads(line)
                 except ValueError:
                     continue  # a line cut short by the interruption
-                if isinstance(rec, dict) and isinstance(rec.get("row"), dict):
+                if isinstance(rec, dict) and "row" in rec:
                     rows.append(rec["row"])
-        return {(r.get("submission"), r.get("digest")): r for r in rows if isinstance(r, dict)}
+        kept = {}
+        for r in rows:
+            try:
+                row = Row.from_dict(r)
+            except ValueError:
+                continue  # a damaged or forged row is graded again, never trusted
+            kept[(row.submission, row.digest)] = row
+        return kept
 
     # -----------------------------------------------------------------------------------------
 
@@ -195,12 +203,12 @@ class GradeRun:
                 def finished(todo, merge):
                     def on_row(k, row):
                         i = todo[k]
-                        row["digest"] = digests[i]
+                        row.digest = digests[i]
                         if merge:
-                            row = _merge(row, old_rows[i], grader)
-                        row["fingerprint"] = prints[i]
+                            row = _merge(row, old_rows[i])
+                        row.fingerprint = Decided(**prints[i])
                         rows[i] = row
-                        jf.write(json.dumps({"row": row}) + "\n")
+                        jf.write(json.dumps({"row": row.to_dict()}, allow_nan=False) + "\n")
                         jf.flush()
                         progress.finished(row)
                     return on_row
@@ -261,7 +269,7 @@ class GradeRun:
         return lambda grader, items: executors.dask(grader, items, scheduler=scheduler, cluster=cluster)
 
 
-def _merge(row, old, grader):
+def _merge(row, old):
     """The old row with the regraded tasks of `row` in place of its own (``--task``).
 
     Only called for an old row of the same submission whose fingerprint matches
@@ -269,16 +277,16 @@ def _merge(row, old, grader):
     maximum is the exercise's. A regrade that could not run returns its own
     (error) row.
     """
-    if row["status"] != "graded":
+    if row.status != "graded":
         return row
-    from camtheory.grading.grader import summary_of
+    from camtheory.grading.pipeline import summary
 
-    new = {t["task"]: t for t in row["tasks"]}
-    merged = dict(old)
-    merged["tasks"] = [new.get(t["task"], t) for t in old["tasks"]]
-    merged["score"] = round(sum(t["points"] for t in merged["tasks"]), 6)
-    merged["max_score"] = round(sum(t["max_points"] for t in merged["tasks"]), 6)
-    merged["regraded_tasks"] = sorted(new)
-    merged["reason"] = summary_of(merged["tasks"], merged.get("notebook_errors", []))
-    merged["seconds"] = row.get("seconds", 0.0)
+    new = {t.task: t for t in row.tasks}
+    merged = copy.copy(old)
+    merged.tasks = [new.get(t.task, t) for t in old.tasks]
+    merged.score = points(sum(t.points for t in merged.tasks))
+    merged.max_score = points(sum(t.max_points for t in merged.tasks))
+    merged.regraded_tasks = sorted(new)
+    merged.reason = summary(merged.tasks, {e.cell: e for e in merged.notebook_errors}, None)
+    merged.seconds = row.seconds
     return merged
