@@ -120,12 +120,11 @@ def _cmd_grade(args):
 
 def _cmd_check(args):
     from camtheory.grading import check
-    from camtheory.grading.feedback import text
-
     from camtheory.grading.course import Course
 
-    row = check(args.notebook, course=Course.find(args.course), timeout=args.timeout).row
-    print(text(row))
+    feedback = check(args.notebook, course=Course.find(args.course), timeout=args.timeout)
+    print(feedback)
+    row = feedback.row
     return 0 if row["status"] == "graded" and row["score"] == row["max_score"] else 1
 
 

@@ -442,4 +442,4 @@ def test_a_disk_hog_is_stopped_by_its_quota(graded):
 def test_a_pathological_notebook_is_bounded(graded):
     row = graded["rows"]["nested"]
     # Either the reading gave up or the cell failed; the clean submission was graded all the same.
-    assert row["status"] == "error" or any(e["cell"] == len(solution_cells()) for e in row["notebook_errors"])
+    assert row["status"] == "error" or any(e["cell"] == len(solution_cells()) + 1 for e in row["notebook_errors"])

@@ -1,9 +1,11 @@
 """Unit tests of the grader's parts: wire format, comparisons, notebooks, flags, reports, CLI."""
 
 import csv
+import html
 import io
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -236,7 +238,8 @@ def test_read_submission_skips_the_check_cell_and_reports_the_claimed_exercise(t
     path = tmp_path / "renamed.ipynb"
     nbformat.write(nb, path)
     sub = read_submission(path)
-    assert sub.claimed_exercise == "ch6_rotations" and [c.index for c in sub.cells] == [1]
+    # Numbered from 1 over every cell, as the front ends count: the code cell is the notebook's second.
+    assert sub.claimed_exercise == "ch6_rotations" and [c.index for c in sub.cells] == [2]
     assert read_submission(write_notebook(tmp_path / "ch2_frames.ipynb", ["y = 2"])).claimed_exercise is None
 
 
@@ -293,7 +296,7 @@ def test_a_pathological_notebook_costs_the_grading_process_nothing(tmp_path):
 def _flags(sources, tasks):
     import ast
 
-    trees = [(i, ast.parse(s)) for i, s in enumerate(sources) if s]
+    trees = [(i, ast.parse(s)) for i, s in enumerate(sources, 1) if s]  # numbered as read_cells numbers them
     return _inspect.analyse(trees, tasks)
 
 
@@ -307,7 +310,7 @@ def test_flags_follow_aliases_strings_and_calls_but_not_innocent_code():
         "def e(x):\n    import camtheory.frames\n    return x",
     ], [{"function": f} for f in "abcde"])
     assert set(flagged) == {"a", "b", "c", "e"}
-    assert any("cell 0, line 2: imports from camtheory.rotations" in r for r in flagged["a"])
+    assert any("cell 1, line 2: imports from camtheory.rotations" in r for r in flagged["a"])  # counted from 1
     assert any("which b uses" in r for r in flagged["b"])
 
 
@@ -485,10 +488,15 @@ def _graded_row():
 
 def test_text_html_and_markdown_say_the_same_things():
     row = _graded_row()
-    txt, md, page = feedback.text(row), feedback.markdown(row), feedback.html_page(row)
+    # With the hidden cases shown (a course's choice), as they are by default in a release's public checks.
+    txt, md, page = (feedback.text(row, show_hidden=True), feedback.markdown(row, show_hidden=True),
+                     feedback.html_page(row, show_hidden=True))
+    from markdown_it import MarkdownIt
+
+    read = html.unescape(re.sub(r"<[^>]+>", "", MarkdownIt("commonmark").render(md)))  # the Markdown as it reads
     for words in ("a<b>.ipynb (ex): 0 of 1.5 points", "numbers", "tripled", "f(0.5)", "chapter 1, section",
                   "these input checks count once"):
-        assert words in txt and words in md, words
+        assert words in txt and words in read, words
         assert feedback.html.escape(words, quote=True) in page, words
     assert "<b>" not in page.replace("<b>", "", 0) or "a&lt;b&gt;" in page  # student text is escaped
     assert "printed &lt;here&gt;" in page and "FAIL" in txt

@@ -113,8 +113,10 @@ def test_each_submission_gets_a_feedback_file_with_what_check_shows(graded):
     _, first, _ = graded
     md = (first / "feedback" / "carol" / "ch4_approximations.md").read_text(encoding="utf-8")
     page = (first / "feedback" / "carol" / "ch4_approximations.html").read_text(encoding="utf-8")
-    for words in ("weak perspective where para-perspective is asked", "simplest failing case", "off-axis"):
+    for words in ("weak perspective where para-perspective is asked", "off-axis", "a hidden check"):
         assert words in md and words in page
+    # The course does not let feedback show the hidden cases: no failing case, no simplest input.
+    assert "simplest failing case" not in md and "expected:" not in md
     assert page.startswith("<!DOCTYPE html>") and "<caption" in page
 
 

@@ -89,4 +89,4 @@ def check(notebook=None, *, course=None, timeout=None):
         row = Grader(crs, timeout=timeout).grade(path, trust_metadata=True)
     else:
         row = check_public(crs, path, timeout)
-    return Feedback(row)
+    return Feedback(row, crs.show_hidden_cases)

@@ -10,7 +10,7 @@ grading process more than those limits. It prints one JSON object:
 
 ``{"ok": {...}}`` with
     ``claimed_exercise``  the exercise named in the notebook's metadata (a cross-check only),
-    ``cells``             runnable code cells ``[{"index", "source"}]`` (IPython syntax neutralised,
+    ``cells``             runnable code cells ``[{"index", "source"}]`` (numbered from 1; IPython syntax neutralised,
                           cells tagged ``skip-grading`` left out),
     ``flags``             ``{function: [reason, ...]}``: graded functions that use the camtheory
                           reference, a name their task forbids, or dynamic code where a rule applies,
@@ -112,7 +112,9 @@ def read_cells(data):
     if not isinstance(claimed, str) or not 0 < len(claimed) <= 200:
         claimed = None
     cells = []
-    for index, cell in enumerate(nb["cells"]):
+    # Cells are numbered from 1 over all cells, markdown included, as JupyterLab, Notebook and VS Code count them,
+    # so that "cell 15, line 3" in the feedback is the cell a student finds.
+    for index, cell in enumerate(nb["cells"], 1):
         if not isinstance(cell, dict):
             raise NotNotebook(f"cell {index} is not a cell")
         if cell.get("cell_type") != "code":

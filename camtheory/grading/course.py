@@ -301,13 +301,24 @@ def compile_pattern(pattern):
 _TOKEN = re.compile(r"ch\d+(?:_[a-z]+)*|[A-Za-z0-9]+")
 
 
-def identify(path, course, pattern=None):
+def _normal(text):
+    """A name as the naming rules compare it: lower case, spaces and hyphens as underscores, copies' "(1)" dropped."""
+    text = re.sub(r"\s*\(\d+\)\s*", " ", str(text)).strip()
+    return re.sub(r"[\s\-]+", "_", text).casefold()
+
+
+def identify(path, course, pattern=None, root=None):
     """(student, exercise) the instructor's naming gives `path`; either may be None.
 
     With a pattern, both come from it. Without one, the exercise is the
     exercise name or chapter prefix (``ch4``) found in the file name or its
-    folder's name, and the student is what remains of the file name (or the
-    folder's name when nothing remains).
+    folder's name, compared as :func:`_normal` writes them (an LMS download
+    ``Ch6 Rotations (1).ipynb`` is ``ch6_rotations``). The student is the
+    first folder below the submissions folder `root`; only a file that lies
+    in `root` itself (a flat folder of ``alice_ch4.ipynb`` files) is named by
+    what remains of its file name. So ``mallory/bob_ch1.ipynb`` is
+    Mallory's. Without a `root` (one file graded by itself), the file name
+    names the student, else its folder.
     """
     path = Path(path)
     pattern = pattern or course.pattern
@@ -320,10 +331,10 @@ def identify(path, course, pattern=None):
         return student, exercise
     names = course.exercise_names()
     found = set()
-    stem = path.stem
-    for text in (stem, path.parent.name):
+    stem = _normal(path.stem)
+    for text in (stem, _normal(path.parent.name)):
         for name in names:
-            if name in text:
+            if name.casefold() in text:
                 found.add(name)
         if not found:
             for token in re.findall(r"ch\d+", text):
@@ -333,11 +344,25 @@ def identify(path, course, pattern=None):
         if found:
             break
     exercise = found.pop() if len(found) == 1 else None
-    rest = stem
+    folders = _folders_below(path, root)
+    if folders:
+        return folders[0], exercise
+    rest = re.sub(r"\(\d+\)", " ", path.stem)  # the name as written, its case kept
     if exercise:
         for token in (exercise, exercise.split("_")[0]):
-            rest = rest.replace(token, " ")
-    rest = re.sub(r"\(\d+\)", " ", rest)
+            pattern = r"[\s_\-]+".join(re.escape(part) for part in token.split("_"))
+            rest = re.sub(pattern, " ", rest, flags=re.IGNORECASE)
     rest = re.sub(r"[\s_\-.]+", " ", rest).strip()
     student = rest.replace(" ", "_") if rest else path.parent.name or None
     return student, exercise
+
+
+def _folders_below(path, root):
+    """The folders between `root` and the file `path` (none when the file lies in `root`, or there is no root)."""
+    if root is None:
+        return ()
+    try:
+        rel = Path(os.path.abspath(path)).relative_to(os.path.abspath(root))  # links are not followed
+    except ValueError:
+        return ()
+    return rel.parts[:-1]

@@ -132,9 +132,9 @@ class Grader(pipeline.Checks):
                 self._prepared[exercise.name] = tuple(prepared)
             return self._prepared[exercise.name]
 
-    def decide_exercise(self, path, exercise=None):
-        """(student, exercise, how) that the instructor's naming decides for `path`."""
-        student, named = identify(path, self.course)
+    def decide_exercise(self, path, exercise=None, root=None):
+        """(student, exercise, how) that the instructor's naming decides for `path` (found in the folder `root`)."""
+        student, named = identify(path, self.course, root=root)
         if exercise is not None:
             resolved = self.course.resolve_exercise(exercise)
             if resolved is None:
@@ -180,7 +180,9 @@ class Grader(pipeline.Checks):
         return self.exercises.get(name)
 
     def unknown_exercise(self):
-        return (f"cannot tell which exercise this is: pass --exercise, or name the file after the "
+        from camtheory.grading.feedback import UNKNOWN_EXERCISE
+
+        return (f"{UNKNOWN_EXERCISE}: pass --exercise, or name the file after the "
                 f"exercise (one of {', '.join(sorted(self.exercises))})")
 
     def rules(self, exercise):
@@ -190,15 +192,18 @@ class Grader(pipeline.Checks):
         return Fingerprints(code_hash=sub.code_hash, fingerprints=list(sub.fingerprints),
                             functions={k: list(v) for k, v in sub.function_fingerprints.items()})
 
-    def items(self, paths, exercise=None):
-        """``{"path", "exercise", "student"}`` of each path, as the instructor's naming decides them."""
+    def items(self, paths, exercise=None, roots=None):
+        """``{"path", "exercise", "student"}`` of each path, as the instructor's naming decides them.
+
+        `roots` gives each path's submissions folder (see :func:`camtheory.grading.run.collect`).
+        """
         out = []
-        for p in paths:
-            student, name, how = self.decide_exercise(p, exercise)
+        for p, root in zip(paths, roots or [None] * len(paths)):
+            student, name, how = self.decide_exercise(p, exercise, root)
             out.append({"path": p, "exercise": name, "student": student, "decided_by": how})
         return out
 
-    def grade_many(self, paths, jobs=1, exercise=None, on_row=None, executor=None):
+    def grade_many(self, paths, jobs=1, exercise=None, on_row=None, executor=None, roots=None):
         """Grade notebooks, `jobs` at a time (or on `executor`), each in its own processes; rows come back in order.
 
         `on_row(index, row)` is called as each submission finishes. `executor`
@@ -208,7 +213,7 @@ class Grader(pipeline.Checks):
         from camtheory.grading import executors
 
         paths = list(paths)
-        items = self.items(paths, exercise)
+        items = self.items(paths, exercise, roots)
         stream = executor(self, items) if executor is not None else executors.local(self, items, jobs)
         rows = [None] * len(paths)
         for i, row in stream:

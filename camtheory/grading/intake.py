@@ -37,7 +37,7 @@ class IntakeError(ValueError):
 
 @dataclass(frozen=True)
 class CodeCell:
-    """A code cell of a submission: its index among all cells and its runnable source."""
+    """A code cell of a submission: its number among all cells (from 1, as the front ends count) and its source."""
 
     index: int
     source: str

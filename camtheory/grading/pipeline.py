@@ -14,6 +14,7 @@ the row then gives. Whatever a stage raises, the submission gets its row,
 and only its row says so.
 """
 
+import re
 import time
 from dataclasses import dataclass
 from typing import Callable
@@ -183,6 +184,42 @@ def _run(checks, trip):
         packages=trip.exercise.packages,
         quota=checks.quota,
     )
+    _name_cells(trip.outcome, trip.sub.cells)
+
+
+_WHERE = re.compile(r"^cell (\d+), line (\d+)$")
+#: Characters of a cell's first line that name it in the feedback.
+CELL_NAME = 50
+
+
+def cell_name(number, source):
+    """How the feedback names a cell: its number (from 1, as the front ends count) and its first line."""
+    first = next((ln.strip() for ln in source.splitlines() if ln.strip()), "")
+    if len(first) > CELL_NAME:
+        first = first[: CELL_NAME - 3] + "..."
+    return f"cell {number} ({first})" if first else f"cell {number}"
+
+
+def _where(text, sources):
+    """The child's ``cell N, line L`` as the feedback says it, with the cell's first line; other text unchanged."""
+    m = _WHERE.match(text) if isinstance(text, str) else None
+    if not m or int(m.group(1)) not in sources:
+        return text
+    return f"{cell_name(int(m.group(1)), sources[int(m.group(1))])}, line {m.group(2)}"
+
+
+def _name_cells(outcome, cells):
+    """Every ``where`` of the run's errors names its cell by number and first line (the parent has the sources)."""
+    sources = {c.index: c.source for c in cells}
+    for err in outcome.cell_errors.values():
+        if isinstance(err, dict) and "where" in err:
+            err["where"] = _where(err["where"], sources)
+    for raw in outcome.tasks.values():
+        results = raw.get("results") if isinstance(raw, dict) else None
+        for result in results if isinstance(results, list) else ():
+            err = result.get("error") if isinstance(result, dict) else None
+            if isinstance(err, dict) and "where" in err:
+                err["where"] = _where(err["where"], sources)
 
 
 def _judge(checks, trip):
@@ -309,9 +346,16 @@ def summary(tasks, cell_errors, fatal):
 
 
 def count_checks(task):
-    """A task scored by its checks instead of its points (the public checks count checks)."""
+    """A task scored by its checks instead of its points (the public checks count checks), its groups too.
+
+    So the task's line and its group's line say the same count ("2 of 4"), not
+    the task 2/4 above a group 0/4 that scores all or nothing.
+    """
     task.max_points = task.cases_total
     task.points = task.cases_passed
+    for group in task.groups:
+        group.max_points = group.cases_total
+        group.points = group.cases_passed
     return task
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from camtheory.grading import pipeline, wire
-from camtheory.grading.spec import Case, Expected, Group, Task, close, expected_for, symbolic
+from camtheory.grading.spec import Case, Expected, Group, Misconception, Section, Task, close, expected_for, symbolic
 from camtheory.grading.verify import Prepared, PreparedCase
 
 PUBLIC_VERSION = 1
@@ -25,22 +25,40 @@ def _tolerance(task):
     return list(getattr(compare, "tolerance", (1e-7, 1e-9)))
 
 
+def _answer(exp):
+    return {"error": exp.error} if exp.error else {"value": wire.encode(exp.value)}
+
+
+def _expected(answer):
+    return Expected(error=answer["error"]) if "error" in answer else Expected(value=wire.decode(answer["value"]))
+
+
 def public_checks(exercise):
-    """The JSON document of an exercise's public checks (cases and expected answers)."""
+    """The JSON document of an exercise's public checks: the examples, their expected answers, and the mistakes.
+
+    For each task, the examples of the notebook with the reference's answers,
+    and its catalogue of misconceptions (name, explanation, book section) with
+    each one's answer to every example, so that a release's check() names the
+    misconception and the section as the grader does. No reference, no mutant
+    and no hidden case travels: only answers to the public examples.
+    """
     tasks = []
     for task in exercise.tasks:
+        mutants = [m.mutant(task.reference) for m in task.misconceptions]
         cases = []
         for case in (task.examples() if task.examples else ()):
-            exp = expected_for(task.reference, case)
             cases.append({
                 "args": wire.encode(tuple(case.args)),
                 "kwargs": wire.encode(dict(case.kwargs)),
                 "note": case.note,
                 "evaluate": dict(case.evaluate) if case.evaluate else None,
-                "expected": {"error": exp.error} if exp.error else {"value": wire.encode(exp.value)},
+                "expected": _answer(expected_for(task.reference, case)),
+                "mutants": [_answer(expected_for(m, case, reference=False)) for m in mutants],
             })
+        misconceptions = [{"name": m.name, "explain": m.explain, "page": m.section.page, "label": m.section.label,
+                           "title": m.section.title} for m in task.misconceptions]
         tasks.append({"function": task.function, "points": task.points, "symbolic": task.symbolic,
-                      "tolerance": _tolerance(task), "cases": cases})
+                      "tolerance": _tolerance(task), "cases": cases, "misconceptions": misconceptions})
     return {"version": PUBLIC_VERSION, "exercise": exercise.name, "title": exercise.title,
             "packages": list(exercise.packages), "tasks": tasks}
 
@@ -50,15 +68,18 @@ def _prepared(doc, timeout):
     for t in doc["tasks"]:
         rtol, atol = t["tolerance"]
         compare = symbolic(rtol, atol) if t["symbolic"] else close(rtol, atol)
+        misconceptions = [Misconception(m["name"], m["explain"], Section(m["page"], m["label"], m["title"]),
+                                        make=None) for m in t.get("misconceptions", ())]
         task = Task(function=t["function"], reference=None, compare=compare, symbolic=t["symbolic"],
-                    groups=[Group(GROUP, max(len(t["cases"]), 1), cases=lambda rng: ())])
+                    groups=[Group(GROUP, max(len(t["cases"]), 1), cases=lambda rng: ())],
+                    misconceptions=misconceptions)
         cases = []
         for c in t["cases"]:
             case = Case(args=wire.decode(c["args"]), kwargs=wire.decode(c["kwargs"]), note=c.get("note", ""),
                         evaluate=c.get("evaluate"))
-            e = c["expected"]
-            exp = Expected(error=e["error"]) if "error" in e else Expected(value=wire.decode(e["value"]))
-            cases.append(PreparedCase(group=GROUP, scored=True, case=case, expected=exp))
+            mutants = tuple(_expected(m) for m in c.get("mutants", ()))
+            cases.append(PreparedCase(group=GROUP, scored=True, case=case, expected=_expected(c["expected"]),
+                                      mutants=mutants))
         payload = {"name": task.function, "function": task.function, "budget": timeout,
                    "cases": [{"args": c["args"], "kwargs": c["kwargs"]} for c in t["cases"]]}
         out.append(Prepared(task=task, cases=tuple(cases), payload=payload))
@@ -86,8 +107,11 @@ class PublicChecks(pipeline.Checks):
     metadata_first = True
 
     def __init__(self, course, timeout=None):
+        from camtheory.grading.diagnose import make_diagnose
+
         self.course = course
         self.timeout = float(course.timeout if timeout is None else timeout)
+        self.diagnose = make_diagnose(course.book_url)  # the misconceptions, linked to the book's sections
 
     def decide(self, path, exercise):
         return None, self.resolve(exercise or Path(path).stem.split(" ")[0]), "file name"

@@ -172,32 +172,46 @@ _SAFE = re.compile(r"[^A-Za-z0-9_.-]+")
 
 
 def _component(text, fallback):
-    name = _SAFE.sub("_", clean_text(text or "")).strip("._")[:80]
-    return name or fallback
+    """A file-name component for `text`: `text` itself when it is already a safe name, else a marked one.
+
+    A name that had to be changed (unsafe characters, dots or underscores at an
+    end, too long) gets ``~`` and a digest of the original: ``~`` is in no safe
+    name, so a student called ``(bob)`` can never get ``bob``'s own file.
+    """
+    raw = clean_text(text) if text else ""
+    name = _SAFE.sub("_", raw).strip("._")[:80]
+    if name and name == raw:
+        return name
+    digest = hashlib.sha256(str(text).encode("utf-8", "surrogatepass")).hexdigest()[:10]
+    return f"{name or fallback}~{digest}"
 
 
 def feedback_paths(row, folder):
     """(markdown, html) paths of one row's feedback files under `folder`: ``<student>/<exercise>.md``."""
     stem = Path(str(row["submission"])).stem
-    digest = hashlib.sha1(str(row["submission"]).encode("utf-8", "replace")).hexdigest()[:10]
-    student = _component(row.get("student"), f"submission-{digest}")
-    name = _component(row.get("exercise") or stem, f"notebook-{digest}")
+    student = _component(row.get("student"), "submission")
+    name = _component(row.get("exercise") or stem, "notebook")
     base = Path(folder) / student / name
     return base.with_suffix(".md"), base.with_suffix(".html")
 
 
-def write_feedback(rows, folder):
-    """Write a Markdown and an HTML feedback file per submission; return the paths written."""
+def write_feedback(rows, folder, show_hidden=False):
+    """Write a Markdown and an HTML feedback file per submission; return the paths written.
+
+    `show_hidden` is the course's ``show_hidden_cases``. A student who handed
+    in one exercise twice gets a second file marked with ``~`` and a digest of
+    the submission (never another student's name).
+    """
     folder = Path(folder)
     written, used = [], set()
     for row in rows:
         md, page = feedback_paths(row, folder)
         if md in used:  # two submissions of one student and exercise: keep both files
-            suffix = hashlib.sha1(str(row["submission"]).encode("utf-8", "replace")).hexdigest()[:8]
-            md, page = md.with_name(f"{md.stem}-{suffix}.md"), page.with_name(f"{page.stem}-{suffix}.html")
+            suffix = hashlib.sha256(str(row["submission"]).encode("utf-8", "surrogatepass")).hexdigest()[:10]
+            md, page = md.with_name(f"{md.stem}~{suffix}.md"), page.with_name(f"{page.stem}~{suffix}.html")
         used.add(md)
         md.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(md, feedback.markdown(row))
-        atomic_write_text(page, feedback.html_page(row))
+        atomic_write_text(md, feedback.markdown(row, show_hidden))
+        atomic_write_text(page, feedback.html_page(row, show_hidden))
         written += [md, page]
     return written

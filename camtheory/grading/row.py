@@ -244,7 +244,7 @@ class TaskResult(Record):
 
 @dataclass
 class NotebookError(Record):
-    """An error of one of the notebook's cells (counted as the grader counts cells, from 0)."""
+    """An error of one of the notebook's cells (numbered from 1 over all cells, as the notebook front ends count)."""
 
     cell: int
     type: str

@@ -37,22 +37,41 @@ def collect(paths):
     Folders are walked without following symbolic links; a link found there
     is still listed, so it gets its own row saying why it is not graded.
     """
-    out = []
+    return [p for p, _ in collect_with_roots(paths)]
+
+
+def collect_with_roots(paths):
+    """``[(submission, its submissions folder)]``: what :func:`collect` finds, with where it was found.
+
+    A file found in a folder given on the command line has that folder; files
+    given one by one share the folder that holds them all (their common parent),
+    so that ``submissions/*/*.ipynb`` names students by their folders as
+    ``submissions/`` does (see :func:`camtheory.grading.course.identify`).
+    """
+    found, direct = [], []
     for p in paths:
         p = Path(p)
         if p.is_dir() and not p.is_symlink():
-            found = []
+            inside = []
             for folder, dirs, files in os.walk(p, followlinks=False):
                 dirs[:] = sorted(d for d in dirs if not d.startswith("."))
-                found += [Path(folder) / f for f in files if f.endswith(".ipynb")]
-            out += sorted(found)
+                inside += [Path(folder) / f for f in files if f.endswith(".ipynb")]
+            found += [(f, p) for f in sorted(inside)]
         else:
-            out.append(p)
+            found.append((p, None))
+            direct.append(p)
+    if direct:
+        try:
+            # Absolute, not resolved: a symbolic link's target says nothing of where it was handed in.
+            common = Path(os.path.commonpath([os.path.dirname(os.path.abspath(q)) for q in direct]))
+        except ValueError:  # no common folder (another drive): each file by itself
+            common = None
+        found = [(p, common if root is None else root) for p, root in found]
     seen, unique = set(), []
-    for p in out:
+    for p, root in found:
         if str(p) not in seen:
             seen.add(str(p))
-            unique.append(p)
+            unique.append((p, root))
     return unique
 
 
@@ -163,8 +182,9 @@ class GradeRun:
                         seed=args.seed)
         only = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
                       seed=args.seed, tasks=args.task) if args.task else None
-        paths = collect(opts["submissions"])
-        items = grader.items(paths, args.exercise)
+        found = collect_with_roots(opts["submissions"])
+        paths, roots = [p for p, _ in found], [r for _, r in found]
+        items = grader.items(paths, args.exercise, roots)
         digests = [_digest(p) for p in paths]
         prints = [fingerprint.row_fingerprint(grader, item, d) for item, d in zip(items, digests)]
         if roster is not None:
@@ -216,7 +236,8 @@ class GradeRun:
                 for todo, who, merge in ((full, grader, False), (partial, only, True)):
                     if todo:
                         who.grade_many([paths[i] for i in todo], jobs=opts["jobs"], exercise=args.exercise,
-                                       on_row=finished(todo, merge), executor=executor)
+                                       on_row=finished(todo, merge), executor=executor,
+                                       roots=[roots[i] for i in todo])
         finally:
             progress.close()
 
@@ -232,7 +253,7 @@ class GradeRun:
             text, notes = gradebook.gradebook(rows, course, roster, opts["gradebook_layout"])
             report.atomic_write_text(opts["gradebook"], text)
         if opts["feedback"]:
-            report.write_feedback(rows, opts["feedback"])
+            report.write_feedback(rows, opts["feedback"], course.show_hidden_cases)
         journal.unlink(missing_ok=True)
 
         if progress.lines_at_the_end:

@@ -337,6 +337,34 @@ def group_rng(seed, exercise, function, group):
 # Comparisons. Each returns None when `got` matches `expected`, else a short reason.
 # ---------------------------------------------------------------------------------------------
 
+#: Below this fraction of the largest magnitude beside it, a number is rounding noise and shown as 0
+#: (cos(pi/2) = 6.1e-17 in a rotation matrix).
+NOISE = 1e-12
+#: A number alone is rounding noise below this magnitude (a few float64 epsilons).
+SCALAR_NOISE = 1e-15
+#: Significant digits of the numbers a comparison's reason quotes.
+REASON_DIGITS = 6
+
+
+def denoised(arr):
+    """`arr` (float or complex) as a person reads it: rounding noise set to 0, -0 written as 0.
+
+    Noise is an entry below ``NOISE`` times the largest finite magnitude of the
+    array, or, for a number alone, below ``SCALAR_NOISE``.
+    """
+    arr = np.array(arr, dtype=complex if np.iscomplexobj(arr) else float)
+    finite = np.isfinite(arr)
+    scale = float(np.max(np.abs(arr[finite]))) if finite.any() else 0.0
+    limit = SCALAR_NOISE if arr.size == 1 else NOISE * scale
+    arr[finite & (np.abs(arr) < limit)] = 0
+    return arr + 0.0  # -0.0 + 0.0 is 0.0
+
+
+def number_text(x, digits):
+    """`x` to `digits` significant digits, ``0`` for either zero."""
+    text = f"{x:.{digits}g}"
+    return "0" if text in ("-0", "0", "-0j", "0j") else text
+
 
 def _numeric(got):
     """Return `got` as a numeric ndarray, or None if it is not numbers."""
@@ -396,10 +424,12 @@ def compare_values(expected, got, rtol=RTOL, atol=ATOL, where="the result"):
     if np.all(ok):
         return None
     first = tuple(int(i) for i in np.argwhere(~ok)[0])
-    e, g = exp[first], arr[first]
+    # Each number as a person reads it beside the rest of its array (no 5.8e-17 for a zero).
+    e, g = denoised(exp)[first], denoised(arr)[first] if arr.dtype.kind in "fciub" else arr[first]
     at = f" at index {first}" if first else ""
     return (f"{where}: {int(np.count_nonzero(~ok))} of {exp.size} entries differ; first{at}: "
-            f"expected {e:.6g}, got {g:.6g} (tolerance rtol={rtol:g}, atol={atol:g})")
+            f"expected {number_text(e, REASON_DIGITS)}, got {number_text(g, REASON_DIGITS)} "
+            f"(tolerance rtol={rtol:g}, atol={atol:g})")
 
 
 def _is_number_list(x):

@@ -12,6 +12,7 @@ import numpy as np
 
 from camtheory.grading import wire
 from camtheory.grading.row import Detail, GroupResult, TaskResult, points
+from camtheory.grading.spec import NOISE, SCALAR_NOISE, denoised, number_text  # noqa: F401 (re-exported)
 from camtheory.grading.symtext import SympyAnswer
 
 #: Task statuses, from best to worst, and how the feedback names them.
@@ -60,19 +61,28 @@ class Prepared:
 
 
 def fmt(value, limit=400, digits=4):
-    """Short, readable text of an input or output value, numbers to `digits` significant digits."""
+    """Short, readable text of an input or output value, as a person reads it.
+
+    Numbers have at most `digits` significant digits, and rounding noise is 0:
+    in an array or a tuple of numbers, an entry below ``NOISE`` times the
+    largest one beside it; a number alone, below ``SCALAR_NOISE``
+    (:func:`camtheory.grading.spec.denoised`). ``-0`` is ``0``.
+    """
     if isinstance(value, np.ndarray):
         if value.dtype.kind in "fc":
-            body = np.array2string(value, separator=", ", threshold=24, max_line_width=100,
-                                   formatter={"float_kind": lambda x: f"{x:.{digits}g}",
-                                              "complex_kind": lambda x: f"{x:.{digits}g}"})
+            body = np.array2string(denoised(value), separator=", ", threshold=24, max_line_width=100,
+                                   formatter={"float_kind": lambda x: number_text(x, digits),
+                                              "complex_kind": lambda x: number_text(x, digits)})
         else:
             body = np.array2string(value, separator=", ", threshold=24, max_line_width=100)
         text = f"array({body})"
-    elif isinstance(value, (float, np.floating)):
-        text = f"{float(value):.{digits}g}"
-    elif isinstance(value, (complex, np.complexfloating)):
-        text = f"{complex(value):.{digits}g}"
+    elif isinstance(value, (bool, np.bool_)):
+        text = repr(bool(value))
+    elif isinstance(value, (float, np.floating, complex, np.complexfloating)):
+        text = number_text(denoised(value).item(), digits)
+    elif isinstance(value, tuple) and value and all(_is_real(v) for v in value):
+        text = "(" + ", ".join(number_text(x, digits) for x in denoised([float(v) for v in value]).tolist()) + \
+            ("," if len(value) == 1 else "") + ")"
     elif isinstance(value, tuple):
         text = "(" + ", ".join(fmt(v, limit, digits) for v in value) + ("," if len(value) == 1 else "") + ")"
     elif isinstance(value, list):
@@ -85,6 +95,10 @@ def fmt(value, limit=400, digits=4):
         text = repr(value)
     text = " ".join(text.split())
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _is_real(v):
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
 
 
 def describe_call(task, case, digits=4):

@@ -154,6 +154,24 @@ def euler_active(f):
     return euler_to_matrix
 
 
+def euler_active_x(f):
+    def euler_to_matrix(omega, phi, kappa):
+        return f(-omega, phi, kappa)
+    return euler_to_matrix
+
+
+def euler_active_y(f):
+    def euler_to_matrix(omega, phi, kappa):
+        return f(omega, -phi, kappa)
+    return euler_to_matrix
+
+
+def euler_active_z(f):
+    def euler_to_matrix(omega, phi, kappa):
+        return f(omega, phi, -kappa)
+    return euler_to_matrix
+
+
 def euler_transposed(f):
     def euler_to_matrix(omega, phi, kappa):
         return np.transpose(f(omega, phi, kappa))
@@ -676,6 +694,16 @@ TASKS = [
                       "inverse rotation.", ACTIVE, euler_transposed),
         Misconception("degrees for radians", "Your matrix treats the angles as degrees: numpy's cos and sin take "
                       "radians.", EULER, euler_degrees),
+        # One factor wrong, the other two right: named as such, not as all three (the mistake above).
+        Misconception("Ry(phi) turns points", "Your Ry turns points where the notes' Ry(phi) turns the frame: the "
+                      "sign of its sines is swapped (your matrix is Rx(omega) Ry(-phi) Rz(kappa)); Rx and Rz are "
+                      "right.", ACTIVE, euler_active_y),
+        Misconception("Rx(omega) turns points", "Your Rx turns points where the notes' Rx(omega) turns the frame: "
+                      "the sign of its sines is swapped (your matrix is Rx(-omega) Ry(phi) Rz(kappa)); Ry and Rz "
+                      "are right.", ACTIVE, euler_active_x),
+        Misconception("Rz(kappa) turns points", "Your Rz turns points where the notes' Rz(kappa) turns the frame: "
+                      "the sign of its sines is swapped (your matrix is Rx(omega) Ry(phi) Rz(-kappa)); Rx and Ry "
+                      "are right.", ACTIVE, euler_active_z),
     ]),
     Task("matrix_to_euler", rotations.matrix_to_euler, [
         Group("rotations away from gimbal lock", 1.5, matrix_to_euler_cases, matrix_to_euler_simple),
