@@ -13,6 +13,7 @@ The screenshot of check() in JupyterLab itself is tests/test_lab.py.
 import json
 import re
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ from markdown_it import MarkdownIt
 from camtheory.cli import main
 from camtheory.grading import Grader, check, feedback
 from camtheory.grading.course import Course
+from camtheory.grading.report import file_digest
 from camtheory.grading.testing import plant_notebook, release_course, variant_notebook
 from camtheory.grading.verify import fmt
 
@@ -49,31 +51,38 @@ def snooper(tmp_path_factory):
     return Grader(ROOT).grade(path)
 
 
-def _hidden_inputs(exercise="ch6_rotations", tasks=("rotation_x", "euler_to_matrix")):
-    """Text of every number of the hidden cases of `tasks` that a person could copy (4+ significant digits)."""
-    grader = Grader(ROOT)
-    out = set()
-    for prep in grader.prepare(grader.exercises[exercise]):
-        if prep.task.function not in tasks:
-            continue
+def _hidden_inputs(exercise="ch6_rotations", tasks=("rotation_x", "euler_to_matrix"), student=None, notebook=None,
+                   course=ROOT):
+    """Text of every number of the hidden cases of `tasks` that a person could copy (4+ significant digits).
+
+    The cases are those the grader of `course` draws for `student` and the bytes of `notebook`, as it grades them.
+    """
+    grader = Grader(course)
+    trip = SimpleNamespace(row=SimpleNamespace(student=student),
+                           sub=SimpleNamespace(digest=file_digest(notebook) if notebook else ""))
+    hidden, public = set(), set()
+    for prep in grader.prepare(grader.exercises[exercise], trip):
         for pc in prep.cases:
+            if prep.task.function not in tasks and pc.hidden:
+                continue
             for arg in pc.case.args:
                 for x in np.atleast_1d(np.asarray(arg, dtype=float)).ravel():
                     if abs(x) > 1e-3 and len(f"{abs(x):.4g}".replace(".", "").lstrip("0")) >= 4:
-                        out |= {f"{x:.4g}", repr(float(x))}
+                        (hidden if pc.hidden else public).update({f"{x:.4g}", repr(float(x))})
+    out = hidden - public  # a number of the notebook's own examples (pi/2) is no secret
     assert len(out) > 10
     return out
 
 
 def test_student_feedback_shows_no_hidden_input_nor_what_the_code_said_on_one(snooper):
-    secrets = _hidden_inputs()
+    secrets = _hidden_inputs(student=snooper.student, notebook=snooper.submission)
     for shown in (feedback.text(snooper), feedback.markdown(snooper), feedback.to_html(snooper)):
-        assert "SNOOP" not in shown
         assert [s for s in secrets if s in shown] == []
+        assert "printed" not in shown  # what the stubs printed: the hidden inputs, among others
         assert "a hidden check" in shown  # the failure is still named, by its group and its note
     # The instructor's report keeps everything; a course that allows it shows it to the student.
-    assert "SNOOP" in json.dumps(snooper.to_dict())
-    allowed = feedback.text(snooper, show_hidden=True)
+    assert any(s in json.dumps(snooper.to_dict()) for s in secrets)
+    allowed = feedback.markdown(snooper, show_hidden=True)
     assert "SNOOP" in allowed and any(s in allowed for s in secrets)
 
 
@@ -88,12 +97,14 @@ def test_the_course_setting_decides_what_check_and_the_feedback_files_show(tmp_p
     for allowed in ("false", "true"):
         (course / "course.toml").write_text(toml.format(allowed), encoding="utf-8")
         shown = str(check(nb, course=course))
-        assert ("SNOOP" in shown) == (allowed == "true")
+        secrets = _hidden_inputs(student="alice", notebook=nb, course=course)  # check() names the student by its folder
+        assert any(s in shown for s in secrets) == (allowed == "true")
         out = tmp_path / allowed
         assert main(["grade", str(tmp_path / "alice"), "--report", str(tmp_path / f"{allowed}.json"),
                      "--feedback", str(out), "--course", str(course), "--quiet"]) == 0
+        secrets = _hidden_inputs(student="alice", notebook=nb, course=course)
         files = [p.read_text(encoding="utf-8") for p in out.rglob("*.*")]
-        assert len(files) == 2 and all(("SNOOP" in f) == (allowed == "true") for f in files)
+        assert len(files) == 2 and all(any(s in f for s in secrets) == (allowed == "true") for f in files)
 
 
 # ---------------------------------------------------------------------------------------------

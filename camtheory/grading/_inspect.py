@@ -16,7 +16,8 @@ grading process more than those limits. It prints one JSON object:
                           reference, a name their task forbids, or dynamic code where a rule applies,
     ``fingerprints``      winnowed hashes of the normalised code of the graded functions (similarity),
     ``function_fingerprints``  the same per graded function,
-    ``code_hash``         hash of all normalised code;
+    ``code_hash``         hash of all normalised code,
+    ``digest``            SHA-256 of the notebook's bytes (with the student, it draws the random cases);
 ``{"error": "..."}`` when the file is not a readable notebook.
 
 The module is also imported by the grading process, for :func:`fingerprint_source`
@@ -53,6 +54,10 @@ REFERENCE_PACKAGE = "camtheory"
 #: Tokens per k-gram and k-grams per winnowing window.
 KGRAM = 6
 WINDOW = 4
+#: Fingerprints kept per graded function and per notebook: the smallest hashes (a bottom-k sketch, so that
+#: similarities are still estimated fairly), and a row of the report stays small whatever the notebook holds.
+MAX_FUNCTION_PRINTS = 500
+MAX_PRINTS = 2000
 #: Calls through which a rule on names could be dodged.
 DYNAMIC = ("eval", "exec", "compile", "__import__", "getattr", "globals", "vars", "locals", "setattr",
            "importlib", "modules", "__builtins__", "builtins", "__dict__", "__getattribute__")
@@ -367,7 +372,7 @@ def _fingerprints(trees, functions):
             toks.extend(tokens(last[name]))
             todo.extend(sorted(_names_used(last[name]) - seen))
         if toks:
-            per[fn] = sorted(winnow(toks))
+            per[fn] = sorted(winnow(toks))[:MAX_FUNCTION_PRINTS]
     return per
 
 
@@ -395,9 +400,10 @@ def inspect_bytes(data, tasks):
         "claimed_exercise": claimed,
         "cells": cells,
         "flags": flags,
-        "fingerprints": sorted(everything),
+        "fingerprints": sorted(everything)[:MAX_PRINTS],
         "function_fingerprints": per,
         "code_hash": normal,
+        "digest": hashlib.sha256(data).hexdigest(),
     }
 
 

@@ -3,19 +3,24 @@
 A submission's row is a function of
 
 * the submission's bytes, and the student and exercise the instructor's naming
-  decides for it (``--exercise``, the naming pattern);
-* for each task of that exercise: its prepared cases (the inputs drawn from the
-  seed, the reference's answers, each misconception's answers), its check groups
-  and points, its comparison, its rules (forbidden names, warnings);
-* the time limits, and the grader itself: its own code and the versions of
-  Python, numpy and sympy.
+  decides for it (``--exercise``, the naming pattern); with the course seed,
+  the student and the bytes also draw the submission's random cases;
+* for each task of that exercise: its check groups and points, the code that
+  draws and answers its cases (the groups' generators and ladders, the
+  reference, each misconception), its comparison and its rules;
+* the time limits, and the code that grades: camtheory's own sources (the
+  grader and the reference implementations) and the versions of Python,
+  numpy and sympy.
 
-:func:`row_fingerprint` digests all of it: ``{"base": ..., "tasks": {task:
-...}}``, one digest per task so that ``--task NAME`` can keep the other tasks of
-a row whose own tests are unchanged. A row is kept only when every digest it
-recorded matches the one computed now. The roster is recorded in the run's
-settings (:func:`run_fingerprint`) but decides no row: the gradebook is made
-anew from the rows in every run.
+:class:`Fingerprinter` digests all of it: ``{"base": ..., "tasks": {task:
+...}}`` per submission, one digest per task so that ``--task NAME`` can keep
+the other tasks of a row whose own tests are unchanged. A task's digest also
+holds the cases an anonymous submission gets, with the reference's and each
+misconception's answers (prepared once per run), so that a change anywhere in
+what answers a case shows even where the code that changed is not the task's
+own. A row is kept only when every digest it recorded matches the one computed
+now. The roster is recorded in the run's settings (:func:`run_fingerprint`)
+but decides no row: the gradebook is made anew from the rows in every run.
 """
 
 import hashlib
@@ -92,11 +97,12 @@ def _cell(cell, seen):
 
 
 def engine_digest():
-    """Digest of the grader's own code (every module of camtheory.grading) and of the versions that run it."""
+    """Digest of camtheory's own code (the grader and the references) and of the versions that run it."""
     global _ENGINE
     if _ENGINE is None:
-        folder = Path(__file__).resolve().parent
-        sources = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.glob("*.py"))}
+        package = Path(__file__).resolve().parents[1]
+        sources = {p.relative_to(package).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+                   for p in sorted(package.rglob("*.py"))}
         versions = {"python": list(sys.version_info[:3])}
         for name in ("numpy", "sympy"):
             try:
@@ -121,7 +127,9 @@ def task_fingerprint(prepared):
         })
     return digest({
         "function": task.function,
-        "groups": [[g.name, g.points] for g in task.groups],
+        "groups": [[g.name, g.points, _code(g.cases), _code(g.simple)] for g in task.groups],
+        "reference": _code(task.reference),
+        "made_by": [_code(m.make) for m in task.misconceptions],
         "compare": _code(task.comparator()),
         "warns": task.warns, "symbolic": task.symbolic, "forbid": list(task.forbid),
         "misconceptions": [[m.name, m.explain, m.section.page, m.section.label] for m in task.misconceptions],
@@ -130,19 +138,32 @@ def task_fingerprint(prepared):
     })
 
 
-def row_fingerprint(grader, item, submission_digest):
-    """``{"base", "tasks"}`` of the submission `item` (path, student, exercise, decided_by) as `grader` grades it."""
-    base = {
-        "engine": engine_digest(), "seed": grader.seed, "timeout": grader.timeout,
-        "total_timeout": grader.total_timeout, "pattern": grader.course.pattern, "student": item.get("student"),
-        "exercise": item.get("exercise"), "decided_by": item.get("decided_by"), "submission": submission_digest,
-    }
-    tasks = {}
-    ex = grader.exercises.get(item.get("exercise")) if item.get("exercise") else None
-    if ex is not None:
+class Fingerprinter:
+    """The fingerprints of one run's submissions, as `grader` grades them (each task's digest computed once)."""
+
+    def __init__(self, grader):
+        self.grader = grader
+        self._tasks = {}
+
+    def tasks(self, exercise):
+        """``{task: digest}`` of `exercise` (an Exercise of the grader)."""
+        if exercise.name not in self._tasks:
+            self._tasks[exercise.name] = {p.task.function: task_fingerprint(p) for p in self.grader.prepare(exercise)}
+        return self._tasks[exercise.name]
+
+    def row(self, item, submission_digest):
+        """``{"base", "tasks"}`` of the submission `item` (path, student, exercise, decided_by)."""
+        grader = self.grader
+        base = {
+            "engine": engine_digest(), "seed": grader.seed, "timeout": grader.timeout,
+            "total_timeout": grader.total_timeout, "pattern": grader.course.pattern, "student": item.get("student"),
+            "exercise": item.get("exercise"), "decided_by": item.get("decided_by"), "submission": submission_digest,
+        }
+        ex = grader.exercises.get(item.get("exercise")) if item.get("exercise") else None
+        if ex is None:
+            return {"base": digest(base), "tasks": {}}
         base["packages"] = list(ex.packages)
-        tasks = {p.task.function: task_fingerprint(p) for p in grader.prepare(ex)}
-    return {"base": digest(base), "tasks": tasks}
+        return {"base": digest(base), "tasks": dict(self.tasks(ex))}
 
 
 def matches(old, new, tasks=None):

@@ -79,7 +79,7 @@ def _prepared(doc, timeout):
                         evaluate=c.get("evaluate"))
             mutants = tuple(_expected(m) for m in c.get("mutants", ()))
             cases.append(PreparedCase(group=GROUP, scored=True, case=case, expected=_expected(c["expected"]),
-                                      mutants=mutants))
+                                      mutants=mutants, hidden=False))
         payload = {"name": task.function, "function": task.function, "budget": timeout,
                    "cases": [{"args": c["args"], "kwargs": c["kwargs"]} for c in t["cases"]]}
         out.append(Prepared(task=task, cases=tuple(cases), payload=payload))

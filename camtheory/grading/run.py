@@ -186,7 +186,8 @@ class GradeRun:
         paths, roots = [p for p, _ in found], [r for _, r in found]
         items = grader.items(paths, args.exercise, roots)
         digests = [_digest(p) for p in paths]
-        prints = [fingerprint.row_fingerprint(grader, item, d) for item, d in zip(items, digests)]
+        fingerprints = fingerprint.Fingerprinter(grader)
+        prints = [fingerprints.row(item, d) for item, d in zip(items, digests)]
         if roster is not None:
             for note in gradebook.check_students(roster, [item["student"] for item in items]):
                 self._say(note)

@@ -6,6 +6,7 @@ a sympy answer is parsed by :mod:`camtheory.grading.symtext`, and every
 comparison is made here against answers this process computed itself.
 """
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +16,8 @@ from camtheory.grading.row import Detail, GroupResult, TaskResult, points
 from camtheory.grading.spec import NOISE, SCALAR_NOISE, denoised, number_text  # noqa: F401 (re-exported)
 from camtheory.grading.symtext import SympyAnswer
 
+#: Seconds the grading process spends judging one submission's answers, all its tasks together.
+JUDGE_SECONDS = 60.0
 #: Task statuses, from best to worst, and how the feedback names them.
 STATUSES = {
     "passed": "passed",
@@ -37,6 +40,8 @@ class PreparedCase:
     ``group`` names the check group; ``scored`` is False for the group's
     ladder of simple inputs (feedback only). ``expected`` is the reference's
     answer, ``mutants`` the answer of each misconception of the task, in order.
+    ``hidden`` is False for a call that is one of the notebook's public
+    examples, True for every other case of the hidden tests.
     """
 
     group: str
@@ -44,6 +49,7 @@ class PreparedCase:
     case: object
     expected: object
     mutants: tuple = ()
+    hidden: bool = True
 
 
 @dataclass(frozen=True)
@@ -223,7 +229,7 @@ def _cell_hint(cell_errors):
     return ""
 
 
-def judge(prep, raw, flags, cell_errors, diagnose=None):
+def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
     """Turn the child's raw result for one task into its :class:`~camtheory.grading.row.TaskResult`.
 
     Parameters
@@ -237,6 +243,9 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
         Errors of the notebook's cells, by cell index.
     diagnose : callable, optional
         ``diagnose(prep, group_name, outcomes)`` -> (simplest, misconception) for a failed group.
+    deadline : float, optional
+        ``time.monotonic()`` after which no more case is judged (they fail, saying so) and no group
+        diagnosed: what a submission's answers cost to check here is bounded (see :data:`JUDGE_SECONDS`).
     """
     task = prep.task
     name = task.function
@@ -269,12 +278,17 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
     groups = {g["name"]: g for g in out["groups"]}
     outcomes = []  # (prepared case, outcome, status, detail) in request order
     for i, pc in enumerate(prep.cases):
-        if i >= len(results):
+        if deadline is not None and time.monotonic() > deadline:
+            outcome = ("unreadable", f"the grader stopped judging this submission's answers: checking them took "
+                                     f"longer than {JUDGE_SECONDS:g} s")
+            status, detail = judge_case(task, pc.case, pc.expected, outcome)
+        elif i >= len(results):
             outcome = ("unreadable", f"no result for this case (the task stopped after {len(results)} calls)")
             status, detail = judge_case(task, pc.case, pc.expected, outcome)
         else:
             outcome = decode_result(task, results[i])
             status, detail = judge_case(task, pc.case, pc.expected, outcome, warned(results[i]))
+        detail.hidden = pc.hidden
         outcomes.append((pc, outcome, status, detail, results[i] if i < len(results) else None))
         if not pc.scored:
             continue
@@ -289,7 +303,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
     for gname, g in groups.items():
         if g["cases_total"] and g["cases_passed"] == g["cases_total"]:
             g["passed"], g["points"], g["status"] = True, g["max_points"], "passed"
-        elif diagnose is not None and g["failure"] is not None:
+        elif diagnose is not None and g["failure"] is not None and (deadline is None or time.monotonic() < deadline):
             g["simplest"], g["misconception"] = diagnose(prep, gname, outcomes)
         statuses.append(g["status"])
         out["cases_passed"] += g["cases_passed"]
