@@ -35,6 +35,7 @@ sphinx:
     camtheory_sphinx: book/_ext
     interactive_views: book/_ext
     equation_numbers: book/_ext
+    exercise_downloads: book/_ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

@@ -10,6 +10,7 @@ identical apart from times.
 
     .venv/bin/python scripts/bench_grading.py            # 100 submissions, 2 jobs
     .venv/bin/python scripts/bench_grading.py -n 20 -j 1
+    .venv/bin/python scripts/bench_grading.py --progress > log   # with a line per finished submission
 """
 
 import argparse
@@ -49,10 +50,10 @@ def build_submissions(folder, n):
     return paths
 
 
-def grade(paths, report, jobs):
+def grade(paths, report, jobs, progress=False):
     start = time.perf_counter()
-    rc = camtheory_main(["grade", *map(str, paths), "--report", str(report), "--jobs", str(jobs), "--quiet",
-                         "--course", str(ROOT)])
+    rc = camtheory_main(["grade", *map(str, paths), "--report", str(report), "--jobs", str(jobs),
+                         *([] if progress else ["--quiet"]), "--course", str(ROOT)])
     return rc, time.perf_counter() - start
 
 
@@ -60,13 +61,15 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("-n", type=int, default=100, help="number of submissions (default 100)")
     parser.add_argument("-j", "--jobs", type=int, default=2, help="parallel jobs (default 2)")
+    parser.add_argument("--progress", action="store_true",
+                        help="grade without --quiet: a line per finished submission (a bar on a terminal)")
     args = parser.parse_args(argv)
     load_before = os.getloadavg()
     with tempfile.TemporaryDirectory(prefix="camtheory-bench-") as tmp:
         folder = Path(tmp)
         paths = build_submissions(folder, args.n)
-        rc1, first = grade(paths, folder / "first.json", args.jobs)
-        rc2, second = grade(paths, folder / "second.json", args.jobs)
+        rc1, first = grade(paths, folder / "first.json", args.jobs, args.progress)
+        rc2, second = grade(paths, folder / "second.json", args.jobs, args.progress)
         a, b = read_report(folder / "first.json"), read_report(folder / "second.json")
     identical = stable_view(a) == stable_view(b)
     rows = a["submissions"]

@@ -126,3 +126,14 @@ def test_feedback_links_a_misconception_to_its_section_in_the_served_book(url):
                 link = describe_misconception(m, url)["url"]
                 assert link.startswith(URL + "book/")
                 _resolve(link[len(URL):], f"{task.function}: {m.name}")
+
+
+def test_every_page_of_the_book_offers_the_release_notebooks_not_the_repositorys():
+    offered = []
+    for page in sorted((ROOT / "book").glob("*.md")):
+        for target in re.findall(r"\{download\}`[^`<]*<([^>]+\.ipynb)>`", page.read_text(encoding="utf-8")):
+            assert target.startswith("_generated/downloads/notebooks/"), f"{page.name} offers {target}"
+            offered.append(target)
+    assert len(offered) >= 7  # each chapter's graded notebook (the Exercises page builds its table in code)
+    config = (ROOT / "_config.yml").read_text(encoding="utf-8")
+    assert "exercise_downloads: book/_ext" in config  # the extension that writes them before any page is read

@@ -1,18 +1,17 @@
 """`make lab` serves the exercises in JupyterLab, and check() finds its notebook through the server.
 
-A real Jupyter server is started on a free local port (no browser), as `make lab`
-starts it; the test asks it for the Lab page and the notebook list, opens a
+A real Jupyter server is started on a free local port (no browser) on a copy of
+the exercises; the test asks it for the Lab page and the notebook list, opens a
 session for a renamed notebook, and asks camtheory's locator which notebook that
-kernel belongs to.
+kernel belongs to. That `make lab` serves the repository, so that the notebooks'
+links reach the built book, is checked by tests/test_exercise_links.py and, with
+a real server and Chromium, by scripts/check_readme_workflow.py.
 """
 
+import importlib.util
 import json
-import os
 import shutil
-import socket
-import subprocess
 import sys
-import time
 import urllib.request
 from pathlib import Path
 
@@ -22,10 +21,11 @@ ROOT = Path(__file__).resolve().parents[1]
 JUPYTER = Path(sys.executable).parent / "jupyter"
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _workflow():
+    spec = importlib.util.spec_from_file_location("check_readme_workflow", ROOT / "scripts" / "check_readme_workflow.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 @pytest.fixture(scope="module")
@@ -36,30 +36,10 @@ def server(tmp_path_factory):
     work = folder / "exercises"
     shutil.copytree(ROOT / "exercises", work, ignore=shutil.ignore_patterns("src"))
     shutil.copy(work / "ch4_approximations.ipynb", work / "ch4_approximations (1).ipynb")
-    runtime = folder / "runtime"
-    env = dict(os.environ, JUPYTER_RUNTIME_DIR=str(runtime), JUPYTER_CONFIG_DIR=str(folder / "config"),
-               JUPYTER_DATA_DIR=str(folder / "data"))
-    port, token = _free_port(), "camtheory-test"
-    proc = subprocess.Popen([str(JUPYTER), "lab", "--no-browser", f"--port={port}", "--ip=127.0.0.1",
-                             f"--IdentityProvider.token={token}", f"--notebook-dir={work}"] + (["--allow-root"] if os.getuid() == 0 else []),
-                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 90
-    while True:
-        try:
-            urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2).read()
-            break
-        except OSError:
-            if time.monotonic() > deadline or proc.poll() is not None:
-                proc.kill()
-                pytest.fail("JupyterLab did not start within 90 s")
-            time.sleep(0.5)
-    yield {"base": base, "token": token, "env": env, "work": work}
-    proc.terminate()
-    try:
-        proc.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+    env = _workflow().env_for(folder)
+    # Started as scripts/check_readme_workflow.py starts JupyterLab (which also starts it as `make lab` does).
+    with _workflow().jupyter_lab(JUPYTER, folder, env, [f"--ServerApp.root_dir={work}"]) as (base, token):
+        yield {"base": base, "token": token, "env": env, "work": work}
 
 
 def _get(server, path):

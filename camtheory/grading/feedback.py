@@ -288,7 +288,7 @@ _INK = "color:inherit;background:transparent"
 _BOX = "color:#111;background:#fff;padding:0.25em 0.5em;border:1px solid #767676"
 # Every cell aligned and padded here: JupyterLab's and VS Code's output CSS right-align table cells.
 _CELL = "text-align:left;vertical-align:top;padding:0.2em 0.6em 0.2em 0"
-_PRE = (f"white-space:pre;overflow-x:auto;margin:0.2em 0;text-align:left;font-family:monospace;"
+_PRE = (f"white-space:pre;overflow-x:auto;max-width:100%;margin:0.2em 0;text-align:left;font-family:monospace;"
         f"font-size:0.95em;line-height:1.35;{_INK}")
 
 
@@ -323,9 +323,10 @@ def to_html(row, show_hidden=False):
             parts.append(f'<p style="margin:0.4em 0">{todo}</p>')
             continue
         parts.append('<table style="border-collapse:collapse;margin:0.4em 0">')
-        parts.append(f'<caption style="text-align:left;color:inherit">{caption}</caption>')
+        parts.append(f'<caption style="text-align:left;white-space:nowrap;color:inherit">{caption}</caption>')
         parts.append("<thead><tr>" + "".join(f'<th scope="col" style="{_CELL}">{h}</th>'
                                              for h in ("check group", "points", "result")) + "</tr></thead><tbody>")
+        details = []
         if _one_line(t):
             parts.append(f"<tr>{_td(_e(view.summary(t)), 3)}</tr>")
         else:
@@ -335,18 +336,26 @@ def to_html(row, show_hidden=False):
                 checks = f"{result}, {g['cases_passed']} of {g['cases_total']} checks"
                 parts.append(f"<tr>{_td(_e(g['name']))}{_td(score)}{_td(checks)}</tr>")
                 if not g["passed"]:
-                    body = f'<pre style="{_PRE}">{_e(chr(10).join(view.group_details(g)))}</pre>'
-                    m = g.get("misconception")
-                    if m and m.get("url"):
-                        body += f'<a style="color:#0645ad" href="{_e(m["url"])}">Read: {_e(m["section"])}</a>'
-                    parts.append(f"<tr>{_td(body, 3)}</tr>")
+                    details.append(_details_html(g, view))
         parts.append("</tbody></table>")
+        # Below the table, not in it: a long call scrolls in its own box and never widens the table's columns.
+        parts += details
     head = view.output()
     if head:
         parts.append(f"<details><summary>What the notebook printed (first 4 KiB)</summary>"
                      f'<pre style="{_PRE}">{_e(head)}</pre></details>')
     parts.append("</div>")
     return "".join(parts)
+
+
+def _details_html(g, view):
+    """A failed group's explanation: its name, the lines of :meth:`_View.group_details` in monospace, the link."""
+    body = f'<pre style="{_PRE}">{_e(chr(10).join(view.group_details(g)))}</pre>'
+    m = g.get("misconception")
+    if m and m.get("url"):
+        body += f'<a style="color:#0645ad" href="{_e(m["url"])}">Read: {_e(m["section"])}</a>'
+    return (f'<div style="margin:0 0 0.6em 1em;max-width:100%;text-align:left">'
+            f'<p style="margin:0.2em 0">{_e(g["name"])}: FAILED</p>{body}</div>')
 
 
 def html_page(row, show_hidden=False):
