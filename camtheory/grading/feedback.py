@@ -349,11 +349,18 @@ def to_html(row, show_hidden=False):
 
 
 def _details_html(g, view):
-    """A failed group's explanation: its name, the lines of :meth:`_View.group_details` in monospace, the link."""
-    body = f'<pre style="{_PRE}">{_e(chr(10).join(view.group_details(g)))}</pre>'
+    """A failed group's explanation: the misconception as prose (it wraps), then the cases in monospace (they don't)."""
+    lines = view.group_details(g)
     m = g.get("misconception")
-    if m and m.get("url"):
-        body += f'<a style="color:#0645ad" href="{_e(m["url"])}">Read: {_e(m["section"])}</a>'
+    body = ""
+    if m:
+        lines = lines[2:]  # the misconception's two lines, written here as a paragraph
+        read = (f'<a style="color:#0645ad" href="{_e(m["url"])}">{_e(m["section"])}</a>' if m.get("url")
+                else _e(m["section"]))
+        body += (f'<p style="margin:0.2em 0;white-space:normal">likely misconception: <strong>{_e(m["name"])}'
+                 f'</strong>. {_e(m["explain"])} Read: {read}.</p>')
+    if lines:
+        body += f'<pre style="{_PRE}">{_e(chr(10).join(lines))}</pre>'
     return (f'<div style="margin:0 0 0.6em 1em;max-width:100%;text-align:left">'
             f'<p style="margin:0.2em 0">{_e(g["name"])}: FAILED</p>{body}</div>')
 
