@@ -6,7 +6,7 @@
                     [--gradebook book.csv] [--gradebook-layout plain|canvas|moodle|gradescope]
                     [--feedback DIR] [--roster roster.csv] [--roster-key COLUMN]
                     [--pattern '{student}/{exercise}.ipynb'] [--exercise NAME] [--jobs N]
-                    [--task NAME ...] [--resume] [--course DIR]
+                    [--task NAME ...] [--resume] [--process-per-submission] [--course DIR]
     camtheory check NOTEBOOK.ipynb
     camtheory exercises build | check | release DIR [--book-url URL]
 
@@ -97,6 +97,9 @@ def _parser():
     g.add_argument("--seed", type=int, default=None, help="seed of the random cases (default: the course's)")
     g.add_argument("--quiet", action="store_true",
                    help="no progress: neither the bar (on a terminal) nor one line per finished submission")
+    g.add_argument("--process-per-submission", action="store_true",
+                   help="start every sandboxed child as a fresh process instead of forking it from a warm fork "
+                        "server (slower, the same reports; for debugging a child, or CAMTHEORY_FORK_SERVER=0)")
     common(g)
 
     c = sub.add_parser("check", help="check one notebook and print feedback for its author")

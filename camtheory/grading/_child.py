@@ -37,7 +37,9 @@ import sys
 try:  # in the child: loaded by the program's first lines (sandbox.child_program)
     import camtheory_child_sandbox as sandbox
     import camtheory_child_wire as wire
+    import camtheory_child_zygote as zygote
 except ImportError:  # imported in the grading process (tests, documentation)
+    from camtheory.grading import zygote
     from camtheory.grading import sandbox, wire
 
 #: Exit status of a child that finished its request normally.
@@ -146,17 +148,17 @@ def _start(config):
         tmpfs = sandbox.private_workdir(os.getcwd(), quota["bytes"], quota["files"])
     sys.path[:] = list(config["sys_path"])
     os.environ.update({"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"})
-    import numpy  # loaded before the sandbox closes the file system
+    import numpy  # loaded before the sandbox closes the file system (a zygote's child has it already)
     import random
     import signal
 
+    held = sandbox.lock_down(config)
+    held["quota"] = "tmpfs" if tmpfs else "watchdog"
+    # The submission is read only now, with every restriction in force.
     request = json.loads(sys.stdin.buffer.read().decode("utf-8"))
     devnull = os.open(os.devnull, os.O_RDONLY)
     os.dup2(devnull, 0)
     os.close(devnull)
-
-    held = sandbox.lock_down(config)
-    held["quota"] = "tmpfs" if tmpfs else "watchdog"
     message = "{name} cannot be imported in a graded submission: write the function yourself with numpy"
     sys.meta_path.insert(0, _Blocker(config.get("blocked_modules", []), message))
     # The same notebook draws the same "random" numbers in every run.
@@ -259,4 +261,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    zygote.run(main)

@@ -36,8 +36,9 @@ import zlib
 
 try:  # in the intake child: loaded by the program's first lines (sandbox.child_program)
     import camtheory_child_sandbox as sandbox
+    import camtheory_child_zygote as zygote
 except ImportError:  # imported in the grading process
-    from camtheory.grading import sandbox
+    from camtheory.grading import sandbox, zygote
 
 #: CPython 3.11 (3.11.7 here) keeps ast.parse's recursion depth in per-interpreter state (gh-106905): when a
 #: garbage collection during one thread's parse lets another thread parse, the first fails with
@@ -648,4 +649,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    zygote.run(main)

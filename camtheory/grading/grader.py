@@ -19,7 +19,7 @@ import threading
 from dataclasses import dataclass
 from typing import Optional
 
-from camtheory.grading import pipeline, wire
+from camtheory.grading import forkserver, pipeline, wire
 from camtheory.grading.course import Course, identify
 from camtheory.grading.diagnose import make_diagnose
 from camtheory.grading.pipeline import DEFAULT_TOTAL_TIMEOUT
@@ -153,10 +153,14 @@ class Grader(pipeline.Checks):
         Resource limits and disk quota of the child (see :mod:`camtheory.grading.runner`).
     tasks : sequence of str, optional
         Grade only these tasks (``--task``); the others are left out of the rows.
+    fork_server : bool, optional
+        Fork the children from zygotes (:mod:`camtheory.grading.forkserver`), or
+        start a process of its own for each (False: ``--process-per-submission``).
+        By default the platform's choice, unless ``CAMTHEORY_FORK_SERVER=0``.
     """
 
     def __init__(self, course=None, *, hidden_dir=None, timeout=None, total_timeout=DEFAULT_TOTAL_TIMEOUT,
-                 seed=None, sandbox=True, limits=None, quota=None, tasks=None):
+                 seed=None, sandbox=True, limits=None, quota=None, tasks=None, fork_server=None):
         if not isinstance(course, Course):
             course = Course.find(course)
         self.course = course
@@ -172,6 +176,7 @@ class Grader(pipeline.Checks):
         self.sandbox = sandbox
         self.limits = limits
         self.quota = quota
+        self.fork_server = forkserver.enabled(fork_server)
         self.only_tasks = tuple(tasks) if tasks else None
         if self.only_tasks:
             known = {t.function for ex in self.exercises.values() for t in ex.tasks}

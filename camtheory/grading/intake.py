@@ -4,20 +4,24 @@ The grading process never reads a submission's bytes itself. It opens the
 path without following a symbolic link and without blocking (a FIFO or a
 device cannot stall it), checks that what it opened is a regular file no
 larger than the limit, and passes the open file as standard input to the
-intake child (:mod:`camtheory.grading._inspect`), which parses the notebook
-and analyses its code under a memory, CPU and wall-clock limit. Whatever
-the file holds, intake costs at most those limits.
+intake child (:mod:`camtheory.grading._inspect`, forked from the intake
+zygote or started afresh: see :mod:`camtheory.grading.forkserver`), which
+parses the notebook and analyses its code under a memory, CPU and
+wall-clock limit. Whatever the file holds, intake costs at most those
+limits.
 """
 
 import json
 import os
+import select
 import stat
 import subprocess
 import sys
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from camtheory.grading import _inspect, sandbox
+from camtheory.grading import _inspect, forkserver, sandbox, zygote
 
 #: Largest notebook the grader will read, in bytes.
 MAX_NOTEBOOK_BYTES = 20_000_000
@@ -28,7 +32,11 @@ INTAKE_WALL = 30.0
 #: Largest answer accepted from the intake child (its JSON), in bytes.
 MAX_INTAKE_OUTPUT = 4 * MAX_NOTEBOOK_BYTES
 
-_INSPECT_SOURCE = sandbox.child_program(_inspect, [sandbox])
+#: The intake child's interpreter flags and environment: isolated, no site, standard library only.
+INTAKE_FLAGS = ("-I", "-S", "-B")
+INTAKE_ENV = {"PATH": "/usr/bin:/bin", "LC_ALL": "C.UTF-8"}
+
+_INSPECT_SOURCE = sandbox.child_program(_inspect, [sandbox, zygote])
 
 
 class IntakeError(ValueError):
@@ -104,7 +112,39 @@ def _kind(mode):
     return "not a regular file"
 
 
-def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES):
+def intake_zygote():
+    """The zygote that forks intake children (standard library only; one in this process)."""
+    return forkserver.get(("intake",), "intake", [sys.executable, *INTAKE_FLAGS, "-c", _INSPECT_SOURCE],
+                          INTAKE_ENV, ["resource", "signal"])
+
+
+def _forked_intake(config, fd):
+    """(exit status, standard output) of an intake child forked with the notebook `fd` as its standard input.
+
+    Reads at most ``MAX_INTAKE_OUTPUT + 1`` bytes and waits at most
+    ``INTAKE_WALL`` seconds, as the process path does.
+    """
+    proc = intake_zygote().spawn(config, "/", {}, stdin=fd, stdout=forkserver.PIPE, stderr=forkserver.DEVNULL)
+    deadline = time.monotonic() + INTAKE_WALL
+    out = bytearray()
+    try:
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([proc.stdout], [], [], left)[0]:
+                raise subprocess.TimeoutExpired("intake", INTAKE_WALL)
+            chunk = os.read(proc.stdout.fileno(), 1 << 20)
+            if not chunk:
+                break
+            out += chunk
+            if len(out) > MAX_INTAKE_OUTPUT:
+                break
+        return proc.wait(timeout=max(0.0, deadline - time.monotonic())), bytes(out)
+    finally:
+        proc.kill()
+        proc.close()
+
+
+def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES, fork_server=None):
     """Open and analyse a submitted notebook; return its :class:`Submission`.
 
     Parameters
@@ -114,6 +154,9 @@ def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES):
         ``{"function", "forbid": [...]}`` for every graded function: the
         static rules the intake child checks.
     max_bytes : int
+    fork_server : bool, optional
+        Fork the intake child from the intake zygote (default where the
+        platform has fork servers, see :mod:`camtheory.grading.forkserver`).
 
     Raises
     ------
@@ -124,20 +167,22 @@ def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES):
     config = json.dumps({"max_bytes": max_bytes, "tasks": list(tasks),
                          "limits": {"as": INTAKE_MEMORY, "cpu": INTAKE_CPU, "core": 0, "fsize": 0}})
     try:
-        proc = subprocess.run(
-            [sys.executable, "-I", "-S", "-B", "-c", _INSPECT_SOURCE, config],
-            stdin=fd, capture_output=True, timeout=INTAKE_WALL,
-            env={"PATH": "/usr/bin:/bin", "LC_ALL": "C.UTF-8"},
-        )
+        if forkserver.enabled(fork_server):
+            returncode, stdout = _forked_intake(config, fd)
+        else:
+            proc = subprocess.run([sys.executable, *INTAKE_FLAGS, "-c", _INSPECT_SOURCE, config],
+                                  stdin=fd, capture_output=True, timeout=INTAKE_WALL, env=INTAKE_ENV)
+            returncode, stdout = proc.returncode, proc.stdout
     except subprocess.TimeoutExpired:
         raise IntakeError(f"reading the notebook took longer than {INTAKE_WALL:g} s (too complex to analyse)") from None
     finally:
         os.close(fd)
-    if proc.returncode != 0 or len(proc.stdout) > MAX_INTAKE_OUTPUT:
-        why = "it used up the memory or time limit of reading" if proc.returncode else "its analysis is too large"
+    # None: a forked child whose zygote ended first (its status is unknown; its output still tells).
+    if returncode not in (0, None) or len(stdout) > MAX_INTAKE_OUTPUT:
+        why = "it used up the memory or time limit of reading" if returncode else "its analysis is too large"
         raise IntakeError(f"the notebook could not be read ({why}); is it a real notebook?")
     try:
-        answer = json.loads(proc.stdout.decode("utf-8"))
+        answer = json.loads(stdout.decode("utf-8"))
     except (UnicodeDecodeError, ValueError):
         raise IntakeError("the notebook could not be read (its analysis was unreadable)") from None
     if "error" in answer:

@@ -57,6 +57,10 @@ class Checks:
         Seed of the random cases, recorded in the row.
     sandbox, limits, quota
         How the child is locked down (see :func:`camtheory.grading.runner.run_submission`).
+    fork_server : bool or None
+        Whether the intake and grading children are forked from zygotes
+        (:mod:`camtheory.grading.forkserver`); None: the platform's and the
+        environment's choice.
     diagnose : callable or None
         ``diagnose(prep, group, outcomes)`` for a failed group (see :func:`camtheory.grading.verify.judge`).
     """
@@ -70,6 +74,7 @@ class Checks:
     sandbox = True
     limits = None
     quota = None
+    fork_server = None
     diagnose = None
 
     def decide(self, path, exercise):
@@ -145,7 +150,7 @@ def _intake(checks, trip):
 def _read(checks, trip, ex):
     """Read the notebook, applying the static rules of `ex` (None: no rules yet)."""
     try:
-        trip.sub = read_submission(trip.path, checks.rules(ex))
+        trip.sub = read_submission(trip.path, checks.rules(ex), fork_server=checks.fork_server)
     except IntakeError as exc:
         raise Stop(f"cannot {checks.verb} this file: {exc}") from None
     trip.intake_for = ex
@@ -186,6 +191,7 @@ def _run(checks, trip):
         sandbox=checks.sandbox,
         packages=trip.exercise.packages,
         quota=checks.quota,
+        fork_server=checks.fork_server,
     )
     _name_cells(trip.outcome, trip.sub.cells)
 

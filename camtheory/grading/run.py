@@ -178,10 +178,11 @@ class GradeRun:
             raise ValueError(f"roster must be given for a {opts['gradebook_layout']} gradebook (the LMS needs its "
                              f"students' ids): pass --roster, or set [grading] roster in course.toml")
         executor = self._executor()
+        fork_server = False if getattr(args, "process_per_submission", False) else None
         grader = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
-                        seed=args.seed)
+                        seed=args.seed, fork_server=fork_server)
         only = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
-                      seed=args.seed, tasks=args.task) if args.task else None
+                      seed=args.seed, tasks=args.task, fork_server=fork_server) if args.task else None
         found = collect_with_roots(opts["submissions"])
         paths, roots = [p for p, _ in found], [r for _, r in found]
         items = grader.items(paths, args.exercise, roots)

@@ -1,8 +1,13 @@
 """Run one submission in its own sandboxed child process and collect its outputs.
 
-The parent (this module) starts ``python -s -S -B -c <wire, sandbox, _child>`` in a new
-session and a fresh temporary working folder, with a minimal environment,
-and talks to it over pipes:
+The parent (this module) forks the child from the zygote of the exercise's
+import grant (:mod:`camtheory.grading.forkserver`: a warm
+``python -s -S -B -c <wire, sandbox, zygote, _child>`` that has imported
+numpy, and sympy where the grant has it), or starts that program afresh for
+every child (the process-per-submission path). Either way the child runs in
+a session of its own and a fresh temporary working folder, with a minimal
+environment, locks itself down before it reads the request, and talks to the
+parent over pipes:
 
 * stdin carries the request (code cells and task inputs), then is closed;
 * a dedicated result pipe carries one JSON event per line back;
@@ -42,7 +47,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from camtheory.grading import _child, wire
+from camtheory.grading import _child, forkserver, wire, zygote
 from camtheory.grading import sandbox as lockdown
 
 #: Bytes of stdout and of stderr kept for the report.
@@ -74,7 +79,25 @@ DEFAULT_LIMITS = {
 #: Disk quota of one submission: total bytes and number of files in its working folder.
 DEFAULT_QUOTA = {"bytes": 64 * 1024**2, "files": 128}
 
-_CHILD_SOURCE = lockdown.child_program(_child, [wire, lockdown])
+#: The environment of every child (each adds its working folder as HOME and TMPDIR).
+CHILD_ENV = {
+    "PATH": "/usr/bin:/bin",
+    "LANG": "C.UTF-8",
+    "LC_ALL": "C.UTF-8",
+    "PYTHONHASHSEED": "0",  # the same set and dict orders in every run
+    "OPENBLAS_NUM_THREADS": "1",
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "MPLBACKEND": "Agg",
+}
+#: The interpreter's flags for the child: no user site, no site, no bytecode written.
+CHILD_FLAGS = ("-s", "-S", "-B")
+#: What a zygote of the grading child imports before it forks: the modules of every grant, then the harness's own.
+PRELOAD = {"numpy": ("numpy",), "sympy": ("sympy", "sympy.parsing.sympy_parser")}
+HARNESS_MODULES = ("random", "signal", "time", "warnings", "ctypes", "resource", "platform", "struct", "types",
+                   "base64")
+
+_CHILD_SOURCE = lockdown.child_program(_child, [wire, lockdown, zygote])
 _ENV_LOCK = threading.Lock()
 _ENVIRONMENTS = {}
 
@@ -105,6 +128,11 @@ def _package_dirs(name):
     return out
 
 
+def _grant(packages):
+    """The import grant of `packages`, as a key: numpy always, and what else the exercise grants."""
+    return tuple(sorted(set(packages) | {"numpy"}))
+
+
 def _environment(packages):
     """(sys.path, read paths) of the child for `packages`: a private folder of links, created once per set.
 
@@ -112,7 +140,7 @@ def _environment(packages):
     ``site-packages``; ``packages/`` links exactly the granted packages. The
     read paths are the link folder and the links' real targets, nothing else.
     """
-    key = tuple(sorted(set(packages) | {"numpy"}))
+    key = _grant(packages)
     with _ENV_LOCK:
         if key in _ENVIRONMENTS:
             return _ENVIRONMENTS[key]
@@ -186,6 +214,7 @@ class _Run:
     quota: dict = None
     quota_checked: float = 0.0
     watch_quota: bool = True
+    status_lost: bool = False
 
     def line_limit(self):
         """Longest line the next event may be: only a task's results are large."""
@@ -208,6 +237,8 @@ def _describe_end(run):
     if run.killed:
         return run.killed
     code = run.returncode
+    if code is None and run.status_lost:
+        return "the process ended after its fork server had ended, so its exit status is unknown"
     if code is None:
         return "the process stopped answering"
     if code < 0:
@@ -224,6 +255,9 @@ def _describe_end(run):
 
 
 def _kill(proc):
+    if isinstance(proc, forkserver.ForkedProcess):
+        proc.kill()
+        return
     try:
         os.killpg(proc.pid, signal.SIGKILL)
     except (ProcessLookupError, PermissionError):
@@ -241,15 +275,24 @@ def _plan(request):
     return plan + [("task", t["name"], float(t["budget"]), len(t["cases"])) for t in request["tasks"]]
 
 
-def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota):
-    """Start one child, feed it `request`, and collect its events until it ends or is killed."""
+def grading_zygote(packages):
+    """The zygote that forks grading children for the import grant `packages` (one per grant in this process)."""
+    key = _grant(packages)
+    sys_path, _ = _environment(packages)
+    preload = [m for name in key for m in PRELOAD.get(name, (name,))] + list(HARNESS_MODULES)
+    return forkserver.get(("grade", key), f"grading ({' and '.join(key)})",
+                          [sys.executable, *CHILD_FLAGS, "-c", _CHILD_SOURCE], CHILD_ENV, preload, sys_path)
+
+
+def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork):
+    """Start one child (forked from a zygote, or a process of its own), feed it `request`, collect its events."""
     run = _Run(plan=_plan(request), budget=budget)
     workdir = tempfile.mkdtemp(prefix="camtheory-grade-")
     run.workdir, run.quota = workdir, quota
     sys_path, read_paths = _environment(packages)
     r_fd, w_fd = os.pipe()
     config = {
-        "result_fd": w_fd,
+        "result_fd": zygote.FIRST_EXTRA_FD if fork else w_fd,
         "sys_path": sys_path,
         "read_paths": read_paths,
         "write_paths": [workdir, os.devnull],
@@ -260,31 +303,24 @@ def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota):
         "seccomp": sandbox,
         "private_tmpfs": sandbox,
     }
-    env = {
-        "PATH": "/usr/bin:/bin",
-        "LANG": "C.UTF-8",
-        "LC_ALL": "C.UTF-8",
-        "HOME": workdir,
-        "TMPDIR": workdir,
-        "PYTHONHASHSEED": "0",  # the same set and dict orders in every run
-        "OPENBLAS_NUM_THREADS": "1",
-        "OMP_NUM_THREADS": "1",
-        "MKL_NUM_THREADS": "1",
-        "MPLBACKEND": "Agg",
-    }
+    home = {"HOME": workdir, "TMPDIR": workdir}
     payload = json.dumps(request).encode("utf-8")
     proc = None
     try:
-        proc = subprocess.Popen(
-            [sys.executable, "-s", "-S", "-B", "-c", _CHILD_SOURCE, json.dumps(config)],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            cwd=workdir,
-            env=env,
-            pass_fds=(w_fd,),
-            start_new_session=True,
-        )
+        if fork:
+            proc = grading_zygote(packages).spawn(json.dumps(config), workdir, home, stdin=forkserver.PIPE,
+                                                  stdout=forkserver.PIPE, stderr=forkserver.PIPE, extra=[w_fd])
+        else:
+            proc = subprocess.Popen(
+                [sys.executable, *CHILD_FLAGS, "-c", _CHILD_SOURCE, json.dumps(config)],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                cwd=workdir,
+                env={**CHILD_ENV, **home},
+                pass_fds=(w_fd,),
+                start_new_session=True,
+            )
         os.close(w_fd)
         w_fd = -1
         _talk(proc, r_fd, payload, run, budget)
@@ -300,6 +336,9 @@ def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota):
                 pass
             if run.returncode is None:
                 run.returncode = proc.returncode
+            run.status_lost = getattr(proc, "lost", False)
+            if fork:
+                proc.close()
             for stream in (proc.stdin, proc.stdout, proc.stderr):
                 try:
                     stream.close()
@@ -496,7 +535,7 @@ def _handle_event(line, run):
 
 
 def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, sandbox=True, packages=("numpy",),
-                   quota=None):
+                   quota=None, fork_server=None):
     """Run a submission's cells and tasks in child processes, restarting after fatal errors.
 
     Parameters
@@ -519,6 +558,10 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
         Third-party packages the child may read (see ``PACKAGE_FILES``).
     quota : dict, optional
         ``{"bytes", "files"}`` of the working folder (default ``DEFAULT_QUOTA``).
+    fork_server : bool, optional
+        Fork each child from the zygote of its import grant (:mod:`camtheory.grading.forkserver`)
+        rather than start a process of its own; by default where the platform
+        has fork servers, unless ``CAMTHEORY_FORK_SERVER=0``.
 
     Returns
     -------
@@ -529,6 +572,7 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     limits = dict(DEFAULT_LIMITS if limits is None else limits)
     quota = dict(DEFAULT_QUOTA if quota is None else quota)
     limits.setdefault("cpu", int(total_timeout) + 2)
+    fork = forkserver.enabled(fork_server)
     budget = Budget(deadline=time.monotonic() + total_timeout)
     out = Outcome()
     pending = list(tasks)
@@ -537,7 +581,8 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     first = True
     while True:
         request = {"cells": cell_list, "skip_cells": skip, "cell_budget": cell_budget, "tasks": pending}
-        run = _spawn_and_talk(request, budget=budget, limits=limits, sandbox=sandbox, packages=packages, quota=quota)
+        run = _spawn_and_talk(request, budget=budget, limits=limits, sandbox=sandbox, packages=packages, quota=quota,
+                              fork=fork)
         if first:
             out.stdout, out.stderr = bytes(run.stdout), bytes(run.stderr)
             first = False
