@@ -48,3 +48,22 @@ def render(scene):
         return img
 
     return run
+
+
+@pytest.fixture(scope="module", params=[True, False], ids=["fork-server", "process-per-submission"])
+def fork_server(request):
+    """Both ways the grader starts its sandboxed children: forked from a warm zygote, or a fresh process each.
+
+    The grading tests that take it (the hostile, untrusted and integrity suites) run unchanged on both paths.
+    """
+    from camtheory.grading import forkserver
+
+    if request.param and not forkserver.available():
+        pytest.skip("this platform has no fork server (Linux with pidfds): the process path alone is used")
+    return request.param
+
+
+@pytest.fixture(scope="module")
+def path_flags(fork_server):
+    """The `camtheory grade` flags of the path `fork_server` names."""
+    return [] if fork_server else ["--process-per-submission"]

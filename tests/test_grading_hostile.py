@@ -2,7 +2,8 @@
 
 All submissions are graded in one `camtheory grade` run (two at a time),
 together with a clean copy of the reference solution, which must still score
-full marks. Most hostile notebooks are the exercise-1 solution with one
+full marks; the run is made locally and on a Dask cluster, each with the
+children forked from the fork servers and with a process per submission. Most hostile notebooks are the exercise-1 solution with one
 hostile cell added or one function replaced, so every row can be checked
 precisely: what the attack costs, and that it costs nothing else.
 
@@ -168,8 +169,9 @@ def hostile_notebooks(folder, sandbox):
 
 
 @pytest.fixture(scope="module", params=[("--jobs", "2"), ("--cluster", "local:2")], ids=["jobs2", "cluster"])
-def graded(request, tmp_path_factory, sandbox):
-    # The same hostile class, graded locally and on a Dask cluster: every attack must cost the same there.
+def graded(request, tmp_path_factory, sandbox, path_flags):
+    # The same hostile class, graded locally and on a Dask cluster, with the children forked from zygotes and each
+    # a process of its own: every attack must cost the same on every path.
     if request.param[0] == "--cluster":
         pytest.importorskip("distributed")
     folder = tmp_path_factory.mktemp("hostile")
@@ -182,7 +184,7 @@ def graded(request, tmp_path_factory, sandbox):
     try:
         with contextlib.redirect_stdout(io.StringIO()) as printed:
             rc = main(["grade", *[str(paths[n]) for n in names], "--report", str(report), "--csv", str(table),
-                       "--timeout", str(TIMEOUT), "--total-timeout", "60", *request.param, "--seed", "7",
+                       "--timeout", str(TIMEOUT), "--total-timeout", "60", *request.param, *path_flags, "--seed", "7",
                        "--exercise", EXERCISE, "--course", str(ROOT)])
     finally:
         os.chdir(cwd)

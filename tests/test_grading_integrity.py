@@ -2,7 +2,8 @@
 
 Each attack is the instructor solution with one hostile change, graded as a
 student would hand it in; each must end with a zero or flagged task for that
-submission alone.
+submission alone, with the children forked from the fork servers and with a
+process per submission.
 """
 
 from pathlib import Path
@@ -16,8 +17,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
-def grader():
-    return Grader(ROOT, timeout=10)
+def grader(fork_server):
+    return Grader(ROOT, timeout=10, fork_server=fork_server)
 
 
 def _task(row, name):

@@ -4,9 +4,11 @@ Each hostile notebook is the chapter 1 solution with one cell (or one task's
 function) that writes to the grader's result pipe itself: the pipe's number is
 in the child's configuration (``sys.argv[1]``), so any cell can find it. The
 class, with a clean submission that must keep full marks, is graded with
-``--jobs 1``, ``--jobs 2`` and ``--cluster local:2``, then resumed; every run
-must end with exit status 0, a row per submission saying what happened, strict
-JSON (RFC 8259: no NaN), and a report whose size does not grow with the attack.
+``--jobs 1``, ``--jobs 2`` and ``--cluster local:2``, each with the children
+forked from the fork servers and with ``--process-per-submission``, then
+resumed; every run must end with exit status 0, a row per submission saying
+what happened, strict JSON (RFC 8259: no NaN), and a report whose size does
+not grow with the attack.
 """
 
 import contextlib
@@ -138,12 +140,12 @@ def klass(tmp_path_factory):
 
 @pytest.fixture(scope="module", params=[("--jobs", "1"), ("--jobs", "2"), ("--cluster", "local:2")],
                 ids=["jobs1", "jobs2", "cluster"])
-def graded(request, klass):
+def graded(request, klass, path_flags):
     if request.param[0] == "--cluster":
         pytest.importorskip("distributed")
     folder, paths, n = klass
-    out = folder / request.param[-1].replace(":", "-")
-    rc, rows, doc = _grade(folder, paths, out, *request.param)
+    out = folder / "-".join(a.strip("-").replace(":", "-") for a in [*request.param, *path_flags])
+    rc, rows, doc = _grade(folder, paths, out, *request.param, *path_flags)
     return {"rc": rc, "rows": rows, "doc": doc, "out": out, "n": n, "paths": paths}
 
 
