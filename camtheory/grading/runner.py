@@ -302,6 +302,7 @@ def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork):
         "landlock": sandbox,
         "seccomp": sandbox,
         "private_tmpfs": sandbox,
+        "die_with_parent": not fork,
     }
     home = {"HOME": workdir, "TMPDIR": workdir}
     payload = json.dumps(request).encode("utf-8")

@@ -209,11 +209,14 @@ def lock_down(config):
     report = {"limits": [], "capabilities": False, "landlock": 0, "seccomp": False}
     if not sys.platform.startswith("linux"):
         return report
-    try:
-        _, libc = _libc()
-        libc.prctl(1, 9, 0, 0, 0)  # PR_SET_PDEATHSIG SIGKILL: die with the grader
-    except OSError:
-        pass
+    if config.get("die_with_parent", True):
+        # A child process of the grader dies with it; a zygote's child does not die with its zygote (which
+        # ends its children itself when the grader goes): a zygote that dies costs no submission anything.
+        try:
+            _, libc = _libc()
+            libc.prctl(1, 9, 0, 0, 0)  # PR_SET_PDEATHSIG SIGKILL
+        except OSError:
+            pass
     report["limits"] = set_limits(config.get("limits", {}))
     try:
         report["capabilities"] = _drop_capabilities()

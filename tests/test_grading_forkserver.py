@@ -1,0 +1,318 @@
+"""The fork servers (issue 27): a forked child is a fresh process in all that a submission can see.
+
+A child forked from a zygote must see what a child started afresh sees (its
+descriptors, environment, folder, signals, limits, threads, random
+generators, modules), nothing of the submission graded before it (globals,
+modules' attributes, files, random state), no sympy where its exercise does
+not grant it, and no way back to its zygote; a zygote holds no course data;
+a zygote that dies, or that a child kills, is started again and costs no
+submission anything. The hostile suites (test_grading_hostile,
+test_grading_untrusted, test_grading_integrity) run on both paths; the Dask
+workers' zygotes are checked here.
+"""
+
+import json
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from camtheory.grading import forkserver, runner, wire
+from camtheory.grading.intake import CodeCell
+from camtheory.grading.report import stable_view
+
+ROOT = Path(__file__).resolve().parents[1]
+
+pytestmark = pytest.mark.skipif(not forkserver.available(), reason="this platform has no fork server")
+
+#: A cell that prints, as JSON, everything of its process that a fork could have inherited.
+STATE = r'''
+import json, os, sys, signal, resource, threading, random, builtins
+import numpy as np
+
+def _open_fds():
+    out = []
+    for fd in range(256):
+        try:
+            os.fstat(fd)
+            out.append(fd)
+        except OSError:
+            pass
+    return out
+
+home = os.environ.get("HOME")
+state = {
+    "fds": len(_open_fds()),
+    "env": {k: v.replace(home, "<home>") for k, v in sorted(os.environ.items())},
+    "cwd_is_home": os.getcwd() == home == os.environ.get("TMPDIR"),
+    "files_here": sorted(os.listdir(".")),
+    "config": sorted(json.loads(sys.argv[1])),
+    "flags": [sys.flags.no_user_site, sys.flags.no_site, sys.flags.dont_write_bytecode, sys.flags.isolated],
+    "session_leader": os.getsid(0) == os.getpid() == os.getpgid(0),
+    "threads": threading.active_count(),
+    "signals": {str(s): str(signal.getsignal(s)).split(" at 0x")[0] for s in signal.valid_signals()
+                if s not in (signal.SIGKILL, signal.SIGSTOP)},
+    "wakeup_fd": signal.set_wakeup_fd(-1),
+    "rlimits": {n: resource.getrlimit(getattr(resource, "RLIMIT_" + n))
+                for n in ("CPU", "AS", "FSIZE", "NPROC", "NOFILE", "CORE", "STACK")},
+    "random": [random.random(), float(np.random.rand()), float(np.random.default_rng(0).random())],
+    "path": [p.rsplit("/", 1)[-1] for p in sys.path],
+    "recursion": sys.getrecursionlimit(),
+    "numpy_err": np.geterr(),
+    "umask": os.umask(0o22),
+    "hash": hash("camtheory"),
+    "leaks": sorted(n for n in (set(dir(np)) | set(dir(json)) | set(dir(builtins)) | set(sys.modules) | set(globals()))
+                    if "leak" in n.lower()) + [k for k in os.environ if "LEAK" in k],
+}
+print(json.dumps(state, sort_keys=True))
+'''
+
+#: A cell that changes everything a later submission could see, if a fork leaked it.
+LEAKER = r'''
+import builtins, json, os, random, sys, types
+import numpy as np
+leak_global = 1
+np.leak_attribute = 1
+json.leak_attribute = 1
+builtins.leak_builtin = 1
+sys.modules["leak_module"] = types.ModuleType("leak_module")
+os.environ["LEAK_VARIABLE"] = "1"
+np.seterr(all="raise")
+sys.setrecursionlimit(4321)
+os.umask(0o077)
+with open("leak_file", "w") as fh:
+    fh.write("x")
+random.random(); np.random.rand(1000)
+'''
+
+
+def _run(cells, fork, packages=("numpy",), sandbox=True, tasks=()):
+    cells = [CodeCell(i + 1, src) for i, src in enumerate(cells)]
+    return runner.run_submission(cells, list(tasks), cell_budget=10, total_timeout=60, fork_server=fork,
+                                 packages=packages, sandbox=sandbox)
+
+
+def _state(out):
+    assert out.cell_errors == {}, out.cell_errors
+    return json.loads(out.stdout.decode().strip().splitlines()[-1])
+
+
+def _zygote(packages=("numpy",)):
+    return runner.grading_zygote(packages)
+
+
+def test_a_forked_child_sees_what_a_fresh_process_sees():
+    fresh, forked = _state(_run([STATE], fork=False)), _state(_run([STATE], fork=True))
+    assert forked == fresh
+    # And what that is: its own four descriptors, the minimal environment, one thread, a session of its own.
+    assert forked["fds"] == 4 and forked["threads"] == 1 and forked["session_leader"] and forked["cwd_is_home"]
+    assert forked["env"]["HOME"] == "<home>" and "LEAK_VARIABLE" not in forked["env"]
+    assert forked["signals"][str(int(signal.SIGCHLD))] == str(int(signal.SIG_DFL)) and forked["wakeup_fd"] == -1
+    assert forked["random"][:2] == [0.8444218515250481, 0.5488135039273248]  # seeded as the harness says
+
+
+def test_a_forked_child_sees_nothing_of_the_submission_before_it():
+    zygote = _zygote()
+    before = _state(_run([STATE], fork=True))
+    leaker = _run([LEAKER, STATE], fork=True)
+    assert leaker.cell_errors == {}, leaker.cell_errors
+    leaked = json.loads(leaker.stdout.decode().strip().splitlines()[-1])
+    assert leaked["leaks"] and leaked["files_here"] == ["leak_file"]  # the leaker did change its own process
+    pid = zygote.pid
+    after = _state(_run([STATE], fork=True))
+    assert zygote.pid == pid  # the same zygote forked all three
+    assert after == before
+    assert after["leaks"] == [] and after["files_here"] == [] and after["recursion"] == 1000
+    assert after["numpy_err"]["divide"] == "warn" and after["umask"] == 0o022
+
+
+def test_a_zygote_without_the_grant_has_never_imported_sympy():
+    count = "import sys\nprint(len([m for m in sys.modules if m.split('.')[0] in ('sympy', 'mpmath')]))"
+    assert _run([count], fork=True).stdout == b"0\n"
+    assert int(_run([count], fork=True, packages=("numpy", "sympy")).stdout) > 100  # that zygote preloads it
+    assert _zygote(("numpy",)).pid != _zygote(("numpy", "sympy")).pid
+
+
+def test_a_child_cannot_reach_its_zygote():
+    # Its control socket is closed in the child (only 0-3 are open, above), its memory and environment are not
+    # readable (Landlock), and signals to it are refused (seccomp, or Landlock's signal scope).
+    out = _run(["import os, signal\n"
+                "for what in ('environ', 'mem', 'cmdline'):\n"
+                "    try:\n"
+                "        open(f'/proc/{os.getppid()}/{what}', 'rb').read(1)\n"
+                "        print(what, 'read')\n"
+                "    except OSError as exc:\n"
+                "        print(what, type(exc).__name__)\n"
+                "os.kill(os.getppid(), signal.SIGKILL)\n"], fork=True)
+    printed = out.stdout.decode().split()
+    assert printed == ["environ", "PermissionError", "mem", "PermissionError", "cmdline", "PermissionError"]
+    assert [e["type"] for e in out.cell_errors.values()] == ["PermissionError"]
+
+
+def _alive(pid):
+    """Whether process `pid` runs (a zombie, ended but not yet collected by its parent, does not)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return False
+    return state != "Z"
+
+
+def test_the_zygote_is_started_again_when_it_dies():
+    zygote = _zygote()
+    _run(["x = 1"], fork=True)
+    first, starts = zygote.pid, zygote.starts
+    os.kill(first, signal.SIGKILL)
+    out = _run(["print('after')"], fork=True)
+    assert out.stdout == b"after\n" and out.cell_errors == {} and out.restarts == 0
+    assert zygote.pid != first and zygote.starts == starts + 1
+
+
+def test_a_zygote_that_dies_while_a_child_runs_costs_that_child_nothing():
+    zygote = _zygote()
+    _run(["x = 1"], fork=True)
+    pid = zygote.pid
+    timer = threading.Timer(1.0, os.kill, (pid, signal.SIGKILL))
+    timer.start()
+    try:
+        out = _run(["import time\ntime.sleep(3)\nprint('finished')", "print('next cell')"], fork=True)
+    finally:
+        timer.cancel()
+    assert not _alive(pid)
+    assert out.stdout == b"finished\nnext cell\n" and out.cell_errors == {} and out.restarts == 0
+
+
+def test_a_child_that_kills_its_zygote_costs_itself_nothing_and_the_next_one_gets_a_new_zygote():
+    # Without the sandbox (seccomp and Landlock off) a child may signal its parent: the zygote dies, the child
+    # goes on, its next cell ends its process, and the exit status that the zygote would have reported is
+    # said to be lost; the restarted child runs the rest.
+    zygote = _zygote()
+    _run(["x = 1"], fork=True, sandbox=False)
+    pid = zygote.pid
+    task = {"name": "f", "function": "f", "budget": 5.0, "cases": [{"args": wire.encode(()), "kwargs": wire.encode({})}]}
+    out = _run(["import os, signal\nos.kill(os.getppid(), signal.SIGKILL)\nprint('still here')",
+                "import time\ntime.sleep(0.5)\nos._exit(3)", "def f():\n    return 7"], fork=True, sandbox=False,
+               tasks=[task])
+    assert not _alive(pid)
+    assert out.stdout == b"still here\n"  # the first child's output (the restarted one's is counted, not kept)
+    assert list(out.cell_errors) == [2] and out.restarts == 1
+    assert wire.decode(out.tasks["f"]["results"][0]["ok"]) == 7
+    assert "exit status is unknown" in out.cell_errors[2]["message"]
+    assert _run(["print('next')"], fork=True).stdout == b"next\n" and zygote.pid not in (None, pid)
+
+
+def test_the_zygote_is_single_threaded_unsandboxed_and_holds_no_course_data(monkeypatch, tmp_path):
+    from camtheory.grading import Grader
+    from camtheory.grading.testing import variant_notebook
+
+    sent = []
+    original = forkserver.Zygote._fork
+
+    def recording(self, message, fds):
+        sent.append(json.loads(message))
+        return original(self, message, fds)
+
+    monkeypatch.setattr(forkserver.Zygote, "_fork", recording)
+    marker = "a_marker_of_this_submission_only"
+    path = variant_notebook("ch6_rotations", tmp_path / "ch6_rotations.ipynb", extra_cells=[f"{marker} = 1"],
+                            exercises_dir=ROOT / "exercises")
+    grader = Grader(ROOT, fork_server=True)
+    row = grader.grade(path)
+    assert row.status == "graded" and row.score == row.max_score
+    assert len(sent) == 2  # the intake child and the grading child
+    sandbox_keys = {"result_fd", "sys_path", "read_paths", "write_paths", "limits", "quota", "blocked_modules",
+                    "landlock", "seccomp", "private_tmpfs", "die_with_parent"}
+    intake_keys = {"max_bytes", "tasks", "limits"}
+    for message in sent:
+        assert set(message) == {"argv", "cwd", "env", "fds"}
+        assert set(json.loads(message["argv"])) in (sandbox_keys, intake_keys)
+        text = json.dumps(message)
+        assert marker not in text and str(grader.seed) not in text.replace(" ", "")
+    # Each zygote is one thread, without a seccomp filter of its own (its children add theirs).
+    for z in forkserver.zygotes().values():
+        if z.pid is None:
+            continue
+        status = Path(f"/proc/{z.pid}/status").read_text()
+        fields = dict(line.split(":", 1) for line in status.splitlines() if ":" in line)
+        assert fields["Threads"].strip() == "1" and fields["Seccomp"].strip() == "0"
+
+
+def test_the_path_is_chosen_by_flag_or_environment(monkeypatch, tmp_path, capsys):
+    monkeypatch.setenv(forkserver.ENV_SWITCH, "0")
+    assert forkserver.enabled() is False and forkserver.enabled(True) is True
+    monkeypatch.setenv(forkserver.ENV_SWITCH, "sometimes")
+    with pytest.raises(ValueError, match="CAMTHEORY_FORK_SERVER must be 1 or 0"):
+        forkserver.enabled()
+    monkeypatch.delenv(forkserver.ENV_SWITCH)
+    assert forkserver.enabled() is True and forkserver.enabled(False) is False
+    # On the process path a child is the grading process's own child; on the fork path, a zygote's.
+    me = os.getpid()
+    assert _run(["import os\nprint(os.getppid())"], fork=False).stdout == f"{me}\n".encode()
+    assert _run(["import os\nprint(os.getppid())"], fork=True).stdout == f"{_zygote().pid}\n".encode()
+
+
+def test_intake_on_both_paths_reads_the_same_submission(tmp_path):
+    from camtheory.grading.intake import read_submission
+    from camtheory.grading.testing import variant_notebook
+
+    path = variant_notebook("ch7_invariants", tmp_path / "ch7_invariants.ipynb", exercises_dir=ROOT / "exercises")
+    rules = [{"function": "cross_ratio", "forbid": ["sympy"]}]
+    assert read_submission(path, rules, fork_server=True) == read_submission(path, rules, fork_server=False)
+
+
+def _class(folder):
+    """Fourteen submissions, two of each exercise: the solution with a printing cell, and the handout."""
+    from camtheory.grading.exercises import sources
+    from camtheory.grading.testing import variant_notebook
+
+    paths = []
+    for src in sources(ROOT / "exercises"):
+        for variant in ("solution", "student"):
+            extra = ["import numpy as np\nprint(np.random.rand(2))"] if variant == "solution" else []
+            paths.append(variant_notebook(src.stem, folder / f"{variant}_{src.stem}.ipynb", variant=variant,
+                                          extra_cells=extra, exercises_dir=ROOT / "exercises"))
+    return paths
+
+
+def test_a_class_gets_the_same_report_on_both_paths(tmp_path):
+    from camtheory.grading import Grader
+
+    paths = _class(tmp_path)
+    forked = Grader(ROOT, fork_server=True).grade_many(paths, jobs=2)
+    fresh = Grader(ROOT, fork_server=False).grade_many(paths, jobs=2)
+    assert all(r["status"] == "graded" for r in forked)
+    assert stable_view({"submissions": forked}) == stable_view({"submissions": fresh})
+    assert sum(r["score"] for r in forked) > 0 and any(r["score"] < r["max_score"] for r in forked)
+
+
+def test_each_dask_worker_forks_from_zygotes_of_its_own(tmp_path):
+    pytest.importorskip("distributed")
+    from camtheory.grading import Grader, executors
+
+    grader = Grader(ROOT)
+    paths = _class(tmp_path)[:6]
+    items = grader.items(paths)
+    clients = []
+    stream = executors.dask(grader, items, cluster="local:2", on_client=clients.append)
+    rows = {}
+    for _ in items:
+        i, row = next(stream)
+        rows[i] = row
+    # Every row is in, the cluster still up: ask each worker about its zygotes.
+    pids = clients[0].run(lambda: {"/".join(map(str, k)): (z.pid, z.proc.poll() is None)
+                                   for k, z in forkserver.zygotes().items() if z.pid is not None})
+    with pytest.raises(StopIteration):
+        next(stream)
+    assert len(pids) == 2
+    mine = {z.pid for z in forkserver.zygotes().values()}
+    seen = set()
+    for worker, zygotes in pids.items():
+        assert zygotes and all(alive for _, alive in zygotes.values()), (worker, zygotes)
+        assert "intake" in zygotes and any(k.startswith("grade") for k in zygotes)
+        seen |= {pid for pid, _ in zygotes.values()}
+    assert len(seen) == sum(len(z) for z in pids.values()) and not seen & mine  # one set per worker, none shared
+    local = Grader(ROOT).grade_many(paths, jobs=2)
+    assert stable_view({"submissions": [rows[i] for i in range(len(items))]}) == stable_view({"submissions": local})
