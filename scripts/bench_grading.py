@@ -1,27 +1,44 @@
-"""Measure grading throughput and reproducibility: N submissions graded twice with `camtheory grade --jobs J`.
+"""Measure grading throughput against the cost of starting Python: the fork server, the process path, `import numpy`.
 
-The submissions cycle through the seven exercises; two in three are the
-instructor solutions (every task runs to the end) and one in three the
-untouched student notebook. Each submission runs in its own sandboxed
-process, exactly as in production; the figure includes intake, the run, the
-diagnosis of failures, the similarity report and writing the report. The
-class is graded twice, with the course's own seed: the two reports must be
-identical apart from times.
+The class: N submissions cycling through the seven exercises; two in three
+are the instructor solutions (every task runs to the end), one in three the
+untouched student notebook. Each round runs, in turn and each as a fresh
+process as an instructor runs it:
 
-    .venv/bin/python scripts/bench_grading.py            # 100 submissions, 2 jobs
-    .venv/bin/python scripts/bench_grading.py -n 20 -j 1
-    .venv/bin/python scripts/bench_grading.py --progress > log   # with a line per finished submission
+* ``numpy``: N fresh ``python -c "import numpy"`` processes, J at a time;
+* ``fork``: ``camtheory grade --jobs J`` (children forked from the fork servers);
+* ``process``: the same with ``--process-per-submission`` (a fresh process per child).
+
+A grading's time is the whole command: interpreter start, imports, the
+course, starting the fork servers, every submission, the similarity report
+and writing the report. The round's ratio is its fork grading's time over
+its numpy run's time (issue 27 asks for at most 1.0 with N >= 60 and J = 2).
+Every report must be the same as every other, apart from times. The
+1-minute load average is printed before every run: on a shared machine,
+read the ratio with the load next to it.
+
+The similarity references are kept in a cache (see
+``camtheory.grading.similarity.references``); this script gives the runs a
+fresh cache folder of their own and grades once before the rounds (reported
+as the cold run), so that every round reads the same warm cache.
+
+    .venv/bin/python scripts/bench_grading.py                  # 60 submissions, 2 jobs, 2 rounds
+    .venv/bin/python scripts/bench_grading.py -n 140 --rounds 3
+    .venv/bin/python scripts/bench_grading.py --progress > log  # with a line per finished submission
 """
 
 import argparse
 import json
 import os
 import platform
+import statistics
+import subprocess
+import sys
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from camtheory.cli import main as camtheory_main
 from camtheory.grading.exercises import sources
 from camtheory.grading.report import read_report, stable_view
 from camtheory.grading.testing import variant_notebook
@@ -50,44 +67,87 @@ def build_submissions(folder, n):
     return paths
 
 
-def grade(paths, report, jobs, progress=False):
+def load():
+    return os.getloadavg()[0]
+
+
+def numpy_starts(n, jobs):
+    """Seconds for `n` fresh ``python -c "import numpy"`` processes, `jobs` at a time."""
+    def one(_):
+        subprocess.run([sys.executable, "-c", "import numpy"], check=True)
+
     start = time.perf_counter()
-    rc = camtheory_main(["grade", *map(str, paths), "--report", str(report), "--jobs", str(jobs),
-                         *([] if progress else ["--quiet"]), "--course", str(ROOT)])
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        list(pool.map(one, range(n)))
+    return time.perf_counter() - start
+
+
+def grade(folder, report, jobs, env, process_path=False, progress=False):
+    """(exit status, seconds) of one whole ``camtheory grade`` process over `folder`."""
+    argv = [sys.executable, "-m", "camtheory.cli", "grade", str(folder), "--report", str(report), "--jobs", str(jobs),
+            "--course", str(ROOT), *([] if progress else ["--quiet"]),
+            *(["--process-per-submission"] if process_path else [])]
+    start = time.perf_counter()
+    rc = subprocess.run(argv, env=env, stdout=None if progress else subprocess.DEVNULL).returncode
     return rc, time.perf_counter() - start
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("-n", type=int, default=100, help="number of submissions (default 100)")
+    parser.add_argument("-n", type=int, default=60, help="number of submissions (default 60)")
     parser.add_argument("-j", "--jobs", type=int, default=2, help="parallel jobs (default 2)")
+    parser.add_argument("--rounds", type=int, default=2, help="rounds of numpy, fork, process (default 2)")
     parser.add_argument("--progress", action="store_true",
-                        help="grade without --quiet: a line per finished submission (a bar on a terminal)")
+                        help="grade without --quiet: a line per finished submission")
     args = parser.parse_args(argv)
-    load_before = os.getloadavg()
+    print(f"machine: {processor()}, {os.cpu_count()} cores; {args.n} submissions, --jobs {args.jobs}")
+    runs, reports, ok = [], [], True
     with tempfile.TemporaryDirectory(prefix="camtheory-bench-") as tmp:
-        folder = Path(tmp)
-        paths = build_submissions(folder, args.n)
-        rc1, first = grade(paths, folder / "first.json", args.jobs, args.progress)
-        rc2, second = grade(paths, folder / "second.json", args.jobs, args.progress)
-        a, b = read_report(folder / "first.json"), read_report(folder / "second.json")
-    identical = stable_view(a) == stable_view(b)
-    rows = a["submissions"]
-    per_exercise = {}
-    for row in rows:
-        per_exercise.setdefault(row["exercise"], []).append(row["seconds"])
-    print(f"machine: {processor()}, {os.cpu_count()} cores; load average before {load_before[0]:.2f}, "
-          f"after {os.getloadavg()[0]:.2f}")
-    for name, secs in sorted(per_exercise.items()):
-        print(f"  {name:24s} {len(secs):3d} submissions, {sum(secs) / len(secs):.2f} s each on average")
-    graded = sum(1 for r in rows if r["status"] == "graded")
-    print(f"graded {graded} of {len(rows)} submissions with --jobs {args.jobs} in {first:.1f} s, "
-          f"then again in {second:.1f} s; the two reports are {'identical' if identical else 'DIFFERENT'} "
-          f"apart from times")
-    print(json.dumps({"submissions": len(rows), "jobs": args.jobs, "first_s": round(first, 1),
-                      "second_s": round(second, 1), "per_second": round(args.n / first, 1),
+        tmp = Path(tmp)
+        folder = tmp / "class"
+        folder.mkdir()
+        build_submissions(folder, args.n)
+        env = dict(os.environ, XDG_CACHE_HOME=str(tmp / "cache"))
+        before = load()
+        rc, cold = grade(folder, tmp / "cold.json", args.jobs, env, progress=args.progress)
+        ok &= rc == 0
+        reports.append(tmp / "cold.json")
+        print(f"  cold  fork     {cold:7.2f} s  ({args.n / cold:5.2f} per second; the first run computes the "
+              f"similarity references)  load {before:.2f}")
+        for k in range(args.rounds):
+            row = {"round": k + 1}
+            for what in ("numpy", "fork", "process"):
+                row[f"load_{what}"] = before = load()
+                if what == "numpy":
+                    seconds = numpy_starts(args.n, args.jobs)
+                else:
+                    report = tmp / f"{what}-{k}.json"
+                    rc, seconds = grade(folder, report, args.jobs, env, what == "process", args.progress)
+                    ok &= rc == 0
+                    reports.append(report)
+                row[what] = seconds
+                rate = f"({args.n / seconds:5.2f} per second)" if what != "numpy" else " " * 18
+                print(f"  round {k + 1}  {what:8s} {seconds:7.2f} s  {rate}  load {before:.2f}")
+            row["ratio"] = row["fork"] / row["numpy"]
+            row["process_ratio"] = row["process"] / row["numpy"]
+            print(f"  round {k + 1}  ratio fork/numpy {row['ratio']:.2f}, process/numpy {row['process_ratio']:.2f}")
+            runs.append(row)
+        views = [stable_view(read_report(r)) for r in reports]
+        graded = sum(1 for r in read_report(reports[0])["submissions"] if r["status"] == "graded")
+    identical = all(v == views[0] for v in views)
+    ok &= identical and graded == args.n
+    ratios = [r["ratio"] for r in runs]
+    print(f"graded {graded} of {args.n}; the {len(views)} reports (fork and process paths) are "
+          f"{'identical' if identical else 'DIFFERENT'} apart from times")
+    print(f"fork/numpy ratio: best {min(ratios):.2f}, median {statistics.median(ratios):.2f}; "
+          f"fork {statistics.median(args.n / r['fork'] for r in runs):.2f} submissions per second, "
+          f"process {statistics.median(args.n / r['process'] for r in runs):.2f} (medians)")
+    print(json.dumps({"submissions": args.n, "jobs": args.jobs, "rounds": len(runs), "cold_s": round(cold, 2),
+                      "ratio_best": round(min(ratios), 2), "ratio_median": round(statistics.median(ratios), 2),
+                      "fork_per_second": round(statistics.median(args.n / r["fork"] for r in runs), 2),
+                      "process_per_second": round(statistics.median(args.n / r["process"] for r in runs), 2),
                       "identical": identical}))
-    return 0 if rc1 == rc2 == 0 and graded == len(rows) and identical else 1
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -158,14 +158,15 @@ def test_only_the_sandbox_sets_resource_limits():
     assert users == {"sandbox.py"}
 
 
-def test_the_child_is_its_wire_format_its_sandbox_and_its_main():
-    from camtheory.grading import _child, intake, runner, sandbox, wire
+def test_the_child_is_its_wire_format_its_sandbox_its_fork_server_and_its_main():
+    from camtheory.grading import _child, intake, runner, sandbox, wire, zygote
 
-    program = sandbox.child_program(_child, [wire, sandbox])
+    program = sandbox.child_program(_child, [wire, sandbox, zygote])
     assert runner._CHILD_SOURCE == program and intake._INSPECT_SOURCE.startswith(program[:40])
     assert "def main():" in program and "def lock_down(" in program and "def decode(" in program
-    # The wire format and the sandbox need nothing of camtheory: the child has no path to it.
-    for module in (wire, sandbox):
+    assert "def serve(" in program and program.rstrip().endswith("zygote.run(main)")
+    # The wire format, the sandbox and the fork server need nothing of camtheory: the child has no path to it.
+    for module in (wire, sandbox, zygote):
         imported = {n.names[0].name.split(".")[0] for n in ast.walk(ast.parse(Path(module.__file__).read_text()))
                     if isinstance(n, (ast.Import, ast.ImportFrom)) and not getattr(n, "level", 0)}
         assert "camtheory" not in imported, module.__name__

@@ -58,6 +58,11 @@ def _rows(report):
     return {Path(r["submission"]).parent.name: r for r in read_report(report)["submissions"]}
 
 
+def _graded(row):
+    """A row without its review (the similarity report's, made anew by every run)."""
+    return {k: v for k, v in row.items() if k != "review"}
+
+
 def _hidden_tests_with_more_points(tmp_path):
     """The course's hidden tests with one group of rotation_x worth 5.75 points instead of 0.75."""
     hidden = tmp_path / "hidden"
@@ -123,7 +128,9 @@ def test_resume_grades_the_late_the_changed_and_everything_the_new_hidden_tests_
     out = capsys.readouterr().out
     assert "resuming: 2 submission(s) kept" in out  # alice and carol
     after = _rows(report)
-    assert after["alice"] == before["alice"] and after["carol"] == before["carol"]
+    # Kept as graded; only the review is the run's own (issue 23): alice's code is now dave's too.
+    assert _graded(after["alice"]) == _graded(before["alice"]) and after["carol"] == before["carol"]
+    assert any("similar to dave" in note for note in after["alice"]["review"])
     assert after["dave"]["score"] == FULL6 and after["bob"]["score"] < FULL6
     hidden = _hidden_tests_with_more_points(tmp_path)
     main(["grade", str(subs), "--report", str(report), "--resume", "--tests", str(hidden), "--course", str(ROOT),

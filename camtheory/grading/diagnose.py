@@ -23,7 +23,7 @@ def _mutant_agrees(task, pc, k, outcome, raw):
         return False
     if exp.error is not None and not exp.error.startswith("ValueError"):
         return False  # the mutant itself broke on this input: it explains nothing here
-    status, _ = judge_case(task, pc.case, exp, outcome, warned(raw))
+    status, _ = judge_case(task, pc.case, exp, outcome, warned(raw), describe=False)
     return status is None
 
 

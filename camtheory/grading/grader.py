@@ -16,6 +16,7 @@ same report, apart from times.
 import hashlib
 import json
 import threading
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Optional
 
@@ -45,19 +46,46 @@ class _Recorder:
         return getattr(self._rng, name)
 
 
+class MutantAnswers(Sequence):
+    """The answers of a task's misconceptions (their mutants) to one case, each computed when it is first read.
+
+    Only a failed check group is diagnosed (:mod:`camtheory.grading.diagnose`),
+    so most submissions never need them: computing every mutant's answer to
+    every case beforehand was most of the cost of preparing a submission.
+    """
+
+    def __init__(self, mutants, case):
+        self._mutants, self._case = tuple(mutants), case
+        self._answers = [None] * len(self._mutants)
+
+    def __len__(self):
+        return len(self._mutants)
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return tuple(self[i] for i in range(len(self))[k])
+        if self._answers[k] is None:
+            self._answers[k] = expected_for(self._mutants[k], self._case, reference=False)
+        return self._answers[k]
+
+
 def _prepared_cases(task, group, cases, scored, mutants, public):
-    return [PreparedCase(
-        group=group.name,
-        scored=scored,
-        case=case,
-        expected=expected_for(task.reference, case),
-        mutants=tuple(expected_for(m, case, reference=False) for m in mutants),
-        hidden=_call_key(case) not in public,
-    ) for case in cases]
+    out = []
+    for case in cases:
+        call = _wire_call(case)
+        out.append(PreparedCase(group=group.name, scored=scored, case=case, expected=expected_for(task.reference, case),
+                                mutants=MutantAnswers(mutants, case), hidden=_call_key(call) not in public,
+                                wire_call=call))
+    return out
 
 
-def _call_key(case):
-    return json.dumps([wire.encode(tuple(case.args)), wire.encode(dict(case.kwargs))], sort_keys=True)
+def _wire_call(case):
+    """The case's arguments as the child gets them: ``{"args", "kwargs"}`` in the wire format (encoded once)."""
+    return {"args": wire.encode(tuple(case.args)), "kwargs": wire.encode(dict(case.kwargs))}
+
+
+def _call_key(call):
+    return json.dumps([call["args"], call["kwargs"]], sort_keys=True)
 
 
 @dataclass(frozen=True)
@@ -86,7 +114,7 @@ def plan_task(exercise, task, seed):
     (:func:`prepare_task`).
     """
     mutants = tuple(m.mutant(task.reference) for m in task.misconceptions)
-    public = frozenset(_call_key(c) for c in (task.examples() if task.examples else ()))
+    public = frozenset(_call_key(_wire_call(c)) for c in (task.examples() if task.examples else ()))
     groups = []
     for group in task.groups:
         rng = _Recorder(group_rng(seed, exercise.name, task.function, group.name))
@@ -125,8 +153,7 @@ def payload_of(task, cases, timeout):
         "name": task.function,
         "function": task.function,
         "budget": timeout,
-        "cases": [{"args": wire.encode(tuple(pc.case.args)), "kwargs": wire.encode(dict(pc.case.kwargs))}
-                  for pc in cases],
+        "cases": [pc.wire_call or _wire_call(pc.case) for pc in cases],
     }
 
 

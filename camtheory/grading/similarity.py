@@ -28,10 +28,15 @@ feedback never).
 """
 
 import ast
+import hashlib
 import importlib
 import inspect
+import json
+import os
 from collections import Counter, defaultdict
+from importlib import metadata
 from itertools import combinations
+from pathlib import Path
 
 from camtheory.grading import _inspect
 
@@ -50,8 +55,60 @@ def _notebook_functions(nb):
     return _inspect.fingerprint_source("\n\n".join(cells))
 
 
-def references(course):
-    """(handout prints per exercise, solution prints per (exercise, task), camtheory prints per function)."""
+#: Where the references of a course are kept between runs (see :func:`references`).
+CACHE_DIR = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "camtheory"
+
+
+def references(course, cache_dir=CACHE_DIR):
+    """(handout prints per exercise, solution prints per (exercise, task), camtheory prints per function).
+
+    They depend only on the course's exercise sources and camtheory's own
+    code, and computing them (reading the sources needs jupytext, whose import
+    alone costs more than grading a few submissions) is kept once per such
+    state in `cache_dir` (None: not kept), under a name that is the digest of
+    every source they are computed from, of camtheory's code and of the
+    versions that read them. A file there that cannot be read is computed again.
+    """
+    key = _references_key(course)
+    path = None if cache_dir is None else Path(cache_dir) / f"similarity-references-{key}.json"
+    if path is not None:
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            return ({k: set(v) for k, v in data["stubs"].items()},
+                    {(ex, fn): set(v) for ex, fn, v in data["solutions"]},
+                    {k: set(v) for k, v in data["core"].items()})
+        except (OSError, ValueError, KeyError, TypeError):
+            pass
+    stubs, solutions, core = _compute_references(course)
+    if path is not None:
+        data = {"stubs": {k: sorted(v) for k, v in stubs.items()},
+                "solutions": [[ex, fn, sorted(v)] for (ex, fn), v in sorted(solutions.items())],
+                "core": {k: sorted(v) for k, v in core.items()}}
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            from camtheory.grading.report import atomic_write_text
+
+            atomic_write_text(path, json.dumps(data))
+        except OSError:
+            pass  # a cache that cannot be written is only slower
+    return stubs, solutions, core
+
+
+def _references_key(course):
+    from camtheory.grading.fingerprint import digest, engine_digest
+
+    src = course.exercises_dir / "src" if course.exercises_dir else None
+    sources = {}
+    if src is not None and src.is_dir():
+        sources = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(src.glob("*.md"))}
+    try:
+        jupytext = metadata.version("jupytext")
+    except metadata.PackageNotFoundError:
+        jupytext = None
+    return digest({"engine": engine_digest(), "sources": sources, "jupytext": jupytext, "core": CORE_MODULES})
+
+
+def _compute_references(course):
     from camtheory.grading.notebook import build_notebook
 
     stubs, solutions = {}, {}

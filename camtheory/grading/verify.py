@@ -41,7 +41,9 @@ class PreparedCase:
     ladder of simple inputs (feedback only). ``expected`` is the reference's
     answer, ``mutants`` the answer of each misconception of the task, in order.
     ``hidden`` is False for a call that is one of the notebook's public
-    examples, True for every other case of the hidden tests.
+    examples, True for every other case of the hidden tests. ``wire_call``
+    is the call as the child gets it (``{"args", "kwargs"}`` encoded), where
+    it was encoded already.
     """
 
     group: str
@@ -50,6 +52,7 @@ class PreparedCase:
     expected: object
     mutants: tuple = ()
     hidden: bool = True
+    wire_call: object = None
 
 
 @dataclass(frozen=True)
@@ -144,57 +147,63 @@ def decode_result(task, raw):
     return "ok", got
 
 
-def judge_case(task, case, exp, outcome, warnings_seen=()):
+def judge_case(task, case, exp, outcome, warnings_seen=(), describe=True):
     """(status, detail) of one case against `exp`; status None when the case passes.
 
     `outcome` is :func:`decode_result`'s answer. The same function judges a
     student against the reference and against a misconception's mutant.
+    With ``describe=False`` a case that passes has no detail (None): its
+    texts are written only where a feedback shows them.
     """
-    kind, got = outcome
+    status, fields = _verdict(task, case, exp, outcome, warnings_seen)
+    if status is None and not describe:
+        return None, None
     detail = Detail(call=describe_call(task, case), note=case.note, expected=describe_expected(exp))
+    kind, got = outcome
+    if kind == "ok":
+        detail["got"] = fmt(got)
+    for key, value in fields.items():
+        detail[key] = value
+    return status, detail
+
+
+def _verdict(task, case, exp, outcome, warnings_seen):
+    """(status, the detail's fields besides the call, the expected and an answer's text) of one case."""
+    kind, got = outcome
     if kind == "unreadable":
-        detail["reason"] = got
-        return "error", detail
+        return "error", {"reason": got}
     if kind == "error":
         etype = str(got.get("type", "Exception"))[:100]
         emsg = str(got.get("message", ""))[:300]
         where = f" ({got['where']})" if isinstance(got.get("where"), str) else ""
-        detail["got"] = f"{etype}: {emsg}{where}"
+        fields = {"got": f"{etype}: {emsg}{where}"}
         if got.get("timeout"):
-            detail["reason"] = "it did not finish within the time limit"
-            return "timeout", detail
+            return "timeout", {**fields, "reason": "it did not finish within the time limit"}
         if got.get("not_implemented"):
             stub = got.get("stub") if isinstance(got.get("stub"), str) else None
-            detail["stub"] = stub
+            fields["stub"] = stub
             if stub and stub != task.function:
-                detail["reason"] = (f"{task.function} calls {stub}, which is not implemented yet "
+                fields["reason"] = (f"{task.function} calls {stub}, which is not implemented yet "
                                     f"(it raises NotImplementedError)")
             else:
-                detail["reason"] = f"{task.function} is not implemented yet: it raises NotImplementedError"
-            return "not_implemented", detail
+                fields["reason"] = f"{task.function} is not implemented yet: it raises NotImplementedError"
+            return "not_implemented", fields
         if exp.error is not None and exp.error.startswith("ValueError"):
             if got.get("value_error"):
-                return None, detail
-            detail["reason"] = "it should raise ValueError for this input"
-            return "failed", detail
+                return None, fields
+            return "failed", {**fields, "reason": "it should raise ValueError for this input"}
         if etype == "SystemExit":
-            detail["reason"] = f"it called sys.exit({got.get('exit', '')}){where}"
-            return "error", detail
-        detail["reason"] = f"it raised {etype}"
-        return ("failed" if exp.error is not None else "error"), detail
-    detail["got"] = fmt(got)
+            return "error", {**fields, "reason": f"it called sys.exit({got.get('exit', '')}){where}"}
+        return ("failed" if exp.error is not None else "error"), {**fields, "reason": f"it raised {etype}"}
     if exp.error is not None:
-        detail["reason"] = ("it should raise ValueError for this input" if exp.error.startswith("ValueError")
-                            else "the expected outcome here is an error")
-        return "failed", detail
+        return "failed", {"reason": ("it should raise ValueError for this input" if exp.error.startswith("ValueError")
+                                     else "the expected outcome here is an error")}
     reason = task.comparator()(exp.value, got, case)
     if reason:
-        detail["reason"] = reason
-        return "failed", detail
+        return "failed", {"reason": reason}
     if task.warns and exp.warned and not warnings_seen:
-        detail["reason"] = "the result is right, but it should also warn (warnings.warn)"
-        return "failed", detail
-    return None, detail
+        return "failed", {"reason": "the result is right, but it should also warn (warnings.warn)"}
+    return None, {}
 
 
 def warned(raw):
@@ -276,7 +285,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
 
     results = raw.get("results") if isinstance(raw.get("results"), list) else []
     groups = {g["name"]: g for g in out["groups"]}
-    outcomes = []  # (prepared case, outcome, status, detail) in request order
+    outcomes = []  # (prepared case, outcome, status, detail or None where it passed) in request order
     for i, pc in enumerate(prep.cases):
         if deadline is not None and time.monotonic() > deadline:
             outcome = ("unreadable", f"the grader stopped judging this submission's answers: checking them took "
@@ -287,8 +296,9 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
             status, detail = judge_case(task, pc.case, pc.expected, outcome)
         else:
             outcome = decode_result(task, results[i])
-            status, detail = judge_case(task, pc.case, pc.expected, outcome, warned(results[i]))
-        detail.hidden = pc.hidden
+            status, detail = judge_case(task, pc.case, pc.expected, outcome, warned(results[i]), describe=False)
+        if detail is not None:
+            detail.hidden = pc.hidden
         outcomes.append((pc, outcome, status, detail, results[i] if i < len(results) else None))
         if not pc.scored:
             continue
