@@ -93,6 +93,7 @@ def grade_bytes(grader, data, name, exercise, student, decided_by, key=None):
         from distributed import get_client
 
         get_client().set_metadata(key, STARTED)  # cleaned up by the scheduler when the task is forgotten
+    grader.start_fork_servers()  # this worker's zygotes, one per import grant: started by its first submission
     with tempfile.TemporaryDirectory(prefix="camtheory-worker-") as tmp:
         path = Path(tmp) / Path(name).name
         path.write_bytes(data)

@@ -215,9 +215,10 @@ class Zygote:
         return self.proc.pid if self.proc is not None else None
 
     def start(self):
-        """Start the zygote (it imports in the background; the first fork waits for it)."""
+        """Start the zygote unless it runs (it imports in the background; the first fork waits for it)."""
         with self._lock:
-            self._start()
+            if self.proc is None or self.proc.poll() is not None:
+                self._start()
 
     def _start(self):
         self._stop()

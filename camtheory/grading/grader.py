@@ -256,6 +256,21 @@ class Grader(pipeline.Checks):
             return student, resolved, "given"
         return student, named, "file name" if named else None
 
+    def start_fork_servers(self):
+        """Start the zygotes this grader's exercises fork from (intake, and one per import grant), unless they run.
+
+        They import numpy and sympy in the background while the grading
+        process gets ready; without fork servers, nothing happens.
+        """
+        if not forkserver.enabled(self.fork_server):
+            return
+        from camtheory.grading.intake import intake_zygote
+        from camtheory.grading.runner import grading_zygote
+
+        intake_zygote().start()
+        for packages in sorted({tuple(ex.packages) for ex in self.exercises.values()}):
+            grading_zygote(packages).start()
+
     def __getstate__(self):
         # Sent to Dask workers: everything but the lock.
         state = dict(self.__dict__)
@@ -327,6 +342,8 @@ class Grader(pipeline.Checks):
         from camtheory.grading import executors
 
         paths = list(paths)
+        if executor is None:
+            self.start_fork_servers()
         items = self.items(paths, exercise, roots)
         stream = executor(self, items) if executor is not None else executors.local(self, items, jobs)
         rows = [None] * len(paths)
