@@ -6,11 +6,12 @@ row back. An executor only decides where that runs and yields ``(index,
 row)`` as submissions finish, so the report, the journal and ``--resume``
 work the same on one machine and on a cluster.
 
-On Dask the grader (the hidden tests with every reference and misconception
-answer already computed) travels to the workers once, scattered to all of
-them; each task then carries only one submission's bytes and its
-instructor-decided exercise. Workers need camtheory, numpy and sympy
-installed, not the course folder.
+On Dask the grader (the hidden tests, with the answers of every case that
+all submissions share already computed) travels to the workers once,
+scattered to all of them; each task then carries only one submission's
+bytes and its instructor-decided exercise, and the worker draws that
+submission's random cases and computes their answers. Workers need
+camtheory, numpy and sympy installed, not the course folder.
 
 Faults are charged to the submission that caused them, and to no other. A
 task tells the scheduler that it has started (:func:`grade_bytes` sets the
@@ -109,9 +110,11 @@ def _register_hidden_tests(grader):
     # The hidden-test modules are loaded from files, not importable on a worker: send them by value.
     import cloudpickle
 
-    for ex in grader.exercises.values():
-        module = sys.modules.get(f"camtheory_hidden_tests.{Path(ex.path).stem}")
-        if module is not None:
+    from camtheory.grading.spec import HIDDEN_PACKAGE
+
+    # Every module of the hidden tests' package: the tasks and the course's helpers they import.
+    for name, module in list(sys.modules.items()):
+        if name.startswith(HIDDEN_PACKAGE + "."):
             cloudpickle.register_pickle_by_value(module)
 
 
@@ -157,7 +160,7 @@ def dask(grader, items, scheduler=None, cluster=None, on_client=None):
     if (scheduler is None) == (cluster is None):
         raise ValueError("give exactly one of scheduler (an address) and cluster (local:N)")
     for ex in grader.exercises.values():
-        grader.prepare(ex)  # every answer computed here, once, before the grader travels
+        grader.plans(ex)  # the cases every submission shares, with their answers: computed here, once
     _register_hidden_tests(grader)
     own = None
     with dask.config.set({**RUN_CONFIG, **(LOCAL_CLUSTER_CONFIG if cluster is not None else {})}):

@@ -17,8 +17,9 @@ A task is graded by named :class:`Group` s of checks, each with its points:
 "random poses" (1 point), "zbar <= 0 raises ValueError" (1 point). A group
 scores its points when every one of its cases passes, so a task earns partial
 credit group by group. Random cases come from a generator seeded by the
-course seed, so the same notebook always gets the same cases; edge cases are
-fixed and always run.
+course seed, the student and the notebook's bytes, so the same notebook
+always gets the same cases and another one others; edge cases are fixed and
+always run.
 
 Feedback is built from two more things a task may carry:
 
@@ -124,8 +125,8 @@ class Group:
         Points of the group (a task's points are the sum over its groups).
     cases
         ``cases(rng)`` yields the group's :class:`Case` objects; `rng` is the
-        task's seeded generator, so the cases are the same in every run with
-        the same course seed.
+        group's generator for one submission (see :func:`group_rng`), so the
+        cases are the same in every run for the same notebook and course seed.
     simple
         ``simple()`` yields the group's ladder: simple inputs, simplest first,
         never scored; the simplest one that fails is shown when the group fails.
@@ -318,10 +319,15 @@ def expected_for(fn, case, *, reference=True):
     return Expected(value=value, warned=any(issubclass(w.category, Warning) for w in caught))
 
 
-def group_rng(seed, exercise, function, group):
-    """Independent, reproducible generator for one group of one task: fixed by the course seed."""
+def group_rng(seed, exercise, function, group, submission=b""):
+    """Independent, reproducible generator for one group of one task: fixed by the course seed and `submission`.
+
+    `submission` (bytes, see :func:`camtheory.grading.grader.submission_key`)
+    names whose cases these are; empty, the generator is the course's own.
+    """
     key = zlib.crc32(f"{exercise}/{function}/{group}".encode())
-    return np.random.default_rng([int(seed) & 0xFFFFFFFF, (int(seed) >> 32) & 0xFFFFFFFF, key])
+    words = [int.from_bytes(submission[i:i + 4], "little") for i in range(0, len(submission), 4)]
+    return np.random.default_rng([int(seed) & 0xFFFFFFFF, (int(seed) >> 32) & 0xFFFFFFFF, key, *words])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -407,14 +413,16 @@ def close(rtol=RTOL, atol=ATOL):
     return compare
 
 
-def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
+def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=(), max_parts=None):
     """Comparator for a sympy result: its value at ``case.evaluate`` must match the reference.
 
     The student's expression arrives as text, is parsed by
     :mod:`camtheory.grading.symtext` in the grading process (never evaluated
     as code) and evaluated there. `must_not_contain` lists symbol names the
     result may not depend on (they must cancel); `must_contain` lists names it
-    must still contain. Either may be a callable ``case -> names``.
+    must still contain. Either may be a callable ``case -> names``. With
+    `max_parts`, the result must be simplified: at most that many parts
+    (numbers, symbols and operations; :attr:`~camtheory.grading.symtext.SympyAnswer.size`).
     """
 
     def names(spec, case):
@@ -433,6 +441,9 @@ def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
         missing = sorted(set(names(must_contain, case)) - got.free)
         if missing:
             return f"the result no longer contains {', '.join(missing)}: it should depend on it here"
+        if max_parts is not None and got.size > max_parts:
+            return (f"the result is not simplified: it has {got.size} parts, where the simplified answer has at "
+                    f"most {max_parts}")
         try:
             value = got.evaluate(dict(case.evaluate or {}))
         except ValueError as exc:
@@ -448,8 +459,30 @@ def symbolic(rtol=RTOL, atol=ATOL, must_contain=(), must_not_contain=()):
 # ---------------------------------------------------------------------------------------------
 
 
+#: The package the hidden-test modules are loaded into: the hidden-tests folder, so that a module there imports
+#: the course's own helpers (``from .cases import random_rotation``).
+HIDDEN_PACKAGE = "camtheory_hidden_tests"
+
+
+def _hidden_package(hidden_dir):
+    """Make :data:`HIDDEN_PACKAGE` the package of `hidden_dir`, forgetting modules of another folder."""
+    import types
+
+    for name in [n for n in sys.modules if n.startswith(HIDDEN_PACKAGE + ".")]:
+        file = getattr(sys.modules[name], "__file__", None)
+        if file is None or Path(file).resolve().parent != hidden_dir:
+            del sys.modules[name]
+    package = types.ModuleType(HIDDEN_PACKAGE)
+    package.__path__ = [str(hidden_dir)]
+    sys.modules[HIDDEN_PACKAGE] = package
+
+
 def load_exercises(hidden_dir):
     """Load every ``tasks_*.py`` module of `hidden_dir` and return ``{name: Exercise}``.
+
+    The modules are loaded as the package :data:`HIDDEN_PACKAGE`, so they can
+    share the course's helpers by relative imports (the random inputs of this
+    course are in ``tests/grading/cases.py``).
 
     Raises
     ------
@@ -457,13 +490,14 @@ def load_exercises(hidden_dir):
         If the directory holds no hidden tests, or a module lacks EXERCISE,
         TITLE or TASKS, or two modules claim the same exercise.
     """
-    hidden_dir = Path(hidden_dir)
+    hidden_dir = Path(hidden_dir).resolve()
     files = sorted(hidden_dir.glob("tasks_*.py"))
     if not files:
         raise ValueError(f"hidden_dir must hold tasks_*.py hidden-test modules, got none in {hidden_dir}")
+    _hidden_package(hidden_dir)
     out = {}
     for path in files:
-        module_name = f"camtheory_hidden_tests.{path.stem}"
+        module_name = f"{HIDDEN_PACKAGE}.{path.stem}"
         spec = importlib.util.spec_from_file_location(module_name, path)
         module = importlib.util.module_from_spec(spec)
         # Registered so that inspect.getsource finds the mutants' source.
