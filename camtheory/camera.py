@@ -470,9 +470,9 @@ class Camera:
     def from_euler(cls, f, sx, sy, c0, r0, omega, phi, kappa, T):
         """Build a camera whose rotation is ``R = Rx(omega) Ry(phi) Rz(kappa)``.
 
-        The Euler angles omega, phi, kappa (tilt, pan and swing; the notes
-        call them pan, tilt and swing, see erratum E16) follow the notes'
-        frame-rotation matrices, see :func:`camtheory.rotations.euler_to_matrix`.
+        The Euler angles omega, phi, kappa (omega a tilt about x_c, kappa a
+        turn about the object's z axis, a swing only when omega = phi = 0;
+        see erratum E16) follow the notes' frame-rotation matrices, see :func:`camtheory.rotations.euler_to_matrix`.
 
         Parameters
         ----------

@@ -12,11 +12,11 @@ Two kinds of matrices appear in the notes and must not be confused.
   *points* (active, right-hand rule): ``axis_angle_to_matrix(axis, theta) @ X``
   is X turned by theta about axis.
 
-The Euler matrix of the notes is ``R = Rx(omega) Ry(phi) Rz(kappa)``. With
-the notes' axes the turn about X tilts the optical axis, the turn about Y pans
-it and the turn about Z swings the image, so omega, phi and kappa are the
-tilt, pan and swing angles (the notes call them pan, tilt and swing: erratum
-E16 of the book). Read as a sequence of frame rotations, this product turns the
+The Euler matrix of the notes is ``R = Rx(omega) Ry(phi) Rz(kappa)``. A
+change of omega turns the camera about its own x_c axis (a tilt); a change of
+kappa turns it about the object's z axis, which is the optical axis (a swing)
+only when omega = phi = 0; phi pans about y_c when omega = 0 (the notes call
+the three pan, tilt and swing: erratum E16 of the book). Read as a sequence of frame rotations, this product turns the
 frame first about the fixed X axis by omega, then about the fixed Y axis by
 phi, then about the fixed Z axis by kappa (equivalently: about Z by kappa,
 then about the once-rotated Y by phi, then about the twice-rotated X by
@@ -181,8 +181,9 @@ def euler_to_matrix(omega, phi, kappa):
     Parameters
     ----------
     omega, phi, kappa : float or array_like, shape (...)
-        Angles about the X, Y and Z axes in radians: tilt, pan and swing (the
-        notes' "pan, tilt, swing", erratum E16); broadcast against each other.
+        Angles of the X, Y and Z factors in radians; broadcast against each
+        other. omega turns about the camera's x_c axis (tilt), kappa about
+        the object's z axis (a swing only when omega = phi = 0), erratum E16.
 
     Returns
     -------

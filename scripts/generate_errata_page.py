@@ -13,6 +13,8 @@ BEGIN = "<!-- BEGIN GENERATED ERRATA: python scripts/generate_errata_page.py -->
 END = "<!-- END GENERATED ERRATA -->"
 LEDGER_BEGIN = "<!-- BEGIN GENERATED LEDGER: python scripts/generate_errata_page.py -->"
 LEDGER_END = "<!-- END GENERATED LEDGER -->"
+BOOK_BEGIN = "<!-- BEGIN GENERATED BOOK CLAIMS: python scripts/generate_errata_page.py -->"
+BOOK_END = "<!-- END GENERATED BOOK CLAIMS -->"
 BOOK = Path(__file__).resolve().parent.parent / "book"
 PAGE = BOOK / "errata.md"
 LEDGER_PAGE = BOOK / "ledger.md"
@@ -33,6 +35,13 @@ def generated_ledger_section():
     return f"{LEDGER_BEGIN}\n\n{ledger_markdown(heading_level=2)}\n{LEDGER_END}"
 
 
+def generated_book_claims_section():
+    """The generated part of the ledger page on the book's own claims (camtheory.symbolic.ledger.book_claims)."""
+    from camtheory.symbolic.ledger.book_claims import book_claims_markdown
+
+    return f"{BOOK_BEGIN}\n\n{book_claims_markdown(heading_level=2)}\n{BOOK_END}"
+
+
 def split_page(text, begin=BEGIN, end=END, page=PAGE):
     """Return (before, generated, after) of the page text; ValueError if the markers are missing."""
     if begin not in text or end not in text:
@@ -44,7 +53,8 @@ def split_page(text, begin=BEGIN, end=END, page=PAGE):
 
 def main():
     for page, begin, end, make in ((PAGE, BEGIN, END, generated_section),
-                                   (LEDGER_PAGE, LEDGER_BEGIN, LEDGER_END, generated_ledger_section)):
+                                   (LEDGER_PAGE, LEDGER_BEGIN, LEDGER_END, generated_ledger_section),
+                                   (LEDGER_PAGE, BOOK_BEGIN, BOOK_END, generated_book_claims_section)):
         before, _, after = split_page(page.read_text(), begin, end, page)
         page.write_text(before + make() + after)
         print(f"wrote {page}")

@@ -62,7 +62,7 @@ def default_camera(T=(0.4, 0.25, 5.0), omega=0.35, phi=-0.5, kappa=0.15, f=1.0):
     T : sequence of 3 floats
         Position of the object-frame origin in the camera frame (eq. 1).
     omega, phi, kappa : float
-        Euler angles of R about x, y, z (tilt, pan, swing; the notes say pan, tilt, swing), radians.
+        Euler angles of R = Rx(omega) Ry(phi) Rz(kappa), radians (omega tilts about x_c; kappa turns about the object's z).
     f : float
         Image distance.
 

@@ -368,7 +368,8 @@ def approximation_error():
     -------
     dict of str to sympy objects
         ``"weak_exact"``, ``"weak_series"``: Eq(c - c_weak, ...) exact and as a
-        series in eps; ``"weak_vs_image"``: Eq(c - c_weak, -(c - c_0) eps);
+        series in eps; ``"weak_vs_image"``: Eq(c - c_weak, -(c - c_0) eps), exact;
+        ``"c_true"``: Eq(c, the true column of the point at relative depth eps);
         ``"weak_t"``, ``"para_t"``: Eq(error, series in t to second order).
     """
     e = _errors()
@@ -378,6 +379,7 @@ def approximation_error():
         "weak_exact": eq(err, e["weak_exact"]),
         "weak_series": eq(err, e["weak_series"] + sp.Order(eps**3)),
         "weak_vs_image": eq(err, sp.Mul(-1, c - c0, eps, evaluate=False)),
+        "c_true": eq(c, e["c_true"]),
         "weak_t": eq(err, sp.collect(e["weak_t"], t) + sp.Order(t**3)),
         "para_t": eq(err_p, sp.collect(e["para_t"], t) + sp.Order(t**3)),
     }

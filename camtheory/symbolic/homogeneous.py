@@ -286,18 +286,25 @@ def check_projective_geometry():
 
 #: The cameras of the hierarchy, from the most general to the most special, with their parameters.
 HIERARCHY = (
-    "projective", "perspective", "affine", "weak_perspective", "scaled_orthographic", "orthographic",
+    "projective", "perspective", "affine", "paraperspective", "weak_perspective", "scaled_orthographic",
+    "orthographic",
 )
 
 _INTERIOR = (f, sx, sy, c0, r0)
 
 
 def _hierarchy_matrices():
-    """Each model's P as a function of its parameters (angles omega, phi, kappa for R)."""
+    """Each model's P as a function of its parameters (angles omega, phi, kappa for R).
+
+    The affine camera is the general one, a 2 x 3 block and a translation over the last row (0, 0, 0, 1).
+    Weak perspective is eq. 13 (eq. 17 is the same camera written about the centroid). Para-perspective is the
+    first-order Taylor expansion of perspective about the object frame's origin (the reference point, whose
+    camera coordinates are T): ``[[J, pbar], [0, 0, 0, 1]]`` with ``J = (A - pbar r3) / tz``.
+    """
     from .rotations import euler_matrix, kappa, omega, phi
 
     Re = sp.Matrix(euler_matrix())
-    r1e, r2e = Re[0, :], Re[1, :]
+    r1e, r2e, r3e = Re[0, :], Re[1, :], Re[2, :]
     angles = (omega, phi, kappa)
     zb, s = sp.symbols("zbar s", positive=True)
     W = sp.Matrix(_matrices()["W"])
@@ -313,14 +320,51 @@ def _hierarchy_matrices():
     weak = vstack(hstack(f * sx * r1e, sp.Matrix([[f * sx * tx + c0 * zb]])),
                   hstack(f * sy * r2e, sp.Matrix([[f * sy * ty + r0 * zb]])),
                   sp.Matrix([[0, 0, 0, zb]]))
+    A = (W * Re)[:2, :]
+    pbar = (W * T)[:2, :] / tz
+    para = hstack((A - pbar * r3e) / tz, pbar).col_join(last)
     return {
         "projective": (sp.Matrix(3, 4, p), p),
         "perspective": (W * Re.row_join(T), _INTERIOR + angles + (tx, ty, tz)),
         "affine": (affine, m),
+        "paraperspective": (para, _INTERIOR + angles + (tx, ty, tz)),
         "weak_perspective": (weak, _INTERIOR + angles + (tx, ty, zb)),
         "scaled_orthographic": (scaled(s), (sx, sy, c0, r0) + angles + (tx, ty, s)),
         "orthographic": (scaled(1), (sx, sy, c0, r0) + angles + (tx, ty)),
     }
+
+
+def _generic_point(symbols):
+    """An exact generic point: Pythagorean (cos, sin) for the angles, distinct rationals for the rest."""
+    from .rotations import PYTHAGOREAN_ANGLES, kappa, omega, phi
+
+    point = {}
+    for a, (ca, sa) in zip((omega, phi, kappa), PYTHAGOREAN_ANGLES):
+        point[sp.cos(a)], point[sp.sin(a)] = ca, sa
+    others = sorted(set(symbols) - {omega, phi, kappa}, key=str)
+    for i, sym in enumerate(others):
+        point[sym] = sp.Rational(7 + 3 * i, 5 + 2 * i)
+    return point
+
+
+def _at(expr, point):
+    return sp.Matrix(expr).xreplace(point).xreplace(point)
+
+
+def hierarchy_jacobian(model):
+    """The Jacobian of the twelve entries of a model's P (row by row) with respect to its parameters.
+
+    Returns
+    -------
+    J : sympy.Matrix, shape (12, n)
+        Symbolic; column j is the derivative of vec(P) along parameter j.
+    vecP : sympy.Matrix, shape (12, 1)
+        The entries of P, which is the direction in which k P moves when its scale k changes.
+    params : tuple of sympy.Symbol
+    """
+    P, params = _hierarchy_matrices()[model]
+    vecP = sp.Matrix(P).reshape(12, 1)
+    return vecP.jacobian(list(params)), vecP, tuple(params)
 
 
 def _dof(P, params):
@@ -330,21 +374,65 @@ def _dof(P, params):
     the Jacobian with the scale direction P itself added as one more column,
     and one less once the scale is divided out.
     """
-    from .rotations import PYTHAGOREAN_ANGLES, kappa, omega, phi
-
     vecP = sp.Matrix(P).reshape(12, 1)
     J = vecP.jacobian(list(params)).row_join(vecP)
-    point = {}
-    for a, (ca, sa) in zip((omega, phi, kappa), PYTHAGOREAN_ANGLES):
-        point[sp.cos(a)], point[sp.sin(a)] = ca, sa
-    # Distinct rational values for every other symbol: a generic point (rank is maximal on an open dense set).
-    others = sorted(J.free_symbols - {omega, phi, kappa}, key=str)
-    for i, sym in enumerate(others):
-        point[sym] = sp.Rational(7 + 3 * i, 5 + 2 * i)
-    return exact_rank(J.xreplace(point).xreplace(point)) - 1
+    # A generic point: the rank is maximal on an open dense set.
+    return exact_rank(_at(J, _generic_point(J.free_symbols))) - 1
 
 
-@lru_cache(maxsize=None)
+def null_directions():
+    """The named directions in parameter space along which a model's P does not change, or only scales.
+
+    A direction ``d`` (a change of the parameters, in the order of the model's parameter tuple) with
+    ``J d = 0`` leaves P unchanged to first order: the parameters cannot be told apart along it. One with
+    ``J d = vec(P)`` only rescales P, which is invisible too, since P is defined up to scale. Only the
+    perspective models list their directions here, the general matrices having none to name.
+
+    Returns
+    -------
+    dict of str to list of (str, sympy.Matrix, str)
+        For each model: (name, direction as a column vector, ``"unchanged"`` or ``"scales P"``).
+    """
+    zb, s = sp.symbols("zbar s", positive=True)
+    mats = _hierarchy_matrices()
+
+    def vec(model, **changes):
+        names = [str(q) for q in mats[model][1]]
+        d = [0] * len(names)
+        for name, value in changes.items():
+            d[names.index(name)] = value
+        return sp.Matrix(d)
+
+    fs = dict(f=f, s_x=-sx, s_y=-sy)
+    out = {
+        "perspective": [("f up, s_x and s_y down", vec("perspective", **fs), "unchanged")],
+        "weak_perspective": [
+            ("f up, s_x and s_y down", vec("weak_perspective", **fs), "unchanged"),
+            ("c_0 against t_x", vec("weak_perspective", c_0=f * sx, t_x=-zb), "unchanged"),
+            ("r_0 against t_y", vec("weak_perspective", r_0=f * sy, t_y=-zb), "unchanged"),
+            ("f and zbar together", vec("weak_perspective", f=f, zbar=zb), "scales P"),
+        ],
+        "scaled_orthographic": [
+            ("s up, s_x and s_y down", vec("scaled_orthographic", s=s, s_x=-sx, s_y=-sy), "unchanged"),
+            ("c_0 against t_x", vec("scaled_orthographic", c_0=s * sx, t_x=-1), "unchanged"),
+            ("r_0 against t_y", vec("scaled_orthographic", r_0=s * sy, t_y=-1), "unchanged"),
+        ],
+        "orthographic": [
+            ("c_0 against t_x", vec("orthographic", c_0=sx, t_x=-1), "unchanged"),
+            ("r_0 against t_y", vec("orthographic", r_0=sy, t_y=-1), "unchanged"),
+        ],
+        "paraperspective": [
+            ("f up, s_x and s_y down", vec("paraperspective", **fs), "unchanged"),
+            # a dolly zoom: f and T grow together (f/t_z and the centroid's direction T/t_z stay), and the
+            # principal point moves to keep the centroid's image where it was
+            ("f and T together, c_0 and r_0 against them",
+             vec("paraperspective", f=f, t_x=tx, t_y=ty, t_z=tz, c_0=-f * sx * tx / tz, r_0=-f * sy * ty / tz),
+             "unchanged"),
+        ],
+    }
+    return out
+
+
 def camera_hierarchy():
     """The hierarchy of cameras and the degrees of freedom of each, computed from the rank of a Jacobian.
 
@@ -362,53 +450,69 @@ def camera_hierarchy():
     -------
     dict of str to dict
         For each model of :data:`HIERARCHY`: ``"parameters"`` (names, tuple of
-        str), ``"dof"`` (int) and ``"dof_calibrated"`` (int).
+        str), ``"rank"`` (rank of the Jacobian), ``"nullity"`` (parameters less
+        the rank), ``"scale_reachable"`` (whether moving the parameters can
+        rescale P, so that one more direction is invisible), ``"dof"`` (int)
+        and ``"dof_calibrated"`` (int).
     """
     out = {}
     for model, (P, params) in _hierarchy_matrices().items():
         free = tuple(q for q in params if q not in _INTERIOR)
         fixed = {q: sp.Rational(11 + 2 * i, 7 + i) for i, q in enumerate(_INTERIOR)}
+        J, vecP, _ = hierarchy_jacobian(model)
+        point = _generic_point(J.free_symbols | vecP.free_symbols)
+        rank = exact_rank(_at(J, point))
+        with_scale = exact_rank(_at(J.row_join(vecP), point))
         out[model] = {
             "parameters": tuple(str(q) for q in params),
+            "rank": rank,
+            "nullity": len(params) - rank,
+            "scale_reachable": with_scale == rank,
             "dof": _dof(P, params),
             "dof_calibrated": _dof(sp.Matrix(P).xreplace(fixed), free),
         }
     return out
 
 
+#: The degrees of freedom the book states: (every parameter free, calibrated).
+EXPECTED_DOF = {"projective": (11, 11), "perspective": (10, 6), "affine": (8, 8), "paraperspective": (8, 6),
+                "weak_perspective": (7, 6), "scaled_orthographic": (7, 6), "orthographic": (7, 5)}
+
+
 @lru_cache(maxsize=None)
 def check_camera_hierarchy():
-    """Prove the degrees of freedom of the hierarchy: 11, 10, 8, 7, 7, 7 (11, 6, 8, 6, 6, 5 when calibrated).
+    """Prove the degrees of freedom of the hierarchy (:data:`EXPECTED_DOF`) and name every lost direction.
 
     The counts are ranks computed by :func:`camera_hierarchy`; this check
-    compares them with the values the book states, and confirms the two
-    drops it explains from the other side, by exhibiting the directions in
-    parameter space that leave P unchanged up to scale: (f, -s_x, -s_y) for
-    perspective and weak perspective, and the joint scaling of f and zbar for
-    weak perspective. Returns True; raises AssertionError naming the failed
-    count.
+    compares them with the values the book states. For every model of
+    :func:`null_directions` it then proves, symbolically for all parameter values, that each named direction
+    leaves P unchanged (J d = 0) or only rescales it (J d = vec P), and, at the generic point, that the named
+    directions are independent and as many as the parameters less the degrees of freedom less one (the scale),
+    so no lost direction goes unnamed. Para-perspective names two of its three; the check confirms its null
+    space has dimension 3 (the third trades the slant of the centroid ray, t_x/t_z and t_y/t_z, against the two
+    pixel scales and a turn of the camera, which keep J J^T and the projection direction). Returns True; raises AssertionError naming the failed count.
     """
     h = camera_hierarchy()
-    expected = {"projective": (11, 11), "perspective": (10, 6), "affine": (8, 8),
-                "weak_perspective": (7, 6), "scaled_orthographic": (7, 6), "orthographic": (7, 5)}
-    for model, (dof, calibrated) in expected.items():
+    for model, (dof, calibrated) in EXPECTED_DOF.items():
         assert_true(h[model]["dof"] == dof, f"{model}: {h[model]['dof']} degrees of freedom, expected {dof}")
         assert_true(h[model]["dof_calibrated"] == calibrated,
                     f"{model}, calibrated: {h[model]['dof_calibrated']} degrees of freedom, expected {calibrated}")
-    # Why perspective has 10, not 11: scaling f up and sx, sy down together leaves P unchanged.
-    P, params = _hierarchy_matrices()["perspective"]
-    J = sp.Matrix(P).reshape(12, 1).jacobian(list(params))
-    null = sp.Matrix([f, -sx, -sy] + [0] * (len(params) - 3))
-    assert_zero(J * null, "perspective: P is unchanged along (f, -sx, -sy)", sp.expand)
-    # Why weak perspective has 7 with its 11 parameters: tz is gone, (f, -sx, -sy) leaves P unchanged, and
-    # scaling f and zbar together scales P (invisible up to scale).
-    P, params = _hierarchy_matrices()["weak_perspective"]
+    for model, named in null_directions().items():
+        J, vecP, params = hierarchy_jacobian(model)
+        for name, d, kind in named:
+            target = sp.zeros(12, 1) if kind == "unchanged" else vecP
+            assert_zero(J * d - target, f"{model}: {name} ({kind})", lambda e: sp.simplify(sp.expand(e)))
+        point = _generic_point(J.free_symbols | vecP.free_symbols)
+        D = sp.Matrix.hstack(*[_at(d, point) for _, d, _ in named])
+        assert_true(exact_rank(D) == len(named), f"{model}: the named directions are independent")
+        lost = len(params) - h[model]["dof"]
+        if model != "paraperspective":
+            assert_true(len(named) == lost, f"{model}: {lost} directions lost, {len(named)} named")
+    assert_true(h["perspective"]["nullity"] == 1 and not h["perspective"]["scale_reachable"],
+                "perspective: one direction leaves P unchanged, none rescales it")
+    assert_true(h["weak_perspective"]["nullity"] == 3 and h["weak_perspective"]["scale_reachable"],
+                "weak perspective: three directions leave P unchanged and one rescales it")
+    assert_true(h["paraperspective"]["nullity"] == 3, "para-perspective: three directions leave P unchanged")
+    P, _ = _hierarchy_matrices()["weak_perspective"]
     assert_true(tz not in sp.Matrix(P).free_symbols, "weak perspective does not depend on tz")
-    J = sp.Matrix(P).reshape(12, 1).jacobian(list(params))
-    assert_zero(J * sp.Matrix([f, -sx, -sy] + [0] * (len(params) - 3)), "weak perspective: unchanged along (f, -sx, -sy)",
-                sp.expand)
-    zb = params[-1]
-    scale_dir = sp.Matrix([f] + [0] * (len(params) - 2) + [zb])
-    assert_zero(J * scale_dir - sp.Matrix(P).reshape(12, 1), "weak perspective: (f, zbar) -> k (f, zbar) scales P",
-                sp.expand)
     return True

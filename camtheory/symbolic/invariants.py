@@ -24,6 +24,9 @@ __all__ = [
     "check_perspective_line",
     "check_pencil",
     "check_chasles",
+    "cross_ratio_hz",
+    "cross_ratio_permutations",
+    "check_cross_ratio_permutations",
     "check_invariants",
     "ellipse_point",
 ]
@@ -219,6 +222,64 @@ def check_chasles():
     assert_equal(_cross2(tangent, normals[0].subs(tp, ts[0])), 0, "n(t_A) at P = A is the tangent at A")
     at_A = [tangent] + [n.subs(tp, ts[0]) for n in normals[1:]]
     assert_equal(cross_ratio_2d(*at_A), ref, "at P = A, the tangent at A gives the same cross ratio")
+    return True
+
+
+def cross_ratio_hz(a, b, c, d):
+    """Hartley and Zisserman's ordering of the cross ratio: (b - a)(d - c) / ((c - a)(d - b)).
+
+    It is ``1 - 1 / tau`` of :func:`cross_ratio`'s tau for the same four points (``1/4`` at 0, 1, 2, 3, where
+    tau is 4/3): one of the six values that tau takes under the permutations of the points.
+    """
+    return ((b - a) * (d - c)) / ((c - a) * (d - b))
+
+
+def cross_ratio_permutations():
+    """The cross ratio of the 24 orderings of four points, grouped by value.
+
+    Returns
+    -------
+    dict
+        ``"tau"``: the book's tau(a, b, c, d); ``"values"``: the six expressions
+        (tau, 1/tau, 1 - tau, 1/(1 - tau), (tau - 1)/tau, tau/(tau - 1)) in terms of tau;
+        ``"orderings"``: for each value, the 4 orderings (tuples of "a", "b", "c", "d") that give it;
+        ``"hz"``: Hartley and Zisserman's cross ratio of (a, b, c, d) written in terms of tau.
+    """
+    from itertools import permutations
+
+    t = sp.Symbol("tau")
+    tau = cross_ratio(ta, tb, tc, td)
+    forms = (t, 1 / t, 1 - t, 1 / (1 - t), (t - 1) / t, t / (t - 1))
+    groups = {form: [] for form in forms}
+    names = dict(zip((ta, tb, tc, td), "abcd"))
+    for order in permutations((ta, tb, tc, td)):
+        value = sp.cancel(cross_ratio(*order))
+        for form in forms:
+            if sp.cancel(value - form.subs(t, tau)) == 0:
+                groups[form].append(tuple(names[x] for x in order))
+                break
+        else:  # pragma: no cover - the check below would fail
+            raise AssertionError(f"ordering {order} gives none of the six values")
+    hz = [form for form in forms if sp.cancel(cross_ratio_hz(ta, tb, tc, td) - form.subs(t, tau)) == 0]
+    return {"tau": tau, "values": forms, "orderings": groups, "hz": hz[0] if hz else None}
+
+
+@lru_cache(maxsize=None)
+def check_cross_ratio_permutations():
+    """Prove that the 24 orderings of four points give six cross ratios, four orderings each, and HZ's is 1 - 1/tau.
+
+    Also the numbers of the book: at 0, 1, 2, 3 the six values are 4/3, 3/4, -1/3, -3, 1/4 and 4, and
+    Hartley and Zisserman's ordering gives 1/4. Returns True; raises AssertionError naming the failed identity.
+    """
+    perm = cross_ratio_permutations()
+    t = sp.Symbol("tau")
+    assert_true(all(len(v) == 4 for v in perm["orderings"].values()), "every value comes from four orderings")
+    assert_true(sum(len(v) for v in perm["orderings"].values()) == 24, "all 24 orderings are accounted for")
+    assert_equal(perm["hz"], (t - 1) / t, "Hartley and Zisserman's cross ratio is (tau - 1) / tau")
+    values = [form.subs(t, sp.Rational(4, 3)) for form in perm["values"]]
+    assert_true(values == [sp.Rational(4, 3), sp.Rational(3, 4), -sp.Rational(1, 3), -3, sp.Rational(1, 4), 4],
+                f"the six values at 0, 1, 2, 3: {values}")
+    assert_equal(cross_ratio_hz(0, 1, 2, 3), sp.Rational(1, 4), "HZ's cross ratio of 0, 1, 2, 3 is 1/4")
     return True
 
 

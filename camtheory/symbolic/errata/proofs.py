@@ -212,15 +212,41 @@ def check_signed_cross_ratio():
 
 
 def check_pan_tilt_swing():
-    """Prove rotations about x, y, z move the optical axis vertically, horizontally, not at all."""
-    # With X_c = R X the optical axis (z_c) in object coordinates is the third row of R.
+    """Prove what each angle of the composed R = R_x(omega) R_y(phi) R_z(kappa) turns about.
+
+    A change of one angle changes R by dR = S R (a turn about an axis fixed in the camera frame, S skew) or by
+    dR = R S (a turn about an axis fixed in the object frame). For the composed R, for all angles:
+    omega turns about the camera's own x_c axis (dR/domega R^T = -[e_x]_x), so the optical axis (the third row
+    r3 of R) stays in the camera's (y_c, z_c) plane: tilt; kappa turns about the object's fixed z axis
+    (R^T dR/dkappa = -[e_z]_x), so it spins the image about the optical axis only where r3 = (0, 0, 1),
+    i.e. omega = phi = 0 (at (0.4, 0.6, 1.0) rad, d r3/dkappa = (-0.227, 0.609, 0)); for the moving-axes
+    product R_z R_y R_x it is exact: there d r3/dkappa = 0 everywhere.
+    """
+    w, p, k = rotations.omega, rotations.phi, rotations.kappa
+    Rwpk = rotations.euler_matrix()
+    ex, ez = sp.Matrix([1, 0, 0]), sp.Matrix([0, 0, 1])
+
+    def cross(a):
+        return sp.Matrix([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+
+    assert_zero(Rwpk.diff(w) * Rwpk.T + cross(ex), "omega turns about the camera's x_c axis",
+                lambda e: sp.simplify(sp.expand_trig(e)))
+    assert_zero(Rwpk.T * Rwpk.diff(k) + cross(ez), "kappa turns about the object's z axis",
+                lambda e: sp.simplify(sp.expand_trig(e)))
+    # The optical axis r3 under omega: r3 . e_x-component of the turn is 0 (it moves in the y_c-z_c plane).
+    dr3_k = Rwpk[2, :].diff(k)
+    at0 = dr3_k.subs({w: 0, p: 0})
+    assert_equal(at0, sp.zeros(1, 3), "at omega = phi = 0 kappa leaves the optical axis fixed: a swing")
+    num = [float(x) for x in dr3_k.subs({w: sp.Rational(2, 5), p: sp.Rational(3, 5), k: 1}).evalf()]
+    assert_true(abs(num[0] + 0.2272) < 1e-3 and abs(num[1] - 0.6090) < 1e-3 and abs(num[2]) < 1e-12,
+                f"d r3/dkappa at (0.4, 0.6, 1.0) = {num}: kappa moves the optical axis")
+    moving = rotations.frame_rotation_z() * rotations.frame_rotation_y() * rotations.frame_rotation_x()
+    assert_equal(moving[2, :].diff(k), sp.zeros(1, 3), "in Rz Ry Rx, kappa never moves the optical axis")
+    # Single factors (the notes' claim read literally, at the other two angles zero): x tilts, y pans.
     ax = rotations.frame_rotation_x()[2, :]
     ay = rotations.frame_rotation_y()[2, :]
-    az = rotations.frame_rotation_z()[2, :]
     assert_equal(ax[0], 0, "about x the optical axis stays in the vertical (y, z) plane: tilt")
     assert_equal(ay[1], 0, "about y the optical axis stays in the horizontal (x, z) plane: pan")
-    assert_equal(az, sp.Matrix([[0, 0, 1]]), "about z the optical axis does not move: swing")
-    assert_true(ax[1] != 0 and ay[0] != 0, "both x and y rotations do move the optical axis")
     return True
 
 

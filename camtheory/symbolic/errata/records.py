@@ -325,10 +325,16 @@ ERRATA = (
         equation="",
         notes=r"$\omega$, $\phi$ and $\kappa$ (about X, Y, Z) are the pan, tilt and swing angles.",
         correct=r"With $x_c$ along the image columns (horizontal) and $y_c$ along the rows (vertical), as in eq. 4, a "
-                r"rotation about X moves the optical axis up and down (tilt), about Y left and right (pan), and about Z "
-                r"spins the image about the optical axis (swing): $\omega$, $\phi$, $\kappa$ are tilt, pan, swing.",
+                r"rotation about X moves the optical axis up and down (tilt), about Y left and right (pan). In the "
+                r"composed $R = R_x(\omega) R_y(\phi) R_z(\kappa)$, $\omega$ always turns the camera about its own "
+                r"$x_c$ axis (tilt), but $\kappa$ turns it about the object's $z$ axis, which is the optical axis only "
+                r"when $\omega = \phi = 0$: $\omega$, $\phi$, $\kappa$ are tilt, pan and swing near that pose only.",
         explanation=r"The optical axis in object coordinates is the third row of $R$: $(0, -\sin\omega, \cos\omega)$ for "
-                    r"$R_x$, in the vertical plane; $(\sin\phi, 0, \cos\phi)$ for $R_y$, in the horizontal plane.",
+                    r"$R_x$, in the vertical plane; $(\sin\phi, 0, \cos\phi)$ for $R_y$, in the horizontal plane. "
+                    r"For the product, $\partial_\omega R\, R^T = -[e_x]_\times$ (a turn in the camera frame) and "
+                    r"$R^T \partial_\kappa R = -[e_z]_\times$ (a turn in the object frame); at "
+                    r"$(\omega, \phi, \kappa) = (0.4, 0.6, 1.0)$, $\partial \mathbf{r}_3 / \partial\kappa = "
+                    r"(-0.227, 0.609, 0)$. In the moving-axes product $R_z R_y R_x$ it is 0 everywhere.",
         check=check_pan_tilt_swing,
         kind="error",
     ),
@@ -507,7 +513,10 @@ WRONG_PHRASES = {
                              r"representations[^.]{0,40}\binterchangeabl"),
     "euler-order": (r"once[- ]rotated y[^.]*R_X\(\\omega\)\s*R_Y\(\\phi\)\s*R_Z",
                     r"about (its|the) moving axes x, (then )?y, (then )?z[^.]{0,40}R_x\(\\omega\)\s*R_y"),
-    "pan-tilt-swing": (r"pan, tilt,? and swing", r"\\omega\$? (is|as) (the )?pan\b"),
+    "pan-tilt-swing": (r"pan, tilt,? and swing", r"\\omega\$? (is|as) (the )?pan\b",
+                       r"only swing,? about the optical axis,? fits",
+                       r"\\kappa\$?,? (is|as) (a |the )?swing\b(?![^.]*(only|when|unless|near))",
+                       r"turn about z swings the image"),
     "quaternion-sign": (r"\b(a|one) unique (unit )?quaternion\b", r"each rotation has (exactly )?one (unit )?quaternion"),
     "orthonormal-det": (r"(every|any) orthonormal matrix is a rotation", r"orthonormal,? (hence|so|therefore) a rotation"),
     "interior-parameters": (r"(five|5) interior parameters (can be|are) (recovered|estimated|determined)",
