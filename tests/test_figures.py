@@ -45,7 +45,9 @@ def test_new_figure_is_opaque_white_and_png_has_white_corner():
     assert fig.get_facecolor() == (1.0, 1.0, 1.0, 1.0)
     assert fig.get_dpi() == _style.DPI
     img = mpimg.imread(io.BytesIO(_style.png_bytes(fig)))
-    assert img.shape[1] == round(_style.FIG_WIDTH * _style.DPI)
+    assert img.shape[1] == round(_style.FIG_WIDTH * _style.PNG_DPI) == 2 * _style.COLUMN_PX  # twice the display width
+    png, meta = _style.png_display(fig)
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and meta == {"width": _style.COLUMN_PX}
     # RGBA corner pixel: white and fully opaque (dark-mode safe).
     assert np.allclose(img[0, 0], [1, 1, 1, 1])
 

@@ -3,7 +3,7 @@
 Each becomes a player with ``camtheory.figures.animation_html`` (paused on its first frame, pause and step
 buttons, offline glyphs, alt text on its frames: WCAG 2.2.2). Checked here, for every animation:
 
-* it is a matplotlib animation with the frames it says (``anim.n_frames``), at least 10 of them, and they
+* it is a matplotlib animation with the frames it says (``anim.n_frames``), at least 48 of them (smooth motion), and they
   differ (something moves); the player holds exactly those frames;
 * the player is under the book's budget of 2 MB a player, and requests nothing (no URL in it);
 * it opens paused on the first frame: the script only builds the player (nothing calls play), the first
@@ -32,7 +32,7 @@ from test_figures_legibility import CHAPTERS, MAX_PANELS, MIN_EFFECTIVE_PT, pane
 
 #: The book's budget for one animation player (its frames are inlined into the page).
 MAX_PLAYER_BYTES = 2 * 2**20
-MIN_FRAMES = 10
+MIN_FRAMES = 48
 ALT = "A test animation's alternative text, a sentence about what moves."
 
 
@@ -109,7 +109,7 @@ def test_player_opens_paused_on_the_first_frame(fn, players):
     assert not re.search(r'value="(loop|reflect)"[^>]*\s+checked>', script)
     # The first frame of the player is the figure as update(0) leaves it.
     anim._func(0)
-    first = mpimg.imread(io.BytesIO(_style.png_bytes(anim._fig)))
+    first = mpimg.imread(io.BytesIO(_style.png_bytes(anim._fig, dpi=anim._fig.dpi)))  # frames: one pixel a CSS pixel
     frame0 = _frames(html)[0]
     assert frame0.shape[:2] == first.shape[:2]
     assert np.abs(frame0[..., :3] - first[..., :3]).mean() < 0.01

@@ -67,7 +67,7 @@ def test_projected_circle_figure_reports_a_conic():
     fig = fi.projected_circle_figure()
     assert len(fig.axes) == 3
     text = " ".join(_texts(fig))
-    residuals = [float(v) for v in re.findall(r"fitted conic: ([0-9.e+-]+) px", text)]
+    residuals = [float(v) for v in re.findall(r"conic fit within ([0-9.e+-]+) px", text)]
     assert len(residuals) == 3 and max(residuals) < 1e-6
     for ax in fig.axes:
         assert ax.collections  # the conic contour
@@ -156,7 +156,7 @@ class TestEllipseDetection:
     def test_figure_finds_the_ellipse(self):
         fig = fi.ellipse_detection_figure()
         assert len(fig.axes) == 2
-        m = re.search(r"accepted (\d+) of (\d+) target points\nand (\d+) of (\d+) others", " ".join(_texts(fig)))
+        m = re.search(r"edge points: (\d+) of (\d+) on the ellipse\nand (\d+) of (\d+) others accepted", " ".join(_texts(fig)))
         hits, n_target, false, n_other = map(int, m.groups())
         assert hits >= 0.9 * n_target
         assert false <= 0.1 * n_other

@@ -1,13 +1,11 @@
 """Figures that read at the column width (issue 14, item 4): every matplotlib figure of camtheory.figures.
 
-A figure's PNG is shown scaled to the book's column: an image wider than the column is shrunk to it
-(``max-width: 100%``), a narrower one is shown at its own size (one PNG pixel to one CSS pixel). The column
-of the book's theme (sphinx-book-theme 1.3 on pydata-sphinx-theme 0.17) is at most 60em (960 CSS px) wide,
-less its paddings: 790 CSS px of text, and a cell output image gets :data:`COLUMN_PX` = 774 of them
-(measured in Chromium at 1440 and 1920 px wide windows; narrower windows shrink figures further, and a
-reader can zoom). So a font of ``s`` points in a figure ``w`` inches wide at ``dpi`` is seen at
+A figure is shown one figure inch to one CSS inch (its PNG has twice as many pixels, and the page is told the
+display width, ``_style.display_width``), and never wider than the book's text column, :data:`COLUMN_PX` = 688
+CSS px (``_style.COLUMN_PX``): a figure wider than that would be shrunk to it (``max-width: 100%``). So a font of
+``s`` points in a figure ``w`` inches wide is seen at
 
-    effective size = s * min(COLUMN_PX, w * dpi) / (w * 96)   points
+    effective size = s * min(COLUMN_PX, w * 96) / (w * 96)   points
 
 (96 CSS px per inch), and every text of every figure must be at least :data:`MIN_EFFECTIVE_PT` = 9 pt
 there. A figure has at most :data:`MAX_PANELS` = 4 panels (axes, colour bars excepted): more do not
@@ -29,8 +27,8 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.text import Text
 
-#: Width in CSS pixels of an output image in the widest column of the book's theme (see the module docstring).
-COLUMN_PX = 774
+#: Width in CSS pixels of the book's text column (see the module docstring).
+COLUMN_PX = 688
 #: CSS pixels per inch.
 CSS_PX_PER_INCH = 96
 #: No text smaller than this, in points, at the column width.
@@ -46,8 +44,8 @@ CHAPTERS = ["pinhole", "frames", "camera", "approximations", "affine", "rotation
 
 def display_scale(fig, column_px=COLUMN_PX):
     """The factor from a font size in `fig` to the size a reader sees in the column (effective pt = pt * this)."""
-    width_px = fig.get_figwidth() * fig.dpi
-    return min(column_px, width_px) / (fig.get_figwidth() * CSS_PX_PER_INCH)
+    shown_px = fig.get_figwidth() * CSS_PX_PER_INCH  # one figure inch to one CSS inch
+    return min(column_px, shown_px) / shown_px
 
 
 def effective_sizes(fig, column_px=COLUMN_PX):
@@ -78,8 +76,8 @@ def label_em(text):
 def small_scene_labels(fig, minimum=MIN_EFFECTIVE_PT, column_px=COLUMN_PX):
     """3-D labels of a rendered scene in `fig` whose font size, seen at the column width, is under `minimum`
     points: list of (text, pt)."""
-    width_px = fig.get_figwidth() * fig.dpi
-    pt_per_figure_px = min(column_px, width_px) / width_px * 72 / CSS_PX_PER_INCH
+    shown_px = min(column_px, fig.get_figwidth() * CSS_PX_PER_INCH)
+    pt_per_figure_px = shown_px / (fig.get_figwidth() * fig.dpi) * 72 / CSS_PX_PER_INCH
     sizes = [(text, h * pt_per_figure_px / label_em(text)) for text, h in getattr(fig, "camtheory_scene_labels", [])]
     return [(text, round(pt, 1)) for text, pt in sizes if pt < minimum - 0.005]
 
@@ -119,20 +117,21 @@ def test_every_chapter_module_is_enumerated():
 
 
 def test_the_measures_catch_planted_defects():
-    fig = Figure(figsize=(9.0, 4.0), dpi=110)
+    fig = Figure(figsize=(9.0, 4.0), dpi=96)
     axes = fig.subplots(2, 3)
-    axes[0, 0].text(0.5, 0.5, "tiny", fontsize=7)
+    axes[0, 0].text(0.5, 0.5, "tiny", fontsize=8)
     axes[0, 1].set_title("ok", fontsize=12)
-    # 9 in at 110 dpi is 990 px, shown at 774 CSS px: 7 pt reads as 6.3 pt, 12 pt as 10.75 pt.
-    assert display_scale(fig) == pytest.approx(774 / 864)
-    assert ("tiny", 6.3) in small_texts(fig)
+    # 9 in is 864 CSS px, shrunk to the 688 px column: 8 pt reads as 6.4 pt, 12 pt as 9.6 pt.
+    assert display_scale(fig) == pytest.approx(688 / 864)
+    assert ("tiny", 6.4) in small_texts(fig)
     assert all(text != "ok" for text, _ in small_texts(fig))
     assert len(panels(fig)) == 6
-    # A narrow figure is shown at its own size (one PNG pixel a CSS pixel): its fonts read larger.
-    narrow = Figure(figsize=(4.0, 3.0), dpi=110)
-    narrow.text(0.5, 0.5, "small but shown large", fontsize=8)
-    assert display_scale(narrow) == pytest.approx(110 / 96)
-    assert small_texts(narrow) == []
+    # A figure at most as wide as the column is shown at its own size: 8.5 pt stays 8.5 pt, and is too small.
+    narrow = Figure(figsize=(4.0, 3.0), dpi=96)
+    narrow.text(0.5, 0.5, "too small", fontsize=8.5)
+    narrow.text(0.5, 0.2, "large enough", fontsize=9)
+    assert display_scale(narrow) == pytest.approx(1.0)
+    assert small_texts(narrow) == [("too small", 8.5)]
     # Colour bars are not panels.
     ax = narrow.subplots()
     narrow.colorbar(ax.imshow([[0, 1], [1, 0]]), ax=ax)
@@ -174,7 +173,7 @@ def test_scene_label_heights_follow_the_label_size(scene):
     assert h2 == pytest.approx(2 * h1, rel=1e-6) and h1 > 1
     img = scene.render(pl)
     pl.close()
-    wide, narrow = scene.image_figure(img, width=8.0), scene.image_figure(img, width=4.0)
+    wide, narrow = scene.image_figure(img, width=7.0), scene.image_figure(img, width=3.5)
     for fig in (wide, narrow):
         scene.record_label_heights(fig, fig.axes[0], img.shape[1], [("A", h1)])
     assert narrow.camtheory_scene_labels[0][1] == pytest.approx(wide.camtheory_scene_labels[0][1] / 2, rel=0.05)

@@ -38,12 +38,12 @@ if not os.environ.get("DISPLAY"):
 import pyvista as pv  # noqa: E402
 
 from .._validate import as_array, as_points, as_scalar  # noqa: E402
-from ._style import COLORS, DPI, FIG_WIDTH, interactive_dir, interactive_iframe, new_figure, style  # noqa: E402,F401
+from ._style import COLORS, DPI, FIG_WIDTH, PNG_DPI, interactive_dir, interactive_iframe, new_figure, style  # noqa: E402,F401
 
 pv.OFF_SCREEN = True
 
-#: Window size (pixels) of a scene; the width is the book's figure width at DPI.
-WINDOW_SIZE = (int(FIG_WIDTH * DPI), int(FIG_WIDTH * DPI * 0.62))
+#: Window size (pixels) of a scene: the book's figure width in PNG pixels (twice the display width).
+WINDOW_SIZE = (int(FIG_WIDTH * PNG_DPI), int(FIG_WIDTH * PNG_DPI * 0.62))
 #: Supersampling factor: windows are this many times the requested size (drawn larger, shown smaller).
 RENDER_SCALE = 2
 

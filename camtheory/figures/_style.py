@@ -25,12 +25,19 @@ from pathlib import Path
 import matplotlib
 from matplotlib.figure import Figure
 
-#: Default figure width in inches; 8 in at :data:`DPI` is 880 px, the book's text width.
-FIG_WIDTH = 8.0
+#: CSS pixels per inch: a figure is shown one figure inch to one CSS inch, so a font of s points reads as s points.
+CSS_PX_PER_INCH = 96
+#: Width in CSS pixels of the book's text column, and so of a full-width figure.
+COLUMN_PX = 688
+#: Default figure width in inches: the column's width (688 px / 96 = 7.17 in).
+FIG_WIDTH = COLUMN_PX / CSS_PX_PER_INCH
 #: Default height-to-width ratio of a single-panel figure.
 ASPECT = 0.55
-#: Resolution of the PNGs shown in the book.
-DPI = 110
+#: The figures' own resolution: one figure pixel is one CSS pixel (their layout, and the tests, count in these).
+DPI = CSS_PX_PER_INCH
+#: The PNGs shown in the book have twice as many pixels as the figure is displayed wide (sharp on high-density
+#: screens); :func:`register_notebook_display` tells the page the display width.
+PNG_DPI = 2 * DPI
 
 #: Okabe-Ito palette (readable by colour-blind readers), named by the role each colour plays.
 COLORS = {
@@ -238,7 +245,9 @@ def make_accessible(fig):
                         n = len(artist.get_xdata())
                         artist.set_marker(marker)
                         artist.set_markersize(max(artist.get_markersize(), 5))
-                        if artist is not handle and n > 12:
+                        # A marker every few points tells a drawn line apart; a series drawn by its markers alone
+                        # keeps every one of them (thinning it would drop data).
+                        if artist is not handle and n > 12 and not _no(artist.get_linestyle()):
                             artist.set_markevery(max(1, n // 8))
             elif isinstance(handle, Patch):
                 hatch = next(hatches, "//")
@@ -265,7 +274,8 @@ def new_figure(nrows=1, ncols=1, width=FIG_WIDTH, height=None, subplot_kw=None, 
     nrows, ncols : int
         Shape of the grid of axes.
     width : float
-        Figure width in inches (default :data:`FIG_WIDTH`).
+        Figure width in inches (default, and at most, :data:`FIG_WIDTH`; a wider request is scaled down to
+        it, its height with it).
     height : float, optional
         Figure height in inches; default ``width * ASPECT`` for one row and
         grows by 0.8 of that per extra row.
@@ -285,6 +295,8 @@ def new_figure(nrows=1, ncols=1, width=FIG_WIDTH, height=None, subplot_kw=None, 
     """
     if height is None:
         height = width * ASPECT * (1.0 + 0.8 * (nrows - 1))
+    if width > FIG_WIDTH:  # never wider than the column: shrink whole, so the text is not shrunk when shown
+        height, width = height * FIG_WIDTH / width, FIG_WIDTH
     fig = Figure(figsize=(width, height), dpi=DPI, facecolor="white", edgecolor="white", layout="constrained")
     axes = fig.subplots(nrows, ncols, subplot_kw=subplot_kw, gridspec_kw=gridspec_kw or None, squeeze=True)
     if _OPEN:
@@ -322,8 +334,8 @@ def image_axes(ax, width, height, title=None, xlabel="c (column, px)", ylabel="r
     return ax
 
 
-def png_bytes(fig, dpi=DPI):
-    """Render `fig` to PNG bytes with an opaque white background."""
+def png_bytes(fig, dpi=PNG_DPI):
+    """Render `fig` to PNG bytes with an opaque white background (at :data:`PNG_DPI`: twice its display width)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi, facecolor="white", edgecolor="white", transparent=False)
     return buf.getvalue()
@@ -346,8 +358,18 @@ def register_notebook_display():
     shell = get_ipython()
     if shell is None:
         return False
-    shell.display_formatter.formatters["image/png"].for_type(Figure, png_bytes)
+    shell.display_formatter.formatters["image/png"].for_type(Figure, png_display)
     return True
+
+
+def display_width(fig):
+    """The width in CSS pixels at which the book shows `fig`: one figure inch to one CSS inch."""
+    return round(fig.get_figwidth() * CSS_PX_PER_INCH)
+
+
+def png_display(fig):
+    """(PNG bytes at :data:`PNG_DPI`, output metadata with the display width): what a notebook shows for `fig`."""
+    return png_bytes(fig), {"width": display_width(fig)}
 
 
 def interactive_iframe(name, title, height=420, prefix="../interactive/", fallback=None):
@@ -499,7 +521,7 @@ def new_animation(fig, update, n_frames, interval=120, animated=None):
     ``update(k)`` redraws the figure for frame k (it is called once with 0 first, so the figure shows frame 0
     when the player opens). The animation is not played here: a book page turns it into a paused,
     offline player with :func:`animation_html` (every frame is written into the page, so keep the figure
-    small and the frames few: the book's budget is 2 MB a player).
+    small: the book's budget is 2 MB a player, for at least 48 frames).
 
     Parameters
     ----------
@@ -555,8 +577,12 @@ def render_frames(anim):
     canvas = _agg_canvas(fig)
 
     def png():
+        # A palette of 128 colours, without dithering: a plot has few colours besides the anti-aliased edges,
+        # and the frames shrink to about a third, so 48 of them fit the 2 MB budget of a player.
         buf = io.BytesIO()
-        Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3]).save(buf, format="png")
+        rgb = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3])
+        rgb.quantize(colors=ANIMATION_COLOURS, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE).save(
+            buf, format="png", optimize=True)
         return buf.getvalue()
 
     frames = []
@@ -587,6 +613,10 @@ def render_frames(anim):
             frames.append(png())
     update(0)
     return frames
+
+
+#: Colours of an animation frame's palette (:func:`render_frames`).
+ANIMATION_COLOURS = 128
 
 
 def jshtml(frames, interval):

@@ -138,7 +138,7 @@ def error_vs_distance_figure(offset=(0.15, 0.1), size=1.0):
     For a unit cube seen in a fixed direction, the largest pixel error of
     eq. 17 falls like ``1 / zbar`` (first order: relative depth times image
     offset), that of para-perspective and of the best affine fit like
-    ``1 / zbar^2`` (second order). Dotted lines of slope -1 and -2 are drawn
+    ``1 / zbar^2`` (second order). A dotted line of slope -1 and a dash-dotted one of slope -2 are drawn
     through the last (farthest) point of each curve for comparison.
 
     Returns
@@ -154,7 +154,7 @@ def error_vs_distance_figure(offset=(0.15, 0.1), size=1.0):
         ax.loglog(zbars, para, "s-", color=COLORS["para"], ms=4, label="para-perspective (first-order Taylor)")
         ax.loglog(zbars, fit, "^-", color=COLORS["object"], ms=4, label="least-squares affine fit")
         ax.loglog(zbars, aff[-1] * zbars[-1] / zbars, ":", color=COLORS["affine"], lw=1.2, label="slope -1")
-        ax.loglog(zbars, para[-1] * (zbars[-1] / zbars) ** 2, ":", color=COLORS["para"], lw=1.2, label="slope -2")
+        ax.loglog(zbars, para[-1] * (zbars[-1] / zbars) ** 2, "-.", color=COLORS["para"], lw=1.2, label="slope -2")
         ax.axhline(1.0, color="black", ls="--", lw=0.8)
         ax.text(zbars[0], 1.1, "1 pixel", fontsize=9)
         ax.legend(loc="lower left", fontsize=9)

@@ -104,7 +104,7 @@ def depth_spread_figure(spreads=(0.02, 0.1, 0.3), offset=(0.12, 0.08), size=1.5)
             err = np.abs(p_full - p_weak).max()
             draw_wireframe(ax, p_full, edges, COLORS["perspective"], lw=2, label="full perspective")
             draw_wireframe(ax, p_weak, edges, COLORS["weak"], lw=2, ls="--", label="weak perspective")
-            image_axes(ax, cols, rows, title=f"$dz/\\bar z$ = {rel:g}: max error {err:.0f} px",
+            image_axes(ax, cols, rows, title=f"$dz/\\bar z$ = {rel:g}\nmax error {err:.0f} px",
                        xlabel="c (px)", ylabel="r (px)")
             ax.title.set_fontsize(10)
         # Below the panels: inside one it would cover the drawing.
@@ -177,10 +177,11 @@ def weak_error_figure(offsets=((0.0, 0.0), (0.2, 0.15)), size=1.0):
             ax.axvline(1 / 20, color=COLORS["guide"], ls="--", lw=1.2)
             ax.text(1 / 20 * 1.08, 0.04, "$dz = \\bar z/20$", transform=ax.get_xaxis_transform(), fontsize=9)
         ax1.axhline(1.0, color="black", ls=":", lw=1)
-        ax1.text(0.0035, 1.1, "1 pixel", fontsize=9)
+        ax1.text(0.12, 1.1, "1 pixel", fontsize=9)
         ax2.axhline(5.0, color="black", ls=":", lw=1)
         ax2.text(0.0035, 5.6, "5 %", fontsize=9)
-        ax1.legend(loc="upper left")
+        # One legend for both panels (the same curves), under them: inside, it would cover a curve.
+        fig.legend(*ax1.get_legend_handles_labels(), loc="outside lower center", ncol=2)
         label(ax1, "relative depth spread $dz/\\bar z$", "largest error (px)", "Weak perspective: pixel error")
         label(ax2, "relative depth spread $dz/\\bar z$", "error / distance from $(c_0, r_0)$ (%)",
               "Relative to the image offset")
@@ -528,7 +529,7 @@ def projection_rays_figure(models=("perspective", "orthographic", "paraperspecti
 # ----------------------------------------------------------------------------- animations
 
 
-def dolly_zoom_distances(n_frames=24, near=1.8, far=150.0):
+def dolly_zoom_distances(n_frames=48, near=1.8, far=150.0):
     """Camera distances (to the box's front face) of :func:`dolly_zoom_animation`, geometric from near to far."""
     near = as_scalar(near, "near", positive=True)
     far = as_scalar(far, "far", positive=True)
@@ -537,7 +538,7 @@ def dolly_zoom_distances(n_frames=24, near=1.8, far=150.0):
     return np.geomspace(near, far, int(n_frames))
 
 
-def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.25, 0.12), f_near=0.8):
+def dolly_zoom_animation(n_frames=48, near=1.8, far=150.0, size=1.0, lateral=(0.25, 0.12), f_near=0.8):
     """A dolly zoom: the camera backs away from a box while its focal length grows, so the front face keeps
     its image; the back face grows towards it, and full perspective turns into weak perspective.
 
@@ -606,7 +607,7 @@ def dolly_zoom_animation(n_frames=24, near=1.8, far=150.0, size=1.0, lateral=(0.
     return new_animation(fig, update, len(d), animated=[*full, *weak, marker, ax.title])
 
 
-def weak_error_animation(n_frames=24, offset=(0.15, 0.1), size=1.0, max_spread=0.4):
+def weak_error_animation(n_frames=48, offset=(0.15, 0.1), size=1.0, max_spread=0.4):
     """Weak perspective's error growing with the depth spread: one box stretched in depth, frame by frame.
 
     A box of side `size` at ``zbar = 5`` (R = I, centroid off the axis by `offset`) gets the relative

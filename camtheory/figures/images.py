@@ -144,7 +144,7 @@ def calibration_figure(exp=None, magnify=100.0):
     face = rig.face[cal.index]
     rows, cols = exp.image.shape
     with style():
-        fig, (ax, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.47)
+        fig, (ax, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=4.1)
         _grey(ax, exp.image)
         ax.plot(cal.detected[:, 0], cal.detected[:, 1], "x", color=COLORS["guide"], ms=5, mew=1.0,
                 label="detected, not on the rig")
@@ -153,7 +153,8 @@ def calibration_figure(exp=None, magnify=100.0):
             ax.plot(cal.p[sel, 0], cal.p[sel, 1], "o", mfc="none", mec=FACE_COLORS[f], ms=6, mew=1.4,
                     label=f"matched, face {f}")
         ax.plot(q[:, 0], q[:, 1], "+", color=COLORS["image"], ms=6, mew=1.0, label="reprojected by estimated P")
-        ax.legend(loc="lower right", fontsize=9.5, framealpha=0.9)
+        # Under the panels: over the image it would hide corners.
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize=9.5)
         label(ax, "c (px)", "r (px)", f"{len(cal.index)} of {len(rig.X)} rig corners found")
         res = cal.p - project_homogeneous(cal.P, cal.X)
         for f in range(len(rig.faces)):
@@ -234,7 +235,7 @@ def affine_residual_figure(data=None):
                     textcoords="offset points", color=COLORS["guide"])
         ax.legend(loc="upper left", fontsize=10)
         label(ax, "relative depth spread $\\max|z_c - \\bar z_c| / \\bar z_c$", "rms residual (px)",
-              "An affine camera fitted to the rig: its residual falls with the depth spread")
+              "An affine camera fitted to the rig")
     return fig
 
 
@@ -259,7 +260,7 @@ def ellipse_figure(exp=None):
     exp = ellipse_experiment() if exp is None else exp
     det = exp.detection
     with style():
-        fig, axes = new_figure(2, 2, width=FIG_WIDTH, height=3.82, width_ratios=(1.2, 1.0))
+        fig, axes = new_figure(2, 2, width=FIG_WIDTH, height=4.9, width_ratios=(1.2, 1.0))
         # The left column becomes one tall axes for the image.
         gs = axes[0, 0].get_subplotspec().get_gridspec()
         for a in axes[:, 0]:
@@ -282,12 +283,11 @@ def ellipse_figure(exp=None):
             ax.annotate(name, A, xytext=(4, -10), textcoords="offset points", color=COLORS["object"],
                         fontweight="bold")
         ax.annotate("P", P0, xytext=(4, 4), textcoords="offset points", color=COLORS["object"], fontweight="bold")
-        # Zoom on the ellipse, leaving room above it for the legend.
+        # Zoom on the ellipse and the sight lines.
         lo, hi = det.edges.min(axis=0), det.edges.max(axis=0)
         ax.set_xlim(lo[0] - 30, hi[0] + 30)
-        ax.set_ylim(hi[1] + 30, lo[1] - 0.75 * (hi[1] - lo[1]))
-        ax.legend(loc="upper center", fontsize=9.5, ncol=2, framealpha=0.95)
-        label(ax, "c (px)", "r (px)", "Detected ellipse of a circle on a plane")
+        ax.set_ylim(hi[1] + 30, lo[1] - 30)
+        label(ax, "c (px)", "r (px)", "Detected ellipse")
         deg = np.degrees
         ax_cr.plot(deg(exp.t_edges), exp.cr_edges, ".", ms=2.5, color=COLORS["weak"], label="edge pixels")
         ax_cr.plot(deg(exp.t_fit), exp.cr_fit, color=COLORS["perspective"], lw=1.6, label="fitted ellipse")
@@ -297,15 +297,25 @@ def ellipse_figure(exp=None):
             ax_d.axvline(deg(tt), color=COLORS["guide"], lw=0.8, ls=":")
         spread = np.percentile(exp.cr_edges, [1, 99])
         pad = 0.6 * (spread[1] - spread[0])
-        ax_cr.set_ylim(spread[0] - 2.5 * pad, spread[1] + pad)  # room for the legend below the dots
-        ax_cr.legend(loc="lower center", fontsize=9.5, ncol=3, handlelength=1.2, columnspacing=0.8, markerscale=3)
-        label(ax_cr, None, "cross ratio", "Chasles: the same from every P")
+        ax_cr.set_ylim(spread[0] - pad, spread[1] + pad)
+        label(ax_cr, None, "cross ratio from P", "Chasles' theorem")
         for name, A, color in (("PA", exp.ABCD[0], COLORS["object"]), ("PC", exp.ABCD[2], COLORS["para"])):
             ax_d.plot(deg(exp.t_edges), np.linalg.norm(exp.P_edges - A, axis=1), ".", ms=2.5, color=color,
                       label=f"|{name}|")
-        ax_d.legend(loc="upper right", fontsize=9.5, markerscale=3)
         label(ax_d, "position of P on the ellipse (deg)", "length (px)")
         ax_d.set_xlim(0, 360)
+        # One legend for the three panels, under them: inside a panel it would cover the data.
+        handles, labels = [], []
+        for a in (ax, ax_cr, ax_d):
+            for h, lab in zip(*a.get_legend_handles_labels()):
+                if lab not in labels:
+                    handles.append(h)
+                    labels.append(lab)
+        legend = fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=9.5, handlelength=1.5,
+                            columnspacing=1.0)
+        for h in legend.legend_handles:  # the dots of the point clouds, large enough to see in the legend
+            if h.get_marker() == ".":
+                h.set_markersize(8)
     return fig
 
 
@@ -337,7 +347,7 @@ def ground_line_figure(data=None):
                             fontweight="bold", fontsize=11,
                             bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
             label(ax, "c (px)", "r (px)",
-                  f"view {k + 1}: cross ratio {v.cross_ratio:.4f}, |AB|/|BC| = {v.spacing:.2f}")
+                  f"view {k + 1}: cross ratio {v.cross_ratio:.4f}\n|AB|/|BC| = {v.spacing:.2f}")
             ax.title.set_fontsize(10)
         fig.suptitle(f"On the ground: cross ratio {truth:.4f}, |AB|/|BC| = {spacing:.2f}", fontsize=11)
     return fig

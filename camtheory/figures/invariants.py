@@ -218,7 +218,7 @@ def what_survives_figure(eye=(0.4, -2.7, 1.8), n_tiles=4):
         _text_box(ax2, f"tile edges: {ln:.0f} px and {lf:.0f} px\n"
                   f"corner angles (dots): {an:.0f}$^\\circ$ and {af:.0f}$^\\circ$\n"
                   f"largest bend of a line: {dev:.1e} px", loc=(0.02, 0.98))
-        ax2.set_title("its image: lines stay lines, the rest changes")
+        ax2.set_title("its image: lines stay lines")
         fig.suptitle("What survives a perspective projection")
     return fig
 
@@ -313,7 +313,7 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
     X = circle_points(radius=radius, n=int(n))
     rows, cols = IMAGE_SHAPE
     with style():
-        fig, axes = new_figure(1, len(views), width=FIG_WIDTH, height=2.93)
+        fig, axes = new_figure(1, len(views), width=FIG_WIDTH, height=3.5)
         axes = np.atleast_1d(axes)
         for ax, eye in zip(axes, views):
             cam = look_at_camera(eye)
@@ -327,10 +327,10 @@ def projected_circle_figure(views=CIRCLE_VIEWS, radius=0.8, n=24):
             centre_conic = _conic_center(C)
             ax.plot(*centre_img, "x", color="black", ms=8, mew=2, label="image of the centre")
             ax.plot(*centre_conic, "+", color=COLORS["image"], ms=11, mew=2, label="centre of the ellipse")
-            ax.set_title(f"eye at ({eye[0]:g}, {eye[1]:g}, {eye[2]:g})", fontsize=10)
-            _text_box(ax, f"max distance to the\nfitted conic: {res:.0e} px", fontsize=9.5)
-        axes[0].legend(loc="lower left", fontsize=9.5, framealpha=0.95)
-        fig.suptitle("A circle photographed three times: always a conic, never with its centre in the middle")
+            ax.set_title(f"eye ({eye[0]:g}, {eye[1]:g}, {eye[2]:g})\nconic fit within {res:.0e} px", fontsize=9.5)
+        # Under the panels: inside one it would hide the points.
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=9.5)
+        fig.suptitle("A circle photographed three times")
     return fig
 
 
@@ -535,7 +535,7 @@ def chasles_figure(t_abcd=(0.3, 1.4, 2.6, 4.0), t_p=(5.2, 5.9, 2.0, 0.85), ellip
             ax.set_xticks([])
             ax.set_yticks([])
             ax.set_title(f"cross ratio of PA, PB, PC, PD = {tau:.6f}", fontsize=10)
-        fig.suptitle("Chasles: wherever P sits on the ellipse, the pencil has the same cross ratio")
+        fig.suptitle("Chasles: one cross ratio wherever P sits on the ellipse")
     return fig
 
 
@@ -613,7 +613,7 @@ def ground_plane_figure(n_frames=30, height=0.4):
     frames = np.arange(len(p))
     with style():
         fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.73, width_ratios=[1.45, 1])
-        image_axes(ax1, cols, rows, title=f"frame 1 of {len(p)} (detail of the {cols} x {rows} image)")
+        image_axes(ax1, cols, rows, title=f"frame 1 of {len(p)} (a detail)")
         q = p[0]
         for k in (1, 2, 3, 4):  # the pencil from G1 through the floor points
             ext = q[0] + 1.15 * (q[k] - q[0])
@@ -722,17 +722,16 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
     accepted = np.abs(tau - tau0) <= rtol * abs(tau0)
     kinds = kind[rest]
     with style():
-        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=3.47, width_ratios=[1.25, 1])
+        fig, (ax1, ax2) = new_figure(1, 2, width=FIG_WIDTH, height=4.3, width_ratios=[1.25, 1])
         ax1.plot(*pts[rest][~accepted].T, "o", color="#BBBBBB", ms=4, label="rejected")
         ax1.plot(*pts[rest][accepted].T, "o", color=COLORS["camera"], ms=5, label="same cross ratio")
         ax1.plot(*np.array([A, B, C, D]).T, "s", color="black", ms=7, label="hypothesis A, B, C, D")
         ax1.set_aspect("equal")
-        ax1.legend(loc="lower right", fontsize=9.5, framealpha=0.95)
         hits = int(np.sum(accepted & (kinds == "target")))
         false = int(np.sum(accepted & (kinds != "target")))
-        _text_box(ax1, f"accepted {hits} of {int(np.sum(kinds == 'target'))} target points\n"
-                  f"and {false} of {int(np.sum(kinds != 'target'))} others", fontsize=9)
-        label(ax1, "x", "y", "edge points")
+        label(ax1, "x", "y", f"edge points: {hits} of {int(np.sum(kinds == 'target'))} on the ellipse\n"
+              f"and {false} of {int(np.sum(kinds != 'target'))} others accepted")
+        ax1.title.set_fontsize(10.5)
         # Zoom on the reference value, where the test is decided; the rest is counted, not drawn.
         lo, hi = tau0 - 0.8, tau0 + 0.8
         inside = (tau >= lo) & (tau <= hi)
@@ -744,11 +743,16 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
         ax2.axvspan(tau0 * (1 - rtol), tau0 * (1 + rtol), color=COLORS["camera"], alpha=0.12, lw=0,
                     label=f"accepted ($\\pm${100 * rtol:g} %)")
         ax2.set_xlim(lo, hi)
-        ax2.legend(fontsize=9.5, loc="upper left")
-        _text_box(ax2, f"reference {tau0:.3f}\n{int(np.sum(~inside))} points outside this range",
-                  loc=(0.62, 0.98), fontsize=9.5)
-        label(ax2, "cross ratio of PA, PB, PC, PD", "number of edge points", "One value for the ellipse")
-        fig.suptitle("Ellipse detection: points of the same ellipse share the cross ratio of A, B, C, D")
+        label(ax2, "cross ratio of PA, PB, PC, PD", "number of edge points",
+              f"reference {tau0:.3f}\n({int(np.sum(~inside))} points off this range)")
+        ax2.title.set_fontsize(10.5)
+        # One legend under both panels: inside either it would cover points.
+        handles, labels = [], []
+        for a in (ax1, ax2):
+            h, lab = a.get_legend_handles_labels()
+            handles, labels = handles + h, labels + lab
+        fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=9.5, columnspacing=1.0)
+        fig.suptitle("Ellipse detection by the cross ratio of A, B, C, D")
     return fig
 
 
@@ -759,7 +763,7 @@ def ellipse_detection_figure(seed=7, noise=0.005, rtol=0.05):
 CROSS_RATIO_POINTS = (-1.2, -0.3, 0.5, 1.6)
 
 
-def cross_ratio_views(n_frames=24, t=CROSS_RATIO_POINTS):
+def cross_ratio_views(n_frames=48, t=CROSS_RATIO_POINTS):
     """Four floor points on a line photographed by a camera that circles and climbs around them.
 
     Returns
@@ -786,7 +790,7 @@ def cross_ratio_views(n_frames=24, t=CROSS_RATIO_POINTS):
             "true": float(inv.cross_ratio(*X))}
 
 
-def cross_ratio_animation(n_frames=24, t=CROSS_RATIO_POINTS):
+def cross_ratio_animation(n_frames=48, t=CROSS_RATIO_POINTS):
     """A cross ratio that stays put while the camera moves (data of :func:`cross_ratio_views`).
 
     Left: the image of the four collinear floor points A, B, C, D as the camera circles and climbs; their

@@ -481,7 +481,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
         ax = axes[2]
         for k, ls in zip(range(3), ("-", "--", ":")):
             ax.plot(np.degrees(phi_grid), sv[:, k], color="black" if k < 2 else COLORS["error"], ls=ls,
-                    lw=1.6 if k < 2 else 2.4, label=f"singular value {k + 1}")
+                    lw=1.6 if k < 2 else 2.4, label=f"$\\sigma_{k + 1}$")
         det = [abs(np.linalg.det(rot.euler_angular_velocity_jacobian(omega, p, kappa))) for p in phi_grid]
         ax.plot(np.degrees(phi_grid), det, color=COLORS["guide"], lw=6, alpha=0.3,
                 label="$|\\det J| = |\\cos\\phi|$")
@@ -490,7 +490,7 @@ def gimbal_lock_figure(omega=np.radians(20.0), kappa=np.radians(30.0), phis=(np.
         ax.set_ylim(-0.05, 2.3)
         ax.set_yticks([0.0, 0.5, 1.0, 1.5])
         ax.legend(fontsize=9.5, loc="upper center", ncol=2)
-        label(ax, "$\\phi$ (degrees)", "singular values of $J$", "The Euler map loses a direction")
+        label(ax, "$\\phi$ (degrees)", "singular values of $J$", "One direction is lost")
         fig.suptitle("Gimbal lock: the optical axis under a change of $\\omega$ or of $\\kappa$ alone")
     return fig
 
@@ -593,14 +593,14 @@ def interpolation_figure(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=4
         axr.set_ylim(0, 1.15 * max(d["speed_euler"].max(), d["speed_slerp"].max()))
         axr.legend(loc="lower center", fontsize=9)
         label(axr, "t", "angular speed (rad per unit t)", "Rotation speed along the way")
-        fig.suptitle("Interpolating between two orientations: quaternion slerp vs Euler angles")
+        fig.suptitle("Two orientations joined by slerp and by Euler angles")
     return fig
 
 
 # ----------------------------------------------------------------------------- animations
 
 
-#: Euler angles (radians) of :func:`gimbal_lock_animation`: phi = 90 deg puts z'' on the first turn's axis.
+#: Euler angles (radians) of :func:`gimbal_lock_animation`: phi = 90 deg carries the first turn's axis onto z.
 GIMBAL_ANGLES = (np.radians(40.0), np.pi / 2, np.radians(60.0))
 
 
@@ -613,15 +613,16 @@ def _frame_axes3d(ax, title):
     ax.set_title(title, fontsize=11)
 
 
-def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GIMBAL_ANGLES[2], steps=8):
-    """An Euler sequence turning axis by axis, x, then y', then z'' (moving axes), into gimbal lock.
+def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GIMBAL_ANGLES[2], steps=16):
+    """The book's R = Rx(omega) Ry(phi) Rz(kappa) built turn by turn, into gimbal lock.
 
-    One frame is turned by `omega` about x, `phi` about its once-turned y' and `kappa` about its
-    twice-turned z'' (:func:`euler_frames` with ``moving_axes=True``), `steps` frames a turn. The object
-    frame is grey, the turned frame coloured (x red, y green, z blue), the axis of the current turn a thick
-    black line and the axis of the first turn (object x) a dashed grey line. The title reads the angle
-    between the first and the third turn's axes: with ``phi = 90 deg`` it falls to 0 as y' turns, and the
-    third turn spins the frame about the axis of the first: the angles have lost a direction.
+    R is the sequence of turns about the fixed axes x, then y, then z (:func:`euler_frames` with
+    ``moving_axes=False``, whose last frame is the rows of R), `steps` frames a turn. The object frame is grey,
+    the turned frame coloured (x red, y green, z blue), the axis of the current turn a thick black line, and
+    the axis of the first turn as the later turns have carried it a dashed grey line. The title reads the angle
+    between that carried axis and the axis of the third turn, the fixed z: with ``phi = 90 deg`` the second
+    turn brings it down onto z, and the third turn spins the frame about the same line as the first did: the
+    angles have lost a direction.
 
     Returns
     -------
@@ -633,9 +634,9 @@ def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GI
     steps = int(steps)
     if steps < 1:
         raise ValueError(f"steps must be a positive integer, got {steps!r}")
-    names = ("$x$ by $\\omega$", "$y'$ by $\\phi$", "$z''$ by $\\kappa$")
+    names = ("fixed $x$ by $\\omega$", "fixed $y$ by $\\phi$", "fixed $z$ by $\\kappa$")
     with style():
-        fig, ax2d = new_figure(width=5.6, height=4.6)
+        fig, ax2d = new_figure(width=5.0, height=4.2)
         ax = _replace_with_3d(fig, ax2d)
 
     def update(k):
@@ -643,15 +644,15 @@ def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GI
         done = [1.0 if i + 1 < turn else (((k - 1) % steps + 1) / steps if i + 1 == turn else 0.0)
                 for i in range(3)]
         partial = [a * t for a, t in zip(angles, done)]
-        frames, turn_axes = euler_frames(*partial, moving_axes=True)
+        frames, turn_axes = euler_frames(*partial, moving_axes=False)
         B = frames[3]
         ax.cla()
         deg = [np.degrees(a) for a in partial]
         state = (f"$\\omega$ = {deg[0]:.0f}°, $\\phi$ = {deg[1]:.0f}°, $\\kappa$ = {deg[2]:.0f}°")
-        # The axis the third turn would use now: the frame's own z after the first two turns.
-        z2 = rot.axis_angle_to_matrix(turn_axes[1], partial[1]) @ rot.axis_angle_to_matrix(
-            np.eye(3)[0], partial[0]) @ np.eye(3)[2]
-        gap = np.degrees(np.arccos(np.clip(abs(z2 @ np.eye(3)[0]), 0.0, 1.0)))
+        # The first turn's axis, carried by the later turns (about fixed axes, each turn moves what came before).
+        carried = rot.axis_angle_to_matrix(turn_axes[2], partial[2]) @ rot.axis_angle_to_matrix(
+            turn_axes[1], partial[1]) @ turn_axes[0]
+        gap = np.degrees(np.arccos(np.clip(abs(carried @ turn_axes[2]), 0.0, 1.0)))
         step = "start" if turn == 0 else f"turn {turn}: about {names[turn - 1]}"
         with style():
             _frame_axes3d(ax, f"{step}\n{state}\nangle between the axes of turns 1 and 3: {gap:.0f}°")
@@ -660,22 +661,21 @@ def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GI
                 e = np.eye(3)[i]
                 _arrow3d(ax, e, COLORS["guide"], 1.0, length=1.3)
                 ax.text(*(1.45 * e), name, color=COLORS["guide"], fontsize=11, ha="center", va="center")
-            ax.plot(*np.array([-1.3 * np.eye(3)[0], 1.3 * np.eye(3)[0]]).T, color=COLORS["guide"], lw=1.4,
-                    ls="--")
+            ax.plot(*np.array([-1.3 * carried, 1.3 * carried]).T, color=COLORS["guide"], lw=1.4, ls="--")
             if turn:
                 axis = turn_axes[turn - 1]
                 ax.plot(*np.array([-1.25 * axis, 1.25 * axis]).T, color="black", lw=3.0)
             for i, name in enumerate("xyz"):
                 _arrow3d(ax, B[:, i], AXIS_COLORS[i], 2.6)
-                ax.text(*(1.15 * B[:, i]), f"${name}{_PRIMES[min(max(turn, 1), 3) - (1 if turn == 0 else 0)]}$",
-                        color=AXIS_COLORS[i], fontsize=13, ha="center", va="center", fontweight="bold")
+                ax.text(*(1.15 * B[:, i]), f"${name}_c$", color=AXIS_COLORS[i], fontsize=13, ha="center",
+                        va="center", fontweight="bold")
         make_accessible(fig)  # the texts are new in every frame: give them the book's contrast
         return []
 
-    return new_animation(fig, update, 3 * steps + 1, interval=250)
+    return new_animation(fig, update, 3 * steps + 1, interval=160)
 
 
-def slerp_animation(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=21):
+def slerp_animation(e0=INTERPOLATION_ENDS[0], e1=INTERPOLATION_ENDS[1], n=49):
     """Slerp against Euler-angle interpolation in motion: two frames travel between the same orientations.
 
     Left: the frame along quaternion slerp; right: along straight-line interpolation of the Euler angles
@@ -805,7 +805,7 @@ def rodrigues_derivation_figure(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v
                      ha="right", va="center")
         top.plot(0, 0, "o", color="black", ms=5)
         top.set_xlim(-1.55 * r, 1.3 * r)
-        top.set_ylim(-1.35 * r, 1.25 * r)
+        top.set_ylim(-2.05 * r, 1.25 * r)  # room under the circle for the legend
         top.set_aspect("equal")
         top.set_xticks([]), top.set_yticks([])
         top.legend(loc="lower left")
