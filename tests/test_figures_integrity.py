@@ -17,7 +17,7 @@ from matplotlib.lines import Line2D
 from matplotlib.text import Text
 
 from camtheory.figures import _style
-from test_figures_legibility import FIGURES, RENDERED
+from test_figures_legibility import FIGURES, RENDERED, drawn  # noqa: F401 (drawn is a fixture)
 
 
 @contextlib.contextmanager
@@ -101,18 +101,6 @@ def test_the_style_never_thins_a_marker_only_series():
     assert dropped_points(fig) == []
     lines = {ln.get_label(): ln for ln in ax.lines}
     assert lines["line b"].get_markevery() is not None  # a drawn line may still carry a marker every few points
-
-
-@pytest.fixture(scope="module")
-def drawn():
-    cache = {}
-
-    def draw(fn):
-        if fn not in cache:
-            cache[fn] = fn()
-        return cache[fn]
-
-    return draw
 
 
 @pytest.mark.parametrize("fn", FIGURES)
