@@ -4,7 +4,7 @@ author: camtheory
 copyright: "2026"
 logo: ""
 only_build_toc_files: true
-exclude_patterns: [_build, .venv, book/_generated, book/_ext, .pytest_cache, .hypothesis, scripts, "**/.pytest_cache", "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, exercises, tests, benchmarks]
+exclude_patterns: [_build, .venv, book/_generated, book/_notebooks, book/_ext, .pytest_cache, .hypothesis, scripts, "**/.pytest_cache", "**.ipynb_checkpoints", README.md, CONTRIBUTING.md, exercises, tests, benchmarks]
 
 execute:
   # Every page runs fresh on every clean build: a cell that raises fails the build (with -W).
@@ -29,12 +29,15 @@ html:
   use_issues_button: false
   use_edit_page_button: false
   home_page_in_navbar: true
+  # A favicon of the book's own (served from _static), so no browser asks for /favicon.ico and gets a 404.
+  favicon: book/_static/favicon.svg
 
 sphinx:
   local_extensions:
     camtheory_sphinx: book/_ext
     interactive_views: book/_ext
     equation_numbers: book/_ext
+    chapter_notebooks: book/_ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

@@ -57,6 +57,11 @@ What each page must satisfy (any failure makes the exit status 1)
     * ``motion`` (WCAG 2.2.2): a matplotlib animation player (``div.animation``) does not play by itself,
       has pause, next-frame and previous-frame buttons and alt text on its frames; no video plays by itself
       without controls; nothing else moves for more than 5 s (CSS or Web animations);
+    * ``width``: at the window widths of :data:`NARROW_VIEWPORTS` (a phone, 390 px, and the book's column,
+      688 px) the page does not scroll sideways, and nothing in the article reaches past its right edge
+      unless a box on the way scrolls or clips it (a wide equation or output scrolls inside its box);
+    * ``favicon``: the page names an icon (``<link rel="icon">``) that loads, so no browser falls back to
+      asking for ``/favicon.ico`` (a 404);
     * ``link``: every link to a local file resolves, and its ``#anchor`` exists on the target page;
     * ``size``: the page's transfer size stays under ``--max-page-mb``.
 
@@ -111,6 +116,8 @@ HELPER_PAGES = frozenset({"genindex.html", "search.html", "py-modindex.html", "_
 SOURCE_DIR = "_modules"
 INTERACTIVE_DIR = "interactive"
 VIEWPORT = {"width": 1280, "height": 900}
+#: Window widths at which wide content must wrap or scroll inside its box (check ``width``).
+NARROW_VIEWPORTS = (390, 688)
 
 #: An image sample counts as transparent below this alpha (0-255), and as ink at or above INK_ALPHA.
 OPAQUE_ALPHA = 250
@@ -290,8 +297,8 @@ def local_target(url, origin, html_dir):
 def download_problem(path):
     """Why a linked download is not what a reader expects, or None.
 
-    A ``.ipynb`` link must give a notebook (nbformat 4 JSON with a list of cells, naming its exercise in
-    ``metadata.camtheory``); a ``.zip`` must be a readable archive holding a README.md and a notebook.
+    A ``.ipynb`` link must give a notebook (nbformat 4 JSON with a list of cells, naming its exercise or its
+    chapter in ``metadata.camtheory``); a ``.zip`` must be a readable archive holding a README.md and a notebook.
     """
     path = Path(path)
     if path.suffix == ".ipynb":
@@ -301,8 +308,9 @@ def download_problem(path):
             return f"not a notebook ({type(exc).__name__})"
         if not isinstance(nb, dict) or nb.get("nbformat") != 4 or not isinstance(nb.get("cells"), list):
             return "not an nbformat 4 notebook with a list of cells"
-        if not nb["cells"] or not isinstance(nb.get("metadata", {}).get("camtheory", {}).get("exercise"), str):
-            return "a notebook without cells or without the exercise it belongs to"
+        meta = nb.get("metadata", {}).get("camtheory", {})
+        if not nb["cells"] or not any(isinstance(meta.get(key), str) for key in ("exercise", "chapter")):
+            return "a notebook without cells or without the exercise or chapter it belongs to"
         return None
     if path.suffix == ".zip":
         import zipfile
@@ -601,6 +609,41 @@ _JS_PAGE = r"""() => {
   const stderr = Array.from(document.querySelectorAll('.output.stderr, .output_stderr')).map(
     el => el.textContent.trim().split('\n')[0].slice(0, 160));
   return {images, links, ids, iframes, stderr};
+}"""
+
+# Content that sticks out of the article at the current window width: an element whose right edge passes the
+# article's (or the window's) with no ancestor inside the article that scrolls or clips it sideways.
+_JS_WIDTH = r"""() => {
+  const vw = document.documentElement.clientWidth;
+  const article = document.querySelector('.bd-article') || document.querySelector('main') || document.body;
+  const edge = Math.min(article.getBoundingClientRect().right, vw) + 1;
+  const contained = el => {
+    for (let a = el.parentElement; a && a !== article.parentElement; a = a.parentElement) {
+      const ox = getComputedStyle(a).overflowX;
+      if (['auto', 'scroll', 'hidden', 'clip'].includes(ox)) return true;
+    }
+    return false;
+  };
+  const describe = el => el.tagName.toLowerCase() + (el.id ? '#' + el.id : '') +
+    (el.classList.length ? '.' + Array.from(el.classList).slice(0, 2).join('.') : '');
+  const offenders = [];
+  for (const el of article.querySelectorAll('*')) {
+    const r = el.getBoundingClientRect();
+    if (r.width === 0 || r.height === 0 || r.right <= edge) continue;
+    if (getComputedStyle(el).position === 'fixed' || contained(el)) continue;
+    // Report the outermost offender only.
+    if (offenders.some(o => o.el.contains(el))) continue;
+    offenders.push({el, what: describe(el), right: Math.round(r.right)});
+  }
+  return {viewport: vw, scroll_width: document.documentElement.scrollWidth, edge: Math.round(edge),
+          offenders: offenders.slice(0, 5).map(o => ({what: o.what, right: o.right})), count: offenders.length};
+}"""
+
+_JS_FAVICON = r"""async () => {
+  const link = document.querySelector('link[rel~="icon"]');
+  if (!link) return null;
+  try { return {href: link.href, status: (await fetch(link.href)).status}; }
+  catch (e) { return {href: link.href, status: 0}; }
 }"""
 
 # Samples a content image's pixels (scaled down, every k-th pixel) and the backdrop colour the CSS
@@ -1052,6 +1095,8 @@ class BookChecker:
         self._check_axe(page, result, "light")
         self._check_keyboard(page, result, "light")
         self._check_motion(page, result)
+        self._check_width(page, result)
+        self._check_favicon(page, result)
         page.evaluate("() => window.scrollTo(0, 0)")
         name = screenshot_name(rel)
         result.height_px = page.evaluate("() => document.documentElement.scrollHeight")
@@ -1207,6 +1252,31 @@ class BookChecker:
         for item in info["moving"]:
             result.fail("motion", f"{item['target']} moves by itself for more than 5 s "
                                   f"(a CSS or Web animation, {item['iterations']} iterations of {item['duration']} ms)")
+
+    def _check_favicon(self, page, result):
+        icon = page.evaluate(_JS_FAVICON)
+        if icon is None:
+            result.fail("favicon", "the page names no icon (<link rel=\"icon\">): browsers ask for /favicon.ico")
+        elif icon["status"] != 200:
+            result.fail("favicon", f"the page's icon {icon['href']} answers HTTP {icon['status']}")
+
+    def _check_width(self, page, result):
+        """At narrow windows, wide content scrolls or wraps inside its box and the page never scrolls sideways."""
+        try:
+            for width in NARROW_VIEWPORTS:
+                page.set_viewport_size({"width": width, "height": VIEWPORT["height"]})
+                page.wait_for_timeout(150)  # the theme's layout settles on resize
+                info = page.evaluate(_JS_WIDTH)
+                if info["scroll_width"] > info["viewport"] + 1:
+                    result.fail("width", f"at {width} px the page scrolls sideways "
+                                         f"({info['scroll_width']} px wide for a {info['viewport']} px window)")
+                if info["count"]:
+                    names = ", ".join(f"{o['what']} (to {o['right']} px)" for o in info["offenders"])
+                    result.fail("width", f"at {width} px {info['count']} element(s) reach past the article's "
+                                         f"edge at {info['edge']} px without a box that scrolls them: {names}")
+        finally:
+            page.set_viewport_size(VIEWPORT)
+            page.wait_for_timeout(150)
 
     def _check_images(self, images, result):
         result.images = len(images)

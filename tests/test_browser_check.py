@@ -263,13 +263,14 @@ needs_chromium = pytest.mark.skipif(not Path(bc.CHROMIUM).is_file(), reason="nee
 
 PAGES = ["good.html", "bad_math.html", "bad_image.html", "bad_link.html", "bad_console.html",
          "bad_offline.html", "bad_view.html", "bad_dark.html", "bad_size.html", "orphan.html",
-         "bad_axe.html", "bad_keyboard.html", "bad_motion.html", "bad_speech.html", "bad_alt.html", "bad_mml.html"]
+         "bad_axe.html", "bad_keyboard.html", "bad_motion.html", "bad_speech.html", "bad_alt.html", "bad_mml.html",
+         "bad_wide.html", "bad_favicon.html"]
 #: The interactive views of the synthetic book, each also opened on its own after the pages.
 VIEWS = ["interactive/blank.html", "interactive/drawn.html", "interactive/phones_home.html",
          "interactive/unused.html"]
 
 _HEAD = """<!doctype html><html lang="en" data-theme="light"><head><meta charset="utf-8"><title>{title}</title>
-<style>
+{icon}<style>
   html[data-theme="dark"] body {{ background: #121212; color: #eee; }}
   html[data-theme="dark"] a {{ color: #8ab4f8; }}
   html[data-theme="dark"] .backdrop img {{ background: #fff; }}
@@ -319,6 +320,8 @@ def make_site(root):
     (root / "_static").mkdir(parents=True)
     (root / "_static" / "mathjax").symlink_to(MATHJAX, target_is_directory=True)
     write(root / "_static" / "notes.txt", "plain file")
+    write(root / "_static" / "favicon.svg", '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 2 2">'
+                                            '<rect width="2" height="2"/></svg>')
     (root / "_images").mkdir()
     (root / "_images" / "opaque.png").write_bytes(png_bytes(ink_image(opaque=True)))
     (root / "_images" / "transparent.png").write_bytes(png_bytes(ink_image(opaque=False)))
@@ -337,7 +340,9 @@ icon.href = 'https://example.invalid/favicon-16x16.png'; document.head.appendChi
         # MathJax only where there is math, as Sphinx does: it is the heaviest file of a page.
         speech = "false" if name == "bad_speech.html" else "true"
         mathjax = _MATHJAX.format(speech=speech) if 'class="math' in body else ""
-        write(root / name, _HEAD.format(title=name, nav=nav, mathjax=mathjax) + body + "\n</main></body></html>")
+        icon = "" if name == "bad_favicon.html" else '<link rel="icon" href="_static/favicon.svg">\n'
+        write(root / name, _HEAD.format(title=name, nav=nav, mathjax=mathjax, icon=icon) + body
+              + "\n</main></body></html>")
 
     figure = ('<figure class="backdrop" id="fig-{id}"><img src="_images/{src}" alt="{alt}">'
               '<figcaption><p><span class="caption-number">Fig. 1 </span><span class="caption-text">{cap}'
@@ -355,6 +360,8 @@ icon.href = 'https://example.invalid/favicon-16x16.png'; document.head.appendChi
 <iframe src="interactive/phones_home.html" width="220" height="170" title="Another blue rectangle"
   loading="lazy" aria-describedby="fig-opaque" tabindex="-1"></iframe>
 {animation(autoplay=False)}
+<div style="overflow-x: auto" tabindex="0" role="region" aria-label="A wide row"><div style="width: 1400px">A row
+  wider than any window, scrolled inside its box.</div></div>
 <p><a href="#equation-col">eq. 1</a>, <a href="bad_link.html#kept">kept</a>, <a href="good.html#top">top</a>,
 <a href="_static/notes.txt">notes</a>, <a href="./">home</a>, <a href="https://example.org/">outside</a>.</p>""")
     page("bad_math.html", '<p id="p1">Undefined <span class="math notranslate nohighlight">'
@@ -394,6 +401,9 @@ icon.href = 'https://example.invalid/favicon-16x16.png'; document.head.appendChi
     (root / "_static" / "big.bin").write_bytes(b"\0" * (2 * 2**20))
     page("bad_size.html", "<p>Heavy.</p><script>fetch('_static/big.bin').then(r => r.arrayBuffer());</script>")
     page("orphan.html", "<p>Nobody links here.</p>")
+    page("bad_favicon.html", "<p>No icon of its own.</p>")
+    page("bad_wide.html", '<p>Fits.</p><div style="width: 560px">A block 560 px wide: it fits a 688 px window and '
+                          'sticks out of a 390 px one, with no box that scrolls it.</div>')
 
 
 @pytest.fixture(scope="module")
@@ -477,6 +487,8 @@ def test_transfer_size_counts_every_response_body(site_report):
     ("bad_speech.html", {"math-speech"}),
     ("bad_alt.html", {"alt"}),
     ("bad_mml.html", {"math-speech"}),
+    ("bad_wide.html", {"width"}),
+    ("bad_favicon.html", {"favicon"}),
     # Each view opened on its own: the one that names an icon on another host fails, a blank one draws nothing.
     ("interactive/phones_home.html", {"offline"}),
     ("interactive/blank.html", {"view"}),
@@ -513,6 +525,7 @@ def test_problem_messages_say_what_is_wrong(site_report):
         "https://example.invalid/remote.png", "wss://example.invalid/socket"]
     assert {r["page"] for r in report["external_requests"]} - {"interactive/phones_home.html"} == {"bad_offline.html"}
     assert "example.invalid/favicon-16x16.png" in messages["interactive/phones_home.html"]
+    assert "at 390 px 1 element(s) reach past" in messages["bad_wide.html"] and "at 688 px" not in messages["bad_wide.html"]
 
 
 @needs_chromium

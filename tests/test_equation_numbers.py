@@ -1,4 +1,4 @@
-"""One equation numbering (issue 14): the notes' equations carry the notes' numbers, the book's own are (chapter.k)."""
+"""One equation numbering (issue 25): every equation of a chapter is (chapter.k), the notes' ones included."""
 
 import importlib.util
 import re
@@ -15,18 +15,18 @@ def _ext():
     return module
 
 
-def test_notes_equations_get_the_notes_numbers_and_the_rest_count_by_chapter():
+def test_every_equation_of_a_chapter_counts_in_one_sequence():
     ext = _ext()
     sphinx = {"equation-eq-weak-uv": (4, 1), "equation-eq-11": (4, 2), "equation-eq-12": (4, 3),
               "equation-eq-orth-uv": (4, 4), "equation-eq-scaled-orth": (4, 5)}
-    assert ext.notes_numbering(sphinx) == {"equation-eq-weak-uv": (4, 1), "equation-eq-11": (11,),
-                                           "equation-eq-12": (12,), "equation-eq-orth-uv": (4, 2),
-                                           "equation-eq-scaled-orth": (4, 3)}
+    assert ext.book_numbering(sphinx) == {"equation-eq-weak-uv": (4, 1), "equation-eq-11": (4, 2),
+                                          "equation-eq-12": (4, 3), "equation-eq-orth-uv": (4, 4),
+                                          "equation-eq-scaled-orth": (4, 5)}
 
 
-def test_a_page_outside_the_chapters_numbers_by_its_initial_never_like_the_notes():
+def test_a_page_outside_the_chapters_numbers_by_its_initial():
     ext = _ext()
-    assert ext.notes_numbering({"equation-eq-opengl": (1,), "equation-x": (2,)}, "book/conventions") == {
+    assert ext.book_numbering({"equation-eq-opengl": (1,), "equation-x": (2,)}, "book/conventions") == {
         "equation-eq-opengl": ("C", 1), "equation-x": ("C", 2)}
 
 
@@ -41,3 +41,17 @@ def test_every_numbered_equation_of_the_notes_is_labelled_once_in_the_book():
     notes = [int(m.group(1)) for m in map(re.compile(r"^eq-(\d+)$").match, labels) if m]
     assert sorted(notes) == list(range(1, 18)), "each of the notes' eqs. 1-17 needs exactly one label eq-N"
     assert len(labels) == len(set(labels)), "an equation label is used twice"
+
+
+def test_chapters_name_no_equation_by_the_notes_number():
+    # "eq. 17" or "equation 13 of the notes" in a chapter would be a second numbering; {eq}`eq-17` shows the book's.
+    pattern = re.compile(r"\b(eqs?\.|equations?)\s+\d+\b", re.IGNORECASE)
+    found = [(p.name, m.group(0)) for p in sorted((ROOT / "book").glob("0*.md"))
+             for m in pattern.finditer(p.read_text(encoding="utf-8"))]
+    assert found == []
+
+
+def test_the_ledger_page_maps_the_notes_numbers_to_the_books():
+    page = (ROOT / "book" / "ledger.md").read_text(encoding="utf-8")
+    for n in range(1, 18):
+        assert f"| {n} | {{eq}}`eq-{n}` |" in page

@@ -1,21 +1,21 @@
-"""One equation numbering: the notes' own numbers on the notes' equations (issue 14, item 7).
+"""One equation numbering: every displayed equation of a chapter is (chapter.k) (issue 25, item 2).
 
-An equation labelled ``eq-N`` (N a whole number) is equation N of the source notes; it is shown, and referred
-to by ``{eq}``, as ``(N)``, the number the captions and the text use ("eq. 17"). Every other numbered equation
-is the book's own and is numbered ``(chapter.k)``, k counting only the book's own equations of that chapter, so
-the two kinds never share a number (on a page outside the chapters, such as the conventions, the page's initial
-stands for the chapter: (C.1)). Sphinx numbers displayed math like figures (``math_numfig``), in
-``env.toc_fignumbers``, when it emits ``env-get-updated`` (the toctree collector's handler); the numbers are
-rewritten by a later handler of that event, and both the equation's label and every reference to it are read
-from that table when the pages are written.
+The book numbers its equations by chapter, (4.1), (4.2), ..., counting every numbered display of the chapter in
+order, whatever its label; on a page outside the chapters, such as the conventions, the page's initial stands for
+the chapter: (C.1). The equations that are equations of the source notes keep labels ``eq-N`` (N the notes'
+number), so that the errata and the ledger can name them; the ledger page lists which book number each has.
+Sphinx numbers displayed math like figures (``math_numfig``), in ``env.toc_fignumbers``, when it emits
+``env-get-updated`` (the toctree collector's handler); the numbers are rewritten by a later handler of that event,
+and both the equation's label and every reference to it are read from that table when the pages are written.
 """
 
 import re
 
+#: Labels of the notes' own equations: ``eq-N`` is equation N of the source notes.
 NOTES_LABEL = re.compile(r"^equation-eq-(\d+)$")
 
 
-def notes_numbering(numbers, page="page"):
+def book_numbering(numbers, page="page"):
     """Renumber one page's displayed equations.
 
     Parameters
@@ -24,20 +24,16 @@ def notes_numbering(numbers, page="page"):
         Sphinx's numbers of the page's equations, node id -> (section numbers..., counter), in page order.
     page : str
         The page's name: on a page outside the numbered chapters its first letter, upper case, stands for the
-        chapter, so that its equations (C.1), (C.2), ... cannot be taken for the notes' (1), (2), ...
+        chapter, so that its equations read (C.1), (C.2), ...
 
     Returns
     -------
     dict of str to tuple
-        ``equation-eq-N`` -> (N,); any other id -> (chapter, k), k = 1, 2, ... over the page's other equations.
+        node id -> (chapter, k), k = 1, 2, ... over the page's equations, in order.
     """
     out, counter = {}, {}
     letter = (page.rsplit("/", 1)[-1].lstrip("0123456789_") or "x")[0].upper()
     for node_id, number in numbers.items():
-        m = NOTES_LABEL.match(node_id)
-        if m:
-            out[node_id] = (int(m.group(1)),)
-            continue
         chapter = tuple(number[:1]) if len(number) > 1 else (letter,)
         counter[chapter] = counter.get(chapter, 0) + 1
         out[node_id] = (*chapter, counter[chapter])
@@ -47,7 +43,7 @@ def notes_numbering(numbers, page="page"):
 def _renumber(app, env):
     for docname, figtypes in env.toc_fignumbers.items():
         if "displaymath" in figtypes:
-            figtypes["displaymath"] = notes_numbering(figtypes["displaymath"], docname)
+            figtypes["displaymath"] = book_numbering(figtypes["displaymath"], docname)
     return []  # no document needs re-reading
 
 

@@ -91,7 +91,7 @@ def error_field_figure(zbar=5.0, offset=(0.22, 0.12), n=9, size=1.6, tilt=0.8):
     pad = 0.08 * (hi - lo).max()
     with style():
         fig, axes = new_figure(1, 2, width=FIG_WIDTH, height=3.47)
-        for ax, d, e, name in ((axes[0], d_aff, e_aff, "affine, eq. 17"), (axes[1], d_para, e_para, "para-perspective")):
+        for ax, d, e, name in ((axes[0], d_aff, e_aff, "affine camera of the centroid"), (axes[1], d_para, e_para, "para-perspective")):
             q = ax.quiver(p[:, 0], p[:, 1], d[:, 0], d[:, 1], e, cmap=ERROR_CMAP, clim=(0, vmax), angles="xy",
                           scale_units="xy", scale=1.0 / gain, width=0.006)
             ax.plot(p[:, 0], p[:, 1], ".", color="black", ms=2)
@@ -150,7 +150,7 @@ def error_vs_distance_figure(offset=(0.15, 0.1), size=1.0):
     aff, para, fit = distance_errors(zbars, offset, size)
     with style():
         fig, ax = new_figure(height=4.2)
-        ax.loglog(zbars, aff, "o-", color=COLORS["affine"], ms=4, label="affine camera, eq. 17 (= weak perspective)")
+        ax.loglog(zbars, aff, "o-", color=COLORS["affine"], ms=4, label="affine camera of the centroid (= weak perspective)")
         ax.loglog(zbars, para, "s-", color=COLORS["para"], ms=4, label="para-perspective (first-order Taylor)")
         ax.loglog(zbars, fit, "^-", color=COLORS["object"], ms=4, label="least-squares affine fit")
         ax.loglog(zbars, aff[-1] * zbars[-1] / zbars, ":", color=COLORS["affine"], lw=1.2, label="slope -1")

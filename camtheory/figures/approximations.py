@@ -33,7 +33,7 @@ MODEL_STYLE = {
     "orthographic": (COLORS["orthographic"], "orthographic"),
     "scaled_orthographic": (COLORS["scaled"], "scaled orthographic"),
     "paraperspective": (COLORS["para"], "para-perspective"),
-    "affine": (COLORS["affine"], "affine (eq. 17)"),
+    "affine": (COLORS["affine"], "affine (centroid)"),
 }
 
 

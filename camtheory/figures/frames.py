@@ -232,7 +232,7 @@ def pixel_grid_figure(sx=4.0, sy=4.0, c0=6.5, r0=4.5, size=(12, 9), U=(0.55, 0.4
         ax.set_ylim(vrows[-1] + 0.25, vrows[0] - pad)  # v and r point down
         ax.set_aspect("equal")
         label(ax, "u (length units)", "v (length units)",
-              f"Eq. 4: $c = s_x u + c_0$, $r = s_y v + r_0$ with $s_x = {sx:g}$, $s_y = {sy:g}$ pixels per unit")
+              f"Pixels: $c = s_x u + c_0$, $r = s_y v + r_0$ with $s_x = {sx:g}$, $s_y = {sy:g}$ pixels per unit")
     return fig
 
 
@@ -260,7 +260,7 @@ def projection_chain_figure(camera=None, X=(0.6, 0.6, 0.6)):
         ("image frame", COLORS["image"], f"u = {U[0]:.4f}\nv = {U[1]:.4f}"),
         ("row-column frame", COLORS["pixel"], f"c = {p[0]:.1f}\nr = {p[1]:.1f}"),
     ]
-    steps = ["eq. 1\n$X_c = RX + T$", "eq. 3\n$u = f x_c / z_c$", "eq. 4\n$c = s_x u + c_0$"]
+    steps = ["pose\n$X_c = RX + T$", "pinhole\n$u = f x_c / z_c$", "pixels\n$c = s_x u + c_0$"]
     with style():
         fig, ax = new_figure(height=2.4)
         ax.set_axis_off()
