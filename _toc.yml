@@ -8,11 +8,18 @@ parts:
       - file: book/01_pinhole
       - file: book/02_frames
       - file: book/03_projection_matrix
+        sections:
+          - file: book/03_projection_matrix_geometry
       - file: book/04_approximations
       - file: book/05_affine
       - file: book/06_rotations
+        sections:
+          - file: book/06_rotations_axis_angle
+          - file: book/06_rotations_motion
       - file: book/07_invariants
       - file: book/08_images
+        sections:
+          - file: book/08_images_in_data
   - caption: Practice
     chapters:
       - file: book/exercises

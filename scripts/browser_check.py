@@ -635,8 +635,11 @@ _JS_WIDTH = r"""() => {
     if (offenders.some(o => o.el.contains(el))) continue;
     offenders.push({el, what: describe(el), right: Math.round(r.right)});
   }
+  const scrolled = Array.from(article.querySelectorAll('div.math')).filter(
+    el => el.getBoundingClientRect().width > 0 && el.scrollWidth > el.clientWidth + 1).map(el => el.scrollWidth);
   return {viewport: vw, scroll_width: document.documentElement.scrollWidth, edge: Math.round(edge),
-          offenders: offenders.slice(0, 5).map(o => ({what: o.what, right: o.right})), count: offenders.length};
+          offenders: offenders.slice(0, 5).map(o => ({what: o.what, right: o.right})), count: offenders.length,
+          scrolled_math: scrolled};
 }"""
 
 _JS_FAVICON = r"""async () => {
@@ -1270,6 +1273,10 @@ class BookChecker:
                 if info["scroll_width"] > info["viewport"] + 1:
                     result.fail("width", f"at {width} px the page scrolls sideways "
                                          f"({info['scroll_width']} px wide for a {info['viewport']} px window)")
+                if width == max(NARROW_VIEWPORTS) and info["scrolled_math"]:
+                    widest = max(info["scrolled_math"])
+                    result.warn("width", f"at {width} px {len(info['scrolled_math'])} equation(s) scroll inside their "
+                                         f"box (the widest is {widest} px)")
                 if info["count"]:
                     names = ", ".join(f"{o['what']} (to {o['right']} px)" for o in info["offenders"])
                     result.fail("width", f"at {width} px {info['count']} element(s) reach past the article's "

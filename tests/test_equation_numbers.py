@@ -24,6 +24,19 @@ def test_every_equation_of_a_chapter_counts_in_one_sequence():
                                           "equation-eq-scaled-orth": (4, 5)}
 
 
+def test_a_chapter_split_over_pages_numbers_on_in_reading_order():
+    ext = _ext()
+    secnumbers = {"book/06_rotations": {"": (6,)}, "book/06_rotations_axis_angle": {"": (6, 5)},
+                  "book/06_rotations_motion": {"": (6, 6)}, "book/notation": {}}
+    order = ext.reading_order(secnumbers, ["book/06_rotations_motion", "book/notation", "book/06_rotations",
+                                           "book/06_rotations_axis_angle"])
+    assert order == ["book/notation", "book/06_rotations", "book/06_rotations_axis_angle", "book/06_rotations_motion"]
+    counter = {}
+    first = ext.book_numbering({"equation-a": (6, 1), "equation-b": (6, 2)}, "book/06_rotations", counter)
+    second = ext.book_numbering({"equation-c": (6, 5, 1)}, "book/06_rotations_axis_angle", counter)
+    assert first == {"equation-a": (6, 1), "equation-b": (6, 2)} and second == {"equation-c": (6, 3)}
+
+
 def test_a_page_outside_the_chapters_numbers_by_its_initial():
     ext = _ext()
     assert ext.book_numbering({"equation-eq-opengl": (1,), "equation-x": (2,)}, "book/conventions") == {

@@ -618,6 +618,14 @@ def test_projective_geometry_check_catches_a_matrix_that_is_not_a_rotation(monke
         homogeneous.check_projective_geometry.__wrapped__()
 
 
+def test_a_long_display_puts_its_label_above_the_formula():
+    short = S.labelled_tex("rank", "5")
+    assert short == r"\text{rank:}\quad 5"
+    long_tex = sp.latex(sp.Matrix(3, 3, sp.symbols("a_1:10")) * sp.sin(sp.Symbol("omega")) ** 2)
+    assert S.labelled_tex("a label of some length, with words", long_tex).startswith(
+        r"\begin{gathered}\text{a label of some length, with words:}\\ ")
+
+
 def test_show_labels_and_refuses_an_empty_label(monkeypatch):
     shown = []
     monkeypatch.setattr("IPython.display.display", lambda obj: shown.append(obj))

@@ -15,7 +15,7 @@ CHAPTER = re.compile(r"^\d\d_[a-z_]+\.md$")
 #: Where the notebooks are written, relative to the book's source folder.
 OUT_DIR = "_notebooks"
 #: The line on each chapter page that offers its notebook (the chapter's stem in place of {stem}).
-DOWNLOAD_LINE = ("{{download}}`Download this chapter as a notebook <_notebooks/{stem}.ipynb>`: put it in the "
+DOWNLOAD_LINE = ("{{download}}`Download this page as a notebook <_notebooks/{stem}.ipynb>`: put it in the "
                  "`exercises` folder of a clone of the project and open it with `make lab`, whose environment has "
                  "every package it imports.")
 #: The first cell of every chapter notebook.

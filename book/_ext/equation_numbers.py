@@ -15,7 +15,7 @@ import re
 NOTES_LABEL = re.compile(r"^equation-eq-(\d+)$")
 
 
-def book_numbering(numbers, page="page"):
+def book_numbering(numbers, page="page", counter=None):
     """Renumber one page's displayed equations.
 
     Parameters
@@ -25,13 +25,18 @@ def book_numbering(numbers, page="page"):
     page : str
         The page's name: on a page outside the numbered chapters its first letter, upper case, stands for the
         chapter, so that its equations read (C.1), (C.2), ...
+    counter : dict, optional
+        The count so far of each chapter's equations, updated in place: a chapter split over several pages
+        (chapter 6) numbers on from its previous page when the pages are renumbered in reading order with one
+        counter. By default the page counts from 1.
 
     Returns
     -------
     dict of str to tuple
         node id -> (chapter, k), k = 1, 2, ... over the page's equations, in order.
     """
-    out, counter = {}, {}
+    out = {}
+    counter = {} if counter is None else counter
     letter = (page.rsplit("/", 1)[-1].lstrip("0123456789_") or "x")[0].upper()
     for node_id, number in numbers.items():
         chapter = tuple(number[:1]) if len(number) > 1 else (letter,)
@@ -40,10 +45,18 @@ def book_numbering(numbers, page="page"):
     return out
 
 
+def reading_order(secnumbers, docnames):
+    """`docnames` sorted as a reader meets them: by their section numbers (a chapter's pages in order), unnumbered
+    pages first, by name."""
+    return sorted(docnames, key=lambda doc: (tuple(secnumbers.get(doc, {}).get("", ())), doc))
+
+
 def _renumber(app, env):
-    for docname, figtypes in env.toc_fignumbers.items():
+    counter = {}
+    for docname in reading_order(env.toc_secnumbers, env.toc_fignumbers):
+        figtypes = env.toc_fignumbers[docname]
         if "displaymath" in figtypes:
-            figtypes["displaymath"] = book_numbering(figtypes["displaymath"], docname)
+            figtypes["displaymath"] = book_numbering(figtypes["displaymath"], docname, counter)
     return []  # no document needs re-reading
 
 

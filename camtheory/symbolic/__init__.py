@@ -132,4 +132,19 @@ def show(label, expr, order=None):
         raise ValueError(f"label must be a non-empty str, got {label!r}")
     tex = expr if isinstance(expr, str) else sp.latex(expr, order=order)
     safe = label.replace("\\", "").replace("{", "(").replace("}", ")").replace("_", " ").replace("$", "")
-    display(Math(rf"\text{{{safe}:}}\quad {tex}"))
+    display(Math(labelled_tex(safe, tex)))
+
+
+#: Above this many characters of label and (roughly) visible formula, :func:`show` puts the label on a line of its
+#: own above the formula, so that the display fits the book's 688-pixel column.
+ONE_LINE_CHARS = 70
+
+
+def labelled_tex(label, tex):
+    """The TeX of a labelled display: ``label: tex`` on one line, or the label above the formula when they are long."""
+    import re
+
+    visible = re.sub(r"\\[a-zA-Z]+|[{}^_&]|\\\\", "", tex)  # commands, braces and alignment take no width
+    if len(label) + len(visible) <= ONE_LINE_CHARS:
+        return rf"\text{{{label}:}}\quad {tex}"
+    return rf"\begin{{gathered}}\text{{{label}:}}\\ {tex}\end{{gathered}}"

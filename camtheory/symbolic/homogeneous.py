@@ -173,6 +173,7 @@ def check_homogeneous():
 # --- points at infinity, lines, the centre, rays and the hierarchy of cameras ---------
 
 __all__ += ["projective_geometry", "check_projective_geometry", "camera_hierarchy", "check_camera_hierarchy",
+            "hierarchy_jacobian", "null_directions",
             "HIERARCHY"]
 
 
@@ -481,7 +482,7 @@ EXPECTED_DOF = {"projective": (11, 11), "perspective": (10, 6), "affine": (8, 8)
 
 @lru_cache(maxsize=None)
 def check_camera_hierarchy():
-    """Prove the degrees of freedom of the hierarchy (:data:`EXPECTED_DOF`) and name every lost direction.
+    """Prove the degrees of freedom of the hierarchy (``EXPECTED_DOF``) and name every lost direction.
 
     The counts are ranks computed by :func:`camera_hierarchy`; this check
     compares them with the values the book states. For every model of

@@ -560,7 +560,7 @@ def center_no_check(correct):
 # Task 7: vanishing points
 # ---------------------------------------------------------------------------------------------
 
-INFINITY = Section("03_projection_matrix", "sec-points-at-infinity", "Points at infinity and vanishing points")
+INFINITY = Section("03_projection_matrix_geometry", "sec-points-at-infinity", "Points at infinity and vanishing points")
 
 
 def _vanishing(P, d):

@@ -35,8 +35,8 @@ ACTIVE = Section("06_rotations", "sec-active-passive", "Active and passive: two 
 EULER = Section("06_rotations", "sec-euler", "Euler angles")
 ORDER = Section("06_rotations", "sec-euler-order", "In which order, about which axes?")
 GIMBAL = Section("06_rotations", "sec-gimbal-lock", "Gimbal lock")
-RODRIGUES = Section("06_rotations", "sec-rodrigues", "Axis and angle: Rodrigues' formula")
-QUATERNIONS = Section("06_rotations", "sec-quaternions", "Quaternions")
+RODRIGUES = Section("06_rotations_axis_angle", "sec-rodrigues", "Axis and angle: Rodrigues' formula")
+QUATERNIONS = Section("06_rotations_axis_angle", "sec-quaternions", "Quaternions")
 
 #: The notes' (passive) quarter turns about x, y and z: Rx(pi/2), Ry(pi/2), Rz(pi/2), exactly.
 RX90, RY90, RZ90 = QUARTER_X.T, QUARTER_Y.T, QUARTER_Z.T

@@ -64,6 +64,7 @@ class BookClaim:
 
 
 P1, P2, P3, P4 = "book/01_pinhole.md", "book/02_frames.md", "book/03_projection_matrix.md", "book/04_approximations.md"
+P3G = "book/03_projection_matrix_geometry.md"
 P5, P6, P7, P8 = "book/05_affine.md", "book/06_rotations.md", "book/07_invariants.md", "book/08_images.md"
 
 BOOK_CLAIMS = (
@@ -83,29 +84,29 @@ BOOK_CLAIMS = (
     # --- chapter 3 -------------------------------------------------------------------------------------------
     BookClaim("det-wr", P3, "The left block is therefore invertible exactly when $f$, $s_x$ and $s_y$ are nonzero.",
               "quantifier", "checked", S + "homogeneous.check_homogeneous"),
-    BookClaim("columns-vanishing", P3, "the first three columns of\n$P$ are the vanishing points of the object's $x$, $y$ "
+    BookClaim("columns-vanishing", P3G, "the first three columns of\n$P$ are the vanishing points of the object's $x$, $y$ "
               "and $z$ axes", "identity", "checked", S + "homogeneous.check_projective_geometry"),
     BookClaim("interior-affine-map", P3, "moves every pixel\nby one and the same affine map of the image plane, "
               "$W' W^{-1}$", "quantifier", "corrected", T + "test_changing_interior_parameters_is_one_affine_map",
               was="never changes its shape as a perspective drawing"),
-    BookClaim("hierarchy-affine-8", P3, "the general non-perspective camera {eq}`eq-affine-map`: a $2 \\times 3$ block and "
+    BookClaim("hierarchy-affine-8", P3G, "the general non-perspective camera {eq}`eq-affine-map`: a $2 \\times 3$ block and "
               "a translation over\n  the last row $(0, 0, 0, 1)$, eight free numbers, **8**", "count", "corrected",
               S + "homogeneous.check_camera_hierarchy", was="- **affine** (eq. 17 of {doc}`05_affine`)"),
-    BookClaim("hierarchy-eq17-7", P3, "weak perspective is {eq}`eq-13` (the affine matrix\n{eq}`eq-17` of "
+    BookClaim("hierarchy-eq17-7", P3G, "weak perspective is {eq}`eq-13` (the affine matrix\n{eq}`eq-17` of "
               "{doc}`05_affine` is the same camera written about the centroid, so it has the same count)", "count",
               "corrected", T + "test_eq17_has_the_degrees_of_freedom_of_weak_perspective",
               was="its centre is at infinity.\n- **weak perspective** (eq. 13)"),
-    BookClaim("hierarchy-para", P3, "**para-perspective** ({doc}`04_approximations`): the eleven parameters of "
+    BookClaim("hierarchy-para", P3G, "**para-perspective** ({doc}`04_approximations`): the eleven parameters of "
               "perspective, three null directions,\n  **8**", "count", "corrected",
               S + "homogeneous.check_camera_hierarchy", was="- **orthographic** (eq. 15): **7** while"),
-    BookClaim("hierarchy-null-weak", P3, "three null directions ($f$ against $s_x, s_y$; $c_0$ against $t_x$; $r_0$\n  "
+    BookClaim("hierarchy-null-weak", P3G, "three null directions ($f$ against $s_x, s_y$; $c_0$ against $t_x$; $r_0$\n  "
               "against $t_y$", "count", "corrected", S + "homogeneous.check_camera_hierarchy",
               was="the directions in parameter space\nthat leave $P$ unchanged: scaling $f$ up and $s_x$, $s_y$ down "
                   "together, and (for weak perspective) scaling\n$f$ and $\\bar z_c$ together"),
-    BookClaim("hierarchy-calibrated-same", P3, "Calibrated, weak perspective and scaled\northographic are still one and "
+    BookClaim("hierarchy-calibrated-same", P3G, "Calibrated, weak perspective and scaled\northographic are still one and "
               "the same 6-parameter family", "count", "corrected", S + "homogeneous.check_camera_hierarchy",
               was="They differ once the interior parameters are known, which is the situation in which they are used."),
-    BookClaim("hierarchy-hz", P3, "orthographic 5 (a rotation and two offsets), scaled orthographic 6 (one scale more), "
+    BookClaim("hierarchy-hz", P3G, "orthographic 5 (a rotation and two offsets), scaled orthographic 6 (one scale more), "
               "weak perspective 7", "count", "checked", T + "test_hartley_zisserman_ladder_is_the_calibrated_counts"),
     # --- chapter 4 -------------------------------------------------------------------------------------------
     BookClaim("weak-error-exact", P4, "c - c_\\mathrm{weak} = -(c - c_0)\\,\\varepsilon \\qquad \\text{(exact)}",
@@ -145,7 +146,7 @@ BOOK_CLAIMS = (
               S + "rotations.check_rotations"),
     BookClaim("gimbal-same-matrix", P6, "Two different triples\nwith the same $\\omega - \\kappa$ give the same matrix",
               "quantifier", "checked", T + "test_gimbal_lock_depends_on_the_difference_at_plus_90_and_the_sum_at_minus_90"),
-    BookClaim("quaternion-exactly-unit", P6, "is a rotation exactly when $\\|q\\| = 1$", "quantifier", "checked",
+    BookClaim("quaternion-exactly-unit", "book/06_rotations_axis_angle.md", "is a rotation exactly when $\\|q\\| = 1$", "quantifier", "checked",
               S + "rotations.check_quaternion"),
     # --- chapter 7 -------------------------------------------------------------------------------------------
     BookClaim("cross-ratio-value", P7, "For points at $0, 1, 2, 3$, $\\tau = (2 \\cdot 2)/(1 \\cdot 3) = 4/3$", "count",
