@@ -140,3 +140,17 @@ def test_label_faces_the_viewer(scene):
     # Flat text facing a viewer on the -z side: all points in the plane z = 3.
     assert np.allclose(pts[:, 2], 3.0)
     pl.close()
+
+
+def test_scene_labels_draw_subscripts_and_theta(scene):
+    import pyvista as pv
+
+    plain, sub = scene._symbol_text("zc"), scene._symbol_text("z_c")
+    # The c of "z_c" is smaller and lower than the z: its glyphs reach below the baseline, where "zc" has none.
+    assert sub.bounds[2] < plain.bounds[2] - 0.1 and (sub.bounds[1] - sub.bounds[0]) < (plain.bounds[1] - plain.bounds[0])
+    # "z_c = f" keeps "= f" on the baseline, after the subscript.
+    eq = scene._symbol_text("z_c = f")
+    assert eq.bounds[1] > sub.bounds[1] + 0.5
+    theta = scene._symbol_text("theta")  # one glyph, not five letters
+    assert theta.n_points > 0 and (theta.bounds[1] - theta.bounds[0]) < 0.5 * (
+        pv.Text3D("theta", depth=0.0).bounds[1] - pv.Text3D("theta", depth=0.0).bounds[0])

@@ -170,7 +170,8 @@ def add_label(pl, text, position, height, color="black", offset=(0.0, 0.0, 0.0))
     pl : pyvista.Plotter
         Its camera must already be placed (:func:`set_view`).
     text : str
-        ASCII text (VTK's vector font has no subscripts: write ``"x_c"``).
+        ASCII text, with the book's symbols written as in TeX: ``"z_c"`` is drawn as z with a lowered, smaller c
+        (VTK's vector font has no subscripts of its own), and ``"theta"`` as the letter theta.
     position : array_like, shape (3,)
         Where the centre of the text's baseline goes.
     height : float
@@ -180,8 +181,8 @@ def add_label(pl, text, position, height, color="black", offset=(0.0, 0.0, 0.0))
     """
     height = as_scalar(height, "height", positive=True)
     position = as_array(position, "position", (3,), allow_batch=False) + as_array(offset, "offset", (3,), allow_batch=False)
-    mesh = pv.Text3D(str(text), depth=0.0)
-    # Text3D is one unit high (roughly) in the xy plane; scale it, centre it on its baseline.
+    mesh = _symbol_text(str(text))
+    # The text lies in the xy plane, about one unit high; scale it, centre it on its baseline.
     bounds = np.array(mesh.bounds)
     mesh.translate((-(bounds[0] + bounds[1]) / 2, -bounds[2], 0.0), inplace=True)
     mesh.scale(height / max(bounds[3] - bounds[2], 1e-9), inplace=True)
@@ -200,6 +201,71 @@ def add_label(pl, text, position, height, color="black", offset=(0.0, 0.0, 0.0))
         pl._camtheory_labels = []
     pl._camtheory_labels.append((str(text), np.asarray(mesh.points, dtype=float).copy()))
     return pl.add_mesh(mesh, color=color, lighting=False)
+
+
+#: A subscript's size and drop, relative to the height of a capital letter.
+SUBSCRIPT_SCALE, SUBSCRIPT_DROP = 0.62, 0.28
+
+
+def _glyphs(text):
+    """VTK's vector text for one run of characters, with its pen start at x = 0 and its baseline at y = 0 (leading
+    spaces keep their width), or None for a blank run; "theta" becomes a zero crossed by a bar.
+
+    ``pv.Text3D`` centres its text, which loses the baseline; a capital X written first, whose bottom is the
+    baseline, is measured and then cut away."""
+    if text == "theta":
+        ring = _glyphs("0")
+        bar = pv.Text3D("-", depth=0.0)
+        rb, bb = ring.bounds, bar.bounds
+        bar.scale((0.55 * (rb[1] - rb[0]) / (bb[1] - bb[0]), 1.0, 1.0), inplace=True)
+        bb = bar.bounds
+        bar.translate(((rb[0] + rb[1]) / 2 - (bb[0] + bb[1]) / 2, (rb[2] + rb[3]) / 2 - (bb[2] + bb[3]) / 2, 0.0),
+                      inplace=True)
+        return ring.merge(bar)
+    if not text.strip():
+        return None
+    x1 = pv.Text3D("X", depth=0.0).bounds
+    xx = pv.Text3D("XX", depth=0.0).bounds
+    width = x1[1] - x1[0]
+    advance = (xx[1] - xx[0]) - width  # the pen's step from one X to the next
+    both = pv.Text3D("X" + text.rstrip(), depth=0.0)
+    b = both.bounds
+    pts = np.asarray(both.points)
+    baseline = pts[pts[:, 0] < b[0] + 0.9 * width, 1].min()
+    run = both.clip(normal=(1.0, 0.0, 0.0), origin=(b[0] + width + 0.02 * width, 0.0, 0.0), invert=False)
+    return run.translate((-(b[0] + advance), -baseline, 0.0), inplace=False).extract_surface()
+
+
+def _symbol_text(text):
+    """The mesh of a label: plain runs side by side, ``_c`` (or ``_{...}``) lowered and smaller, ``theta`` as θ."""
+    import re
+
+    cap = pv.Text3D("X", depth=0.0).bounds
+    cap_h = cap[3] - cap[2]
+    space = 0.35 * cap_h
+    gap = 0.08 * cap_h
+    parts = [p for p in re.split(r"(_\{[^}]*\}|_[A-Za-z0-9+-]|theta)", text) if p]
+    meshes, x = [], 0.0
+    for part in parts:
+        sub = part.startswith("_")
+        body = part[2:-1] if part.startswith("_{") else part[1:] if sub else part
+        glyphs = _glyphs(body)
+        if glyphs is None:
+            x += space * len(body)
+            continue
+        if sub:
+            glyphs.scale(SUBSCRIPT_SCALE, inplace=True)
+            glyphs.translate((x + gap, -SUBSCRIPT_DROP * cap_h, 0.0), inplace=True)
+        else:
+            glyphs.translate((x, 0.0, 0.0), inplace=True)
+        meshes.append(glyphs)
+        x = glyphs.bounds[1] + gap + space * (len(body) - len(body.rstrip()))
+    if not meshes:
+        return pv.Text3D(" ", depth=0.0)
+    mesh = meshes[0]
+    for m in meshes[1:]:
+        mesh = mesh.merge(m)
+    return mesh
 
 
 def label_heights(pl):
