@@ -296,11 +296,11 @@ def euler_sequence_figure(omega=EULER_ANGLES[0], phi=EULER_ANGLES[1], kappa=EULE
     if moving_axes:
         titles = ["start", f"1. about $x$ by $\\omega = {deg[0]}$", f"2. about $y'$ by $\\phi = {deg[1]}$",
                   f"3. about $z''$ by $\\kappa = {deg[2]}$"]
-        row = "Moving axes (the notes' words)"
+        row = "Moving axes x, y', z''"
     else:
         titles = ["start", f"1. about fixed $x$ by $\\omega = {deg[0]}$",
                   f"2. about fixed $y$ by $\\phi = {deg[1]}$", f"3. about fixed $z$ by $\\kappa = {deg[2]}$"]
-        row = "Fixed axes (the notes' formula $R = R_x R_y R_z$)"
+        row = "Fixed axes x, y, z ($R = R_x R_y R_z$)"
     with style():
         fig = new_figure(width=6.4, height=6.4)[0]
         fig.clear()
