@@ -80,3 +80,19 @@ def test_viewcode_forgets_a_module_no_object_links_to():
     assert ext.drop_unlinked_sources(modules) == ["camtheory.images"]
     assert sorted(modules) == ["camtheory.broken", "camtheory.camera"]
     assert ext.drop_unlinked_sources(modules) == []
+
+
+def test_sidebar_toggles_get_a_name():
+    ext = _load("camtheory_sphinx", ROOT / "book" / "_ext" / "camtheory_sphinx.py")
+    html = ('<li class="toctree-l1 has-children"><a href="x.html">3. A chapter</a><details><summary><span '
+            'class="toctree-toggle" role="presentation"><i class="fa-solid fa-chevron-down"></i></span></summary>'
+            '<ul><li><a href="y.html">3.6. Its second page</a></li></ul></details></li>')
+    named = ext.name_toggles(html)
+    assert '<summary aria-label="Show or hide the pages of this chapter">' in named
+    assert named.count("<summary") == 1 and ext.name_toggles(named) == named  # once, and idempotent
+
+    calls = []
+    context = {"generate_toctree_html": lambda *a, **k: calls.append((a, k)) or html}
+    ext._name_sidebar_toggles(None, "page", "page.html", context, None)
+    assert "aria-label" in context["generate_toctree_html"]("sidebar", startdepth=1)
+    assert calls == [(("sidebar",), {"startdepth": 1})]

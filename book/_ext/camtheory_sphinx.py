@@ -68,6 +68,28 @@ def _fix_body(app, pagename, templatename, context, doctree):
         context["body"] = fix_body(context["body"])
 
 
+#: The sidebar's chevron that opens a chapter's pages: a <summary> that holds only an icon (axe summary-name).
+TOGGLE = '<summary><span class="toctree-toggle" role="presentation">'
+NAMED_TOGGLE = '<summary aria-label="Show or hide the pages of this chapter"><span class="toctree-toggle" role="presentation">'
+
+
+def name_toggles(html):
+    """Give every sidebar toggle of `html` a name that screen readers announce; returns the new HTML."""
+    return html.replace(TOGGLE, NAMED_TOGGLE)
+
+
+def _name_sidebar_toggles(app, pagename, templatename, context, doctree):
+    generate = context.get("generate_toctree_html")
+    if generate is None or getattr(generate, "_camtheory_named", False):
+        return
+
+    def named(*args, **kwargs):
+        return name_toggles(str(generate(*args, **kwargs)))
+
+    named._camtheory_named = True
+    context["generate_toctree_html"] = named
+
+
 def _merge(base, extra):
     """Deep-merge dict `extra` into dict `base` (lists are extended without duplicates)."""
     for key, value in extra.items():
@@ -120,6 +142,7 @@ def setup(app):
     app.connect("config-inited", _configure)
     app.connect("html-page-context", _drop_repeated_scripts, priority=900)
     app.connect("html-page-context", _fix_body, priority=901)
+    app.connect("html-page-context", _name_sidebar_toggles, priority=902)
     # env-updated runs in the main process once every page is read (and the parallel readers are merged)
     app.connect("env-updated", _drop_unlinked_sources)
     app.add_css_file("camtheory-a11y.css", priority=900)
