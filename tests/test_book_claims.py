@@ -209,3 +209,28 @@ def test_gimbal_lock_depends_on_the_difference_at_plus_90_and_the_sum_at_minus_9
     assert np.allclose(e(0.5, np.pi / 2, 0.2), e(0.8, np.pi / 2, 0.5))  # same omega - kappa
     assert np.allclose(e(0.5, -np.pi / 2, 0.2), e(0.3, -np.pi / 2, 0.4))  # same omega + kappa
     assert not np.allclose(e(0.5, np.pi / 3, 0.2), e(0.8, np.pi / 3, 0.5))
+
+
+def test_the_dlt_needs_six_points_and_three_of_its_equations_are_two():
+    rng = np.random.default_rng(11)
+    P = rng.normal(size=(3, 4))
+
+    def dlt_rows(X):
+        Xh = np.column_stack([X, np.ones(len(X))])
+        x = Xh @ P.T
+        rows = []
+        for Xi, (c, r, w) in zip(Xh, x):
+            c, r = c / w, r / w
+            z = np.zeros(4)
+            # the three components of x \times (P X), x = (c, r, 1), as rows acting on (p1, p2, p3)
+            rows += [np.r_[z, -Xi, r * Xi], np.r_[Xi, z, -c * Xi], np.r_[-r * Xi, c * Xi, z]]
+        return np.array(rows)
+
+    X = rng.normal(size=(6, 3))
+    A = dlt_rows(X)
+    x = np.column_stack([X, np.ones(6)]) @ P.T
+    c, r = x[:, 0] / x[:, 2], x[:, 1] / x[:, 2]
+    # the third equation of each point is -(c e1 + r e2): a combination of its first two
+    assert np.allclose(A[2::3], -(c[:, None] * A[0::3] + r[:, None] * A[1::3]))
+    assert np.linalg.matrix_rank(A) == np.linalg.matrix_rank(np.vstack([A[0::3], A[1::3]])) == 11  # 6 points: unique
+    assert np.linalg.matrix_rank(dlt_rows(X[:5])) == 10  # 5 points: a 2-dimensional family, not one P

@@ -156,6 +156,9 @@ BOOK_CLAIMS = (
     BookClaim("cross-ratio-six", P7, "It does not take 24 values, only six", "count", "checked", S + "invariants.check_cross_ratio_permutations"),
     BookClaim("pencil-sine", P7, "every transversal gives the sine formula", "identity", "checked",
               S + "invariants.check_pencil"),
+    # --- chapter 8 -------------------------------------------------------------------------------------------
+    BookClaim("dlt-six-points", "book/08_images_in_data.md", "need $\\lceil 11 / 2 \\rceil = 6$ points", "count",
+              "checked", T + "test_the_dlt_needs_six_points_and_three_of_its_equations_are_two"),
     BookClaim("chasles", P7, "walking $P$ around the curve changes the four lines but never their cross ratio",
               "quantifier", "checked", S + "invariants.check_chasles"),
 )
