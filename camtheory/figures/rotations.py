@@ -250,7 +250,8 @@ def _euler_panel(ax, frames, turn_axes, angles, k):
             ax.text(*pos, name, color=COLORS["guide"], fontsize=11, ha=ha, va="center")
     if k > 0:
         axis, a = turn_axes[k - 1], angles[k - 1]
-        ax.plot(*np.array([-1.25 * axis, 1.25 * axis]).T, color="black", lw=1.6)
+        # Both halves of the turn's axis, the positive one past the arrows that lie along it (it would hide there).
+        ax.plot(*np.array([-1.25 * axis, 1.6 * axis]).T, color="black", lw=1.6)
         t = np.linspace(0.0, a, 40)
         for i in range(3):
             tip = frames[k - 1][:, i]
@@ -664,7 +665,7 @@ def gimbal_lock_animation(omega=GIMBAL_ANGLES[0], phi=GIMBAL_ANGLES[1], kappa=GI
             ax.plot(*np.array([-1.3 * carried, 1.3 * carried]).T, color=COLORS["guide"], lw=1.4, ls="--")
             if turn:
                 axis = turn_axes[turn - 1]
-                ax.plot(*np.array([-1.25 * axis, 1.25 * axis]).T, color="black", lw=3.0)
+                ax.plot(*np.array([-1.25 * axis, 1.6 * axis]).T, color="black", lw=3.0)
             for i, name in enumerate("xyz"):
                 _arrow3d(ax, B[:, i], AXIS_COLORS[i], 2.6)
                 ax.text(*(1.15 * B[:, i]), f"${name}_c$", color=AXIS_COLORS[i], fontsize=13, ha="center",
