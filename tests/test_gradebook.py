@@ -169,3 +169,10 @@ def test_a_canvas_export_as_it_is_grades_a_class_into_a_canvas_gradebook(tmp_pat
     table = _table((tmp_path / "g.csv").read_text())
     assert table[0][:6] == ["Student", "ID", "SIS User ID", "SIS Login ID", "Section", "ch1_pinhole"]
     assert table[2][:6] == ["Doe, Jane", "101", "S001", "jdoe", "Camera Models 1", "9"]
+
+
+def test_the_command_line_offers_the_layouts_the_gradebook_writes():
+    from camtheory import cli
+    from camtheory.grading.course import GRADEBOOK_LAYOUTS
+
+    assert cli.GRADEBOOK_LAYOUTS == GRADEBOOK_LAYOUTS == gradebook.LAYOUTS

@@ -24,10 +24,10 @@ A course is a folder with a ``course.toml`` at its top::
     feedback = "grading/feedback"
     show_hidden_cases = false  # may student feedback show a hidden case's inputs and values?
 
-Paths are relative to the course folder.
-
     [assignments]              # LMS column name -> exercise (optional)
     "Homework 4" = "ch4_approximations"
+
+Paths are relative to the course folder.
 
 It is found from ``--course DIR``, else ``$CAMTHEORY_COURSE``, else the
 working directory or the nearest parent holding a ``course.toml``: never
