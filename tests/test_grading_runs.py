@@ -55,7 +55,11 @@ def copy(first_run, tmp_path, monkeypatch):
 
 
 def _rows(report):
-    return {Path(r["submission"]).parent.name: r for r in read_report(report)["submissions"]}
+    """The report's rows by student, each without its review (the similarity of the current run's class)."""
+    rows = {Path(r["submission"]).parent.name: r for r in read_report(report)["submissions"]}
+    for row in rows.values():
+        row.pop("review", None)
+    return rows
 
 
 def _hidden_tests_with_more_points(tmp_path):

@@ -244,6 +244,7 @@ class GradeRun:
 
         refs = similarity.references(course) if course.role == "instructor" else None
         sim = similarity.report(rows, refs)
+        similarity.review(rows, sim)
         settings = (only or grader).settings()
         settings["fingerprint"] = fingerprint.run_fingerprint(grader, opts["roster"])
         report.write_json(report_path, rows, settings, sim)
