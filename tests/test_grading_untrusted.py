@@ -53,7 +53,7 @@ def _in_task(body):
 def hostile_class(folder):
     """name -> (path, what the row of that name must show), with the index of the forging cell known."""
     base = solution_cells()
-    n = len(base)  # the index of a cell appended to the solution
+    n = len(base) + 1  # the number of a cell appended to the solution (cells are counted from 1)
     attacks = {
         # A forged end of the running cell whose `where` nests 600 deep: once stopped the whole class.
         "deep_where": PIPE + _deep(600) + f"say({{'ev': 'cell_end', 'index': {n}, "
