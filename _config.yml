@@ -38,6 +38,7 @@ sphinx:
     interactive_views: book/_ext
     equation_numbers: book/_ext
     chapter_notebooks: book/_ext
+    exercise_downloads: book/_ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

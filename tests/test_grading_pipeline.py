@@ -22,7 +22,7 @@ import pytest
 from camtheory.grading import pipeline
 from camtheory.grading.grader import Grader
 from camtheory.grading.row import Row, TaskResult, points
-from camtheory.grading.testing import variant_notebook, write_notebook
+from camtheory.grading.testing import release_course, variant_notebook, write_notebook
 
 ROOT = Path(__file__).resolve().parents[1]
 GRADING = ROOT / "camtheory" / "grading"
@@ -66,7 +66,9 @@ def test_grade_and_both_checks_run_the_same_stages(monkeypatch, solved, tmp_path
     seen.clear()
     release = tmp_path / "release"
     assert main(["exercises", "release", str(release), "--course", str(ROOT)]) == 0
-    row = check(variant_notebook("ch1_pinhole", release / "ch1_pinhole.ipynb", exercises_dir=ROOT / "exercises")).row
+    course = release_course(release, tmp_path / "checker-course")  # the course the release's checker carries
+    row = check(variant_notebook("ch1_pinhole", release / "ch1_pinhole.ipynb", exercises_dir=ROOT / "exercises"),
+                course=course).row
     assert row.mode == "public" and row.score == row.max_score > 0
     assert [s for _, s in seen] == names and {c for c, _ in seen} == {"PublicChecks"}
 
@@ -215,8 +217,8 @@ def test_the_grading_extra_names_everything_the_grader_imports():
                 imported.add(node.module.split(".")[0])
     third_party = {m for m in imported if m not in sys.stdlib_module_names and m != "camtheory"
                    and not m.startswith("camtheory_child_")}
-    # sympy: the wire format builds the symbolic exercises' inputs with it, their sandbox reads it.
-    assert third_party - OPTIONAL == extra | base == {"numpy", "jupytext", "nbformat", "sympy"}, third_party
+    # sympy: the wire format builds the symbolic exercises' inputs with it, their sandbox reads it; tqdm: the progress bar.
+    assert third_party - OPTIONAL == extra | base == {"numpy", "jupytext", "nbformat", "sympy", "tqdm"}, third_party
 
 
 def test_building_notebooks_without_the_extra_says_what_to_install(monkeypatch):

@@ -1,16 +1,18 @@
 """Unit tests of the grader's parts: wire format, comparisons, notebooks, flags, reports, CLI."""
 
 import csv
+import html
 import io
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from camtheory.cli import main
-from camtheory.grading import _inspect, feedback, report, wire
+from camtheory.grading import _inspect, feedback, gradebook, report, wire
 from camtheory.grading.course import Course, CourseError, identify
 from camtheory.grading.intake import IntakeError, open_regular, read_submission
 from camtheory.grading.notebook import NotebookError, transform_code
@@ -236,7 +238,8 @@ def test_read_submission_skips_the_check_cell_and_reports_the_claimed_exercise(t
     path = tmp_path / "renamed.ipynb"
     nbformat.write(nb, path)
     sub = read_submission(path)
-    assert sub.claimed_exercise == "ch6_rotations" and [c.index for c in sub.cells] == [1]
+    # Numbered from 1 over every cell, as the front ends count: the code cell is the notebook's second.
+    assert sub.claimed_exercise == "ch6_rotations" and [c.index for c in sub.cells] == [2]
     assert read_submission(write_notebook(tmp_path / "ch2_frames.ipynb", ["y = 2"])).claimed_exercise is None
 
 
@@ -293,7 +296,7 @@ def test_a_pathological_notebook_costs_the_grading_process_nothing(tmp_path):
 def _flags(sources, tasks):
     import ast
 
-    trees = [(i, ast.parse(s)) for i, s in enumerate(sources) if s]
+    trees = [(i, ast.parse(s)) for i, s in enumerate(sources, 1) if s]  # numbered as read_cells numbers them
     return _inspect.analyse(trees, tasks)
 
 
@@ -307,7 +310,7 @@ def test_flags_follow_aliases_strings_and_calls_but_not_innocent_code():
         "def e(x):\n    import camtheory.frames\n    return x",
     ], [{"function": f} for f in "abcde"])
     assert set(flagged) == {"a", "b", "c", "e"}
-    assert any("cell 0, line 2: imports from camtheory.rotations" in r for r in flagged["a"])
+    assert any("cell 1, line 2: imports from camtheory.rotations" in r for r in flagged["a"])  # counted from 1
     assert any("which b uses" in r for r in flagged["b"])
 
 
@@ -441,7 +444,7 @@ def test_groups_give_partial_credit_and_name_the_misconception():
     assert out["points"] == 0 and not numbers["passed"] and not bad["passed"]
     assert "count once the function also gets valid input right" in bad["failure"]["reason"]
     assert numbers["misconception"]["name"] == "tripled"
-    assert numbers["misconception"]["url"] == "https://book.example/01_pinhole.html#sec-x"
+    assert numbers["misconception"]["url"] == "https://book.example/book/01_pinhole.html#sec-x"  # the pages are under book/
     assert numbers["simplest"]["call"] == "f(0.5)"
 
 
@@ -485,10 +488,15 @@ def _graded_row():
 
 def test_text_html_and_markdown_say_the_same_things():
     row = _graded_row()
-    txt, md, page = feedback.text(row), feedback.markdown(row), feedback.html_page(row)
+    # With the hidden cases shown (a course's choice), as they are by default in a release's public checks.
+    txt, md, page = (feedback.text(row, show_hidden=True), feedback.markdown(row, show_hidden=True),
+                     feedback.html_page(row, show_hidden=True))
+    from markdown_it import MarkdownIt
+
+    read = html.unescape(re.sub(r"<[^>]+>", "", MarkdownIt("commonmark").render(md)))  # the Markdown as it reads
     for words in ("a<b>.ipynb (ex): 0 of 1.5 points", "numbers", "tripled", "f(0.5)", "chapter 1, section",
                   "these input checks count once"):
-        assert words in txt and words in md, words
+        assert words in txt and words in read, words
         assert feedback.html.escape(words, quote=True) in page, words
     assert "<b>" not in page.replace("<b>", "", 0) or "a&lt;b&gt;" in page  # student text is escaped
     assert "printed &lt;here&gt;" in page and "FAIL" in txt
@@ -514,10 +522,11 @@ def test_the_gradebook_has_one_row_per_student_from_the_roster(tmp_path):
 
     rows = [row("alice", "ch1_pinhole", 9), row("alice", "ch4_approximations", 4), row("alice", "ch4_approximations", 7),
             row("carol", "ch1_pinhole", 3)]
-    text, notes = report.gradebook(rows, course, report.read_roster(roster))
+    text, notes = gradebook.gradebook(rows, course, gradebook.read_roster(roster))
     table = list(csv.reader(io.StringIO(text)))
-    assert table == [["id", "name", "ch1_pinhole", "HW 4", "total"], ["1001", "Alice A", "9", "7", "16"],
-                     ["1002", "Bob B", "", "", "0"]]
+    assert table[0] == ["student", "id", "name", "ch1_pinhole", "HW 4", "total", "flags"]
+    assert table[2:] == [["alice", "1001", "Alice A", "9", "7", "16", ""],
+                         ["bob", "1002", "Bob B", "missing", "missing", "0", ""]]
     assert any("more than once" in n for n in notes) and any("carol is not on the roster" in n for n in notes)
 
 
@@ -561,10 +570,14 @@ def test_check_finds_its_notebook_whatever_its_name(tmp_path, monkeypatch):
         locate.current_notebook()
     a = write_notebook(tmp_path / "alice ch4 (1).ipynb", ["x = 1"], exercise="ch4_approximations")
     write_notebook(tmp_path / "scratch.ipynb", ["x = 1"])  # no exercise metadata: never chosen
+    # nbconvert's output of an earlier run (newer, same metadata): never the notebook being run
+    write_notebook(tmp_path / "alice ch4 (1).nbconvert.ipynb", ["x = 1"], exercise="ch4_approximations")
     assert locate.current_notebook()[0] == a
+    # Under a runner that names no notebook (nbclient, papermill), two candidates: no guess, both named.
     b = write_notebook(tmp_path / "other.ipynb", ["x = 2"], exercise="ch4_approximations")
     os.utime(a, (1, 1))
-    assert locate.current_notebook()[0] == b
+    with pytest.raises(locate.NotebookNotFound, match=r"2 exercise notebooks \(alice ch4 \(1\).ipynb, other.ipynb\)"):
+        locate.current_notebook()
     monkeypatch.setenv("JPY_SESSION_NAME", str(a))
     assert locate.current_notebook() == (a, "the Jupyter session")
     monkeypatch.setattr(locate, "_ipython_namespace", lambda: {"__vsc_ipynb_file__": str(b)})

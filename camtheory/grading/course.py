@@ -4,24 +4,38 @@ A course is a folder with a ``course.toml`` at its top::
 
     [course]
     name = "camtheory"
-    seed = 20261217            # fixes every random case of every grading run
+    seed = 12345               # fixes every random case of every grading run
     exercises = "exercises"    # student notebooks, and instructor sources in exercises/src
     hidden_tests = "tests/grading"
     book_url = ""              # where the built book is served; feedback links to its sections
 
-    [grading]
+    [grading]                  # every key optional; a command-line flag overrides its key
     timeout = 10               # seconds per task and per top-level cell
-    pattern = "{student}/{exercise}.ipynb"   # how submissions are named (optional)
-    roster = "roster.csv"      # student, id (the LMS's), name (optional)
+    total_timeout = 180        # wall-clock seconds of one submission
+    jobs = 2                   # submissions graded at once
+    submissions = "submissions"               # what `camtheory grade` grades when given no path
+    pattern = "{student}/{exercise}.ipynb"   # how submissions are named
+    roster = "roster.csv"      # an LMS export, or student, id, name
+    roster_key = "SIS Login ID"   # the roster column that names students as the submissions do
+    report = "grading/grades.json"
+    csv = "grading/grades.csv"
+    gradebook = "grading/gradebook.csv"
+    gradebook_layout = "canvas"   # plain, canvas, moodle or gradescope
+    feedback = "grading/feedback"
+    show_hidden_cases = false  # may student feedback show a hidden case's inputs and values?
 
     [assignments]              # LMS column name -> exercise (optional)
     "Homework 4" = "ch4_approximations"
 
+Paths are relative to the course folder.
+
 It is found from ``--course DIR``, else ``$CAMTHEORY_COURSE``, else the
 working directory or the nearest parent holding a ``course.toml``: never
-from where the camtheory package is installed. A student release
-(``camtheory exercises release``) is a course too, with ``role = "student"``:
-it has public checks instead of hidden tests.
+from where the camtheory package is installed, with one exception. A student
+release (``camtheory exercises release``) is a course too, with ``role =
+"student"`` and public checks instead of hidden tests, and the checker it
+installs carries that course inside the package, used when no folder names
+one (a notebook downloaded alone).
 """
 
 import os
@@ -35,6 +49,13 @@ from camtheory.grading.spec import load_exercises
 
 COURSE_FILE = "course.toml"
 COURSE_ENV = "CAMTHEORY_COURSE"
+#: Folder of camtheory/grading/ where the student checker keeps its course (course.toml and checks/).
+BUNDLED_COURSE = "_student_course"
+#: Keys of course.toml's [grading] table (see the module docstring).
+GRADING_KEYS = ("timeout", "total_timeout", "jobs", "submissions", "pattern", "roster", "roster_key", "report", "csv",
+                "gradebook", "gradebook_layout", "feedback", "show_hidden_cases")
+#: Layouts of the gradebook (camtheory.grading.gradebook.LAYOUTS, named here so that reading a course stays light).
+GRADEBOOK_LAYOUTS = ("plain", "canvas", "moodle", "gradescope")
 #: Seed of a course whose course.toml names none.
 DEFAULT_SEED = 0
 ROLES = ("instructor", "student")
@@ -42,6 +63,16 @@ ROLES = ("instructor", "student")
 
 class CourseError(ValueError):
     """The course folder or its course.toml cannot be used."""
+
+
+def bundled_course_file():
+    """The course.toml that the student checker carries (see :mod:`camtheory.grading.checker`), or None.
+
+    Only the wheel of a student release has one: there the package is the
+    course, so a notebook downloaded alone is checked as in the release.
+    """
+    file = Path(__file__).resolve().parent / BUNDLED_COURSE / COURSE_FILE
+    return file if file.is_file() else None
 
 
 @dataclass
@@ -59,6 +90,16 @@ class Course:
     timeout: float = 10.0
     pattern: Optional[str] = None
     roster: Optional[Path] = None
+    roster_key: Optional[str] = None
+    total_timeout: float = 180.0
+    jobs: int = 1
+    submissions: tuple = ()
+    report: Optional[Path] = None
+    csv: Optional[Path] = None
+    gradebook: Optional[Path] = None
+    gradebook_layout: str = "plain"
+    feedback: Optional[Path] = None
+    show_hidden_cases: bool = False
     assignments: dict = field(default_factory=dict)
     _exercises: Optional[dict] = field(default=None, repr=False)
 
@@ -90,8 +131,12 @@ class Course:
         for folder in (here, *here.parents):
             if (folder / COURSE_FILE).is_file():
                 return cls.load(folder / COURSE_FILE)
-        raise CourseError(f"no {COURSE_FILE} in {here} or any folder above it: run from inside the course folder, "
-                          f"pass --course DIR, or set ${COURSE_ENV}")
+        bundled = bundled_course_file()
+        if bundled is not None:
+            return cls.load(bundled)
+        raise CourseError(f"no {COURSE_FILE} in {here} or any folder above it. A student checks a notebook with the "
+                          f"student release installed (the book's Exercises page offers it); an instructor runs from "
+                          f"inside the course folder, passes --course DIR, or sets ${COURSE_ENV}")
 
     @classmethod
     def load(cls, file):
@@ -121,9 +166,36 @@ class Course:
         role = course.get("role", "instructor")
         if role not in ROLES:
             raise CourseError(f"{file}: role must be one of {ROLES}, got {role!r}")
-        timeout = grading.get("timeout", 10.0)
-        if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not timeout > 0:
-            raise CourseError(f"{file}: timeout must be a positive number of seconds, got {timeout!r}")
+        unknown = sorted(set(grading) - set(GRADING_KEYS))
+        if unknown:
+            raise CourseError(f"{file}: [grading] keys must be among {', '.join(GRADING_KEYS)}, got "
+                              f"{', '.join(unknown)}")
+
+        def seconds(key, default):
+            value = grading.get(key, default)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+                raise CourseError(f"{file}: {key} must be a positive number of seconds, got {value!r}")
+            return float(value)
+
+        timeout = seconds("timeout", 10.0)
+        total_timeout = seconds("total_timeout", 180.0)
+        jobs = grading.get("jobs", 1)
+        if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+            raise CourseError(f"{file}: jobs must be a positive whole number, got {jobs!r}")
+        submissions = grading.get("submissions", [])
+        submissions = [submissions] if isinstance(submissions, str) else submissions
+        if not isinstance(submissions, list) or not all(isinstance(x, str) for x in submissions):
+            raise CourseError(f"{file}: submissions must be a path or a list of paths, got {submissions!r}")
+        layout = grading.get("gradebook_layout", "plain")
+        if layout not in GRADEBOOK_LAYOUTS:
+            raise CourseError(f"{file}: gradebook_layout must be one of {', '.join(GRADEBOOK_LAYOUTS)}, "
+                              f"got {layout!r}")
+        for key in ("show_hidden_cases",):
+            if not isinstance(grading.get(key, False), bool):
+                raise CourseError(f"{file}: {key} must be true or false, got {grading[key]!r}")
+        roster_key = grading.get("roster_key")
+        if roster_key is not None and not (isinstance(roster_key, str) and roster_key.strip()):
+            raise CourseError(f"{file}: roster_key must name a column of the roster, got {roster_key!r}")
         pattern = grading.get("pattern")
         if pattern is not None:
             compile_pattern(pattern)
@@ -139,9 +211,19 @@ class Course:
             hidden_dir=folder("hidden_tests", "tests/grading" if role == "instructor" else None),
             checks_dir=folder("checks", "checks" if role == "student" else None),
             book_url=str(course.get("book_url", "")),
-            timeout=float(timeout),
+            timeout=timeout,
             pattern=pattern,
             roster=folder("roster", None, grading),
+            roster_key=roster_key,
+            total_timeout=total_timeout,
+            jobs=jobs,
+            submissions=tuple((root / x).resolve() for x in submissions),
+            report=folder("report", None, grading),
+            csv=folder("csv", None, grading),
+            gradebook=folder("gradebook", None, grading),
+            gradebook_layout=layout,
+            feedback=folder("feedback", None, grading),
+            show_hidden_cases=grading.get("show_hidden_cases", False),
             assignments=dict(assignments),
         )
 
@@ -219,13 +301,24 @@ def compile_pattern(pattern):
 _TOKEN = re.compile(r"ch\d+(?:_[a-z]+)*|[A-Za-z0-9]+")
 
 
-def identify(path, course, pattern=None):
+def _normal(text):
+    """A name as the naming rules compare it: lower case, spaces and hyphens as underscores, copies' "(1)" dropped."""
+    text = re.sub(r"\s*\(\d+\)\s*", " ", str(text)).strip()
+    return re.sub(r"[\s\-]+", "_", text).casefold()
+
+
+def identify(path, course, pattern=None, root=None):
     """(student, exercise) the instructor's naming gives `path`; either may be None.
 
     With a pattern, both come from it. Without one, the exercise is the
     exercise name or chapter prefix (``ch4``) found in the file name or its
-    folder's name, and the student is what remains of the file name (or the
-    folder's name when nothing remains).
+    folder's name, compared as :func:`_normal` writes them (an LMS download
+    ``Ch6 Rotations (1).ipynb`` is ``ch6_rotations``). The student is the
+    first folder below the submissions folder `root`; only a file that lies
+    in `root` itself (a flat folder of ``alice_ch4.ipynb`` files) is named by
+    what remains of its file name. So ``mallory/bob_ch1.ipynb`` is
+    Mallory's. Without a `root` (one file graded by itself), the file name
+    names the student, else its folder.
     """
     path = Path(path)
     pattern = pattern or course.pattern
@@ -238,10 +331,10 @@ def identify(path, course, pattern=None):
         return student, exercise
     names = course.exercise_names()
     found = set()
-    stem = path.stem
-    for text in (stem, path.parent.name):
+    stem = _normal(path.stem)
+    for text in (stem, _normal(path.parent.name)):
         for name in names:
-            if name in text:
+            if name.casefold() in text:
                 found.add(name)
         if not found:
             for token in re.findall(r"ch\d+", text):
@@ -251,11 +344,25 @@ def identify(path, course, pattern=None):
         if found:
             break
     exercise = found.pop() if len(found) == 1 else None
-    rest = stem
+    folders = _folders_below(path, root)
+    if folders:
+        return folders[0], exercise
+    rest = re.sub(r"\(\d+\)", " ", path.stem)  # the name as written, its case kept
     if exercise:
         for token in (exercise, exercise.split("_")[0]):
-            rest = rest.replace(token, " ")
-    rest = re.sub(r"\(\d+\)", " ", rest)
+            pattern = r"[\s_\-]+".join(re.escape(part) for part in token.split("_"))
+            rest = re.sub(pattern, " ", rest, flags=re.IGNORECASE)
     rest = re.sub(r"[\s_\-.]+", " ", rest).strip()
     student = rest.replace(" ", "_") if rest else path.parent.name or None
     return student, exercise
+
+
+def _folders_below(path, root):
+    """The folders between `root` and the file `path` (none when the file lies in `root`, or there is no root)."""
+    if root is None:
+        return ()
+    try:
+        rel = Path(os.path.abspath(path)).relative_to(os.path.abspath(root))  # links are not followed
+    except ValueError:
+        return ()
+    return rel.parts[:-1]

@@ -1,4 +1,4 @@
-"""Reports: the JSON report, the CSV of submissions, the LMS gradebook, feedback files.
+"""Reports: the JSON report, the CSV of submissions, feedback files (the gradebook: :mod:`camtheory.grading.gradebook`).
 
 Every file is written whole or not at all: to a temporary file in the same
 directory, flushed to disk, then renamed over the target with
@@ -184,74 +184,6 @@ def write_csv(path, rows):
 
 
 # ---------------------------------------------------------------------------------------------
-# Gradebook: one row per student, one column per assignment (LMS import)
-# ---------------------------------------------------------------------------------------------
-
-
-def read_roster(path):
-    """``[{"student", "id", "name"}]`` from a roster CSV with a ``student`` column (``id``, ``name`` optional)."""
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            reader = csv.DictReader(fh)
-            if not reader.fieldnames or "student" not in reader.fieldnames:
-                raise ValueError(f"roster must be a CSV with a 'student' column, got columns {reader.fieldnames}")
-            out = []
-            for rec in reader:
-                key = (rec.get("student") or "").strip()
-                if key:
-                    out.append({"student": key, "id": (rec.get("id") or key).strip(),
-                                "name": (rec.get("name") or "").strip()})
-            return out
-    except OSError as exc:
-        raise ValueError(f"roster must be a readable CSV file, got {path} ({exc.strerror})") from None
-
-
-def gradebook(rows, course, roster=None):
-    """(CSV text, notes) of the gradebook: ``id``, ``name``, one column per assignment, ``total``.
-
-    Students come from the roster when there is one (in its order; students
-    without a submission get empty cells), else from the submissions. When a
-    student handed in one exercise twice, the higher score counts and a note
-    says so; submissions whose student is not on the roster are left out and
-    listed in the notes.
-    """
-    exercises = sorted({r["exercise"] for r in rows if r.get("exercise")})
-    columns = [course.assignment_of(e) for e in exercises]
-    best, notes = {}, []
-    for row in rows:
-        if row["status"] != "graded" or not row.get("student"):
-            continue
-        key = (row["student"], row["exercise"])
-        if key in best:
-            notes.append(f"{row['student']} handed in {row['exercise']} more than once: the higher score counts")
-            if row["score"] <= best[key]["score"]:
-                continue
-        best[key] = row
-    if roster is not None:
-        students = roster
-        known = {s["student"] for s in roster}
-        for student in sorted({k[0] for k in best} - known):
-            notes.append(f"{student} is not on the roster: left out of the gradebook")
-    else:
-        students = [{"student": s, "id": s, "name": ""} for s in sorted({k[0] for k in best})]
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(["id", "name", *columns, "total"])
-    for s in students:
-        scores = [best.get((s["student"], e), {}).get("score") for e in exercises]
-        total = sum(x for x in scores if x is not None)
-        writer.writerow([csv_cell(s["id"]), csv_cell(s["name"]), *[("" if x is None else x) for x in scores],
-                         points(total)])
-    return buf.getvalue(), notes
-
-
-def write_gradebook(path, rows, course, roster=None):
-    text, notes = gradebook(rows, course, roster)
-    atomic_write_text(path, text)
-    return notes
-
-
-# ---------------------------------------------------------------------------------------------
 # Feedback files
 # ---------------------------------------------------------------------------------------------
 
@@ -259,33 +191,47 @@ _SAFE = re.compile(r"[^A-Za-z0-9_.-]+")
 
 
 def _component(text, fallback):
-    name = _SAFE.sub("_", clean_text(text or "")).strip("._")[:80]
-    return name or fallback
+    """A file-name component for `text`: `text` itself when it is already a safe name, else a marked one.
+
+    A name that had to be changed (unsafe characters, dots or underscores at an
+    end, too long) gets ``~`` and a digest of the original: ``~`` is in no safe
+    name, so a student called ``(bob)`` can never get ``bob``'s own file.
+    """
+    raw = clean_text(text) if text else ""
+    name = _SAFE.sub("_", raw).strip("._")[:80]
+    if name and name == raw:
+        return name
+    digest = hashlib.sha256(str(text).encode("utf-8", "surrogatepass")).hexdigest()[:10]
+    return f"{name or fallback}~{digest}"
 
 
 def feedback_paths(row, folder):
     """(markdown, html) paths of one row's feedback files under `folder`: ``<student>/<exercise>.md``."""
     stem = Path(str(row["submission"])).stem
-    digest = hashlib.sha1(str(row["submission"]).encode("utf-8", "replace")).hexdigest()[:10]
-    student = _component(row.get("student"), f"submission-{digest}")
-    name = _component(row.get("exercise") or stem, f"notebook-{digest}")
+    student = _component(row.get("student"), "submission")
+    name = _component(row.get("exercise") or stem, "notebook")
     base = Path(folder) / student / name
     return base.with_suffix(".md"), base.with_suffix(".html")
 
 
-def write_feedback(rows, folder):
-    """Write a Markdown and an HTML feedback file per submission; return the paths written."""
+def write_feedback(rows, folder, show_hidden=False):
+    """Write a Markdown and an HTML feedback file per submission; return the paths written.
+
+    `show_hidden` is the course's ``show_hidden_cases``. A student who handed
+    in one exercise twice gets a second file marked with ``~`` and a digest of
+    the submission (never another student's name).
+    """
     folder = Path(folder)
     written, used = [], set()
     for row in rows:
         md, page = feedback_paths(row, folder)
         if md in used:  # two submissions of one student and exercise: keep both files
-            suffix = hashlib.sha1(str(row["submission"]).encode("utf-8", "replace")).hexdigest()[:8]
-            md, page = md.with_name(f"{md.stem}-{suffix}.md"), page.with_name(f"{page.stem}-{suffix}.html")
+            suffix = hashlib.sha256(str(row["submission"]).encode("utf-8", "surrogatepass")).hexdigest()[:10]
+            md, page = md.with_name(f"{md.stem}~{suffix}.md"), page.with_name(f"{page.stem}~{suffix}.html")
         used.add(md)
         md.parent.mkdir(parents=True, exist_ok=True)
         try:
-            texts = feedback.markdown(row), feedback.html_page(row)
+            texts = feedback.markdown(row, show_hidden), feedback.html_page(row, show_hidden)
         except Exception as exc:  # one row's feedback must not cost the others theirs
             note = f"The feedback of this submission could not be written ({type(exc).__name__}).\n"
             texts = note, f"<!DOCTYPE html>\n<html lang=\"en\"><body><p>{note}</p></body></html>\n"

@@ -244,7 +244,7 @@ class TaskResult(Record):
 
 @dataclass
 class NotebookError(Record):
-    """An error of one of the notebook's cells (counted as the grader counts cells, from 0)."""
+    """An error of one of the notebook's cells (numbered from 1 over all cells, as the notebook front ends count)."""
 
     cell: int
     type: str
@@ -269,6 +269,14 @@ class Fingerprints(Record):
     code_hash: str = ""
     fingerprints: list[int] = field(default_factory=list)
     functions: dict[str, list[int]] = field(default_factory=dict)
+
+
+@dataclass
+class Decided(Record):
+    """The fingerprint of what decided a row (:mod:`camtheory.grading.fingerprint`): one digest, and one per task."""
+
+    base: str
+    tasks: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass
@@ -302,9 +310,11 @@ class Row(Record):
     similarity: Optional[Fingerprints] = None
     mode: Optional[str] = None
     digest: Optional[str] = None
+    fingerprint: Optional[Decided] = None
     regraded_tasks: Optional[list[str]] = None
 
-    OPTIONAL = ("exercise_from", "sandbox", "restarts", "output", "similarity", "mode", "digest", "regraded_tasks")
+    OPTIONAL = ("exercise_from", "sandbox", "restarts", "output", "similarity", "mode", "digest", "fingerprint",
+                "regraded_tasks")
 
 
 def as_row(row):

@@ -1,21 +1,33 @@
 """``camtheory grade``: a whole class, from the submission folders to every report.
 
-Each finished row is appended to a journal beside the report
-(``grades.json.journal``), so an interrupted run loses nothing: ``--resume``
-keeps the rows of unchanged submissions (same bytes, same course settings)
-from the report and the journal, and grades the rest. The reports themselves
-are written whole at the end, or not at all; the journal is then removed.
+The settings of a run come from ``course.toml`` (its ``[grading]`` table:
+submissions, naming pattern, roster, outputs, limits) and each command-line
+flag overrides its key, so that every command of a course is short and the
+follow-up commands (``--task``, ``--resume``, ``--cluster``) write the same
+files as the first.
+
+Every row records the fingerprint of what decided it
+(:mod:`camtheory.grading.fingerprint`). Each finished row is appended to a
+journal beside the report (``grades.json.journal``), so an interrupted run
+loses nothing: ``--resume`` keeps the rows, from the report and the journal,
+whose fingerprint still matches (same bytes, same naming, same hidden tests,
+seed and limits), and grades the rest. ``--task NAME`` regrades that task in
+the submissions of the exercises that have it, keeping their other tasks only
+where their fingerprints match; every submission without such a row (a late
+hand-in, a changed notebook, changed hidden tests) is graded in full, so its
+maximum is always its exercise's. The reports are written whole at the end, or
+not at all; the journal is then removed.
 """
 
 import copy
 import json
 import os
-import sys
 from pathlib import Path
 
-from camtheory.grading import report, similarity
+from camtheory.grading import fingerprint, gradebook, report, similarity
 from camtheory.grading.course import Course
-from camtheory.grading.row import Row, points
+from camtheory.grading.progress import Progress, row_line
+from camtheory.grading.row import Decided, Row, points
 from camtheory.grading.sanitize import clean_text
 
 
@@ -25,22 +37,41 @@ def collect(paths):
     Folders are walked without following symbolic links; a link found there
     is still listed, so it gets its own row saying why it is not graded.
     """
-    out = []
+    return [p for p, _ in collect_with_roots(paths)]
+
+
+def collect_with_roots(paths):
+    """``[(submission, its submissions folder)]``: what :func:`collect` finds, with where it was found.
+
+    A file found in a folder given on the command line has that folder; files
+    given one by one share the folder that holds them all (their common parent),
+    so that ``submissions/*/*.ipynb`` names students by their folders as
+    ``submissions/`` does (see :func:`camtheory.grading.course.identify`).
+    """
+    found, direct = [], []
     for p in paths:
         p = Path(p)
         if p.is_dir() and not p.is_symlink():
-            found = []
+            inside = []
             for folder, dirs, files in os.walk(p, followlinks=False):
                 dirs[:] = sorted(d for d in dirs if not d.startswith("."))
-                found += [Path(folder) / f for f in files if f.endswith(".ipynb")]
-            out += sorted(found)
+                inside += [Path(folder) / f for f in files if f.endswith(".ipynb")]
+            found += [(f, p) for f in sorted(inside)]
         else:
-            out.append(p)
+            found.append((p, None))
+            direct.append(p)
+    if direct:
+        try:
+            # Absolute, not resolved: a symbolic link's target says nothing of where it was handed in.
+            common = Path(os.path.commonpath([os.path.dirname(os.path.abspath(q)) for q in direct]))
+        except ValueError:  # no common folder (another drive): each file by itself
+            common = None
+        found = [(p, common if root is None else root) for p, root in found]
     seen, unique = set(), []
-    for p in out:
+    for p, root in found:
         if str(p) not in seen:
             seen.add(str(p))
-            unique.append(p)
+            unique.append((p, root))
     return unique
 
 
@@ -65,25 +96,61 @@ class GradeRun:
         if not self.args.quiet:
             print(clean_text(text))
 
-    def _previous(self, settings):
-        """{(submission, digest): row} that --resume or --task may keep, from the report and its journal."""
+    # -----------------------------------------------------------------------------------------
+    # Settings: course.toml's [grading], each flag overriding its key
+    # -----------------------------------------------------------------------------------------
+
+    def options(self, course):
+        """The run's settings: ``{name: value}``, each from its flag if given, else from the course."""
+        a = self.args
+
+        def pick(flag, key):
+            value = getattr(a, flag, None)
+            return value if value is not None else getattr(course, key)
+
+        opts = {
+            "submissions": list(a.submissions) if a.submissions else list(course.submissions),
+            "report": pick("report", "report"),
+            "csv": pick("csv", "csv"),
+            "gradebook": pick("gradebook", "gradebook"),
+            "gradebook_layout": pick("gradebook_layout", "gradebook_layout"),
+            "feedback": pick("feedback", "feedback"),
+            "roster": pick("roster", "roster"),
+            "roster_key": pick("roster_key", "roster_key"),
+            "jobs": pick("jobs", "jobs"),
+            "total_timeout": pick("total_timeout", "total_timeout"),
+        }
+        if not opts["submissions"]:
+            raise ValueError("submissions must be named: give the files or folders to grade, or set "
+                             "[grading] submissions in course.toml")
+        if opts["report"] is None:
+            raise ValueError("report must be named: pass --report grades.json, or set [grading] report in "
+                             "course.toml")
+        # A folder named by the course is the course's to create; a flag's folder must exist (a typo stops here).
+        for name in ("report", "csv", "gradebook"):
+            target = opts[name]
+            if target is None:
+                continue
+            parent = Path(target).parent if str(Path(target).parent) else Path(".")
+            if getattr(a, name, None) is None:
+                parent.mkdir(parents=True, exist_ok=True)
+            elif not parent.is_dir():
+                raise ValueError(f"{name} must be in an existing directory, got {target} ({parent} does not exist)")
+        return opts
+
+    def _previous(self, report_path):
+        """{(submission, digest): row} that --resume or --task may keep, from the report and (--resume) its journal."""
         rows = []
-        path = self.args.report
-        if path.exists():
-            doc = report.read_report(path)
-            if {k: doc.get(k) for k in ("course", "seed")} == {k: settings[k] for k in ("course", "seed")}:
-                rows += doc["submissions"]
-            elif self.args.task:
-                raise ValueError(f"report {path} was graded with seed {doc.get('seed')}, not {settings['seed']}: "
-                                 f"--task can only update a report of the same course and seed")
-        journal = journal_path(path)
+        if report_path.exists():
+            rows += report.read_report(report_path)["submissions"]
+        journal = journal_path(report_path)
         if self.args.resume and journal.exists():
             for line in journal.read_text(encoding="utf-8").splitlines():
                 try:
                     rec = json.loads(line)
                 except ValueError:
                     continue  # a line cut short by the interruption
-                if isinstance(rec, dict) and rec.get("settings") == settings and "row" in rec:
+                if isinstance(rec, dict) and "row" in rec:
                     rows.append(rec["row"])
         kept = {}
         for r in rows:
@@ -94,76 +161,122 @@ class GradeRun:
             kept[(row.submission, row.digest)] = row
         return kept
 
+    # -----------------------------------------------------------------------------------------
+
     def run(self):
         args = self.args
         from camtheory.grading.grader import Grader
 
-        for target in [args.report, args.csv, args.gradebook]:
-            if target is None:
-                continue
-            parent = target.parent if str(target.parent) else Path(".")
-            if not parent.is_dir():
-                print(f"camtheory grade: the report directory {parent} does not exist", file=sys.stderr)
-                return 2
         course = Course.find(args.course)
         if args.pattern:
             course.pattern = args.pattern
-        grader = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=args.total_timeout,
-                        seed=args.seed, tasks=args.task)
-        settings = grader.settings()
-        paths = collect(args.submissions)
+        opts = self.options(course)
+        report_path = Path(opts["report"])
+        # The roster is read, and the submissions checked against it, before anything is graded.
+        roster = gradebook.read_roster(opts["roster"], opts["roster_key"]) if opts["roster"] else None
+        if roster is None and opts["gradebook"] and opts["gradebook_layout"] != "plain":
+            raise ValueError(f"roster must be given for a {opts['gradebook_layout']} gradebook (the LMS needs its "
+                             f"students' ids): pass --roster, or set [grading] roster in course.toml")
+        executor = self._executor()
+        grader = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
+                        seed=args.seed)
+        only = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
+                      seed=args.seed, tasks=args.task) if args.task else None
+        found = collect_with_roots(opts["submissions"])
+        paths, roots = [p for p, _ in found], [r for _, r in found]
+        items = grader.items(paths, args.exercise, roots)
         digests = [_digest(p) for p in paths]
-        previous = self._previous(settings) if (args.resume or args.task) else {}
+        fingerprints = fingerprint.Fingerprinter(grader)
+        prints = [fingerprints.row(item, d) for item, d in zip(items, digests)]
+        if roster is not None:
+            for note in gradebook.check_students(roster, [item["student"] for item in items]):
+                self._say(note)
+        previous = self._previous(report_path) if (args.resume or args.task) else {}
 
         rows = [None] * len(paths)
-        todo = []
+        full, partial, old_rows = [], [], {}
         for i, (p, d) in enumerate(zip(paths, digests)):
-            key = (clean_text(str(p)), d)
-            old = previous.get(key)
-            if args.resume and not args.task and old is not None and d is not None:
-                rows[i] = old
+            old = previous.get((clean_text(str(p)), d)) if d is not None else None
+            fp = prints[i]
+            if only is None:
+                if args.resume and old is not None and fingerprint.matches(old.get("fingerprint"), fp):
+                    rows[i] = old
+                else:
+                    full.append(i)
+                continue
+            regraded = [t for t in fp["tasks"] if t in only.only_tasks]
+            kept = [t for t in fp["tasks"] if t not in only.only_tasks]
+            if old is not None and old.get("status") == "graded" and \
+                    fingerprint.matches(old.get("fingerprint"), fp, tasks=kept):
+                if regraded:
+                    partial.append(i)
+                    old_rows[i] = old
+                else:
+                    rows[i] = old  # its exercise has no such task: nothing to run
             else:
-                todo.append(i)
-        if len(todo) < len(paths):
-            self._say(f"resuming: {len(paths) - len(todo)} submission(s) kept from the previous run")
+                full.append(i)
+        self._report_plan(len(paths), full, partial, rows)
 
-        journal = journal_path(args.report)
-        with open(journal, "a", encoding="utf-8") as jf:
-            def finished(k, row):
-                i = todo[k]
-                row["digest"] = digests[i]
-                rows[i] = row
-                jf.write(json.dumps({"settings": settings, "row": row.to_dict()}, allow_nan=False) + "\n")
-                jf.flush()
+        progress = Progress(len(full) + len(partial), quiet=args.quiet)
+        journal = journal_path(report_path)
+        try:
+            with open(journal, "a", encoding="utf-8") as jf:
+                def finished(todo, merge):
+                    def on_row(k, row):
+                        i = todo[k]
+                        row.digest = digests[i]
+                        if merge:
+                            row = _merge(row, old_rows[i])
+                        row.fingerprint = Decided(**prints[i])
+                        rows[i] = row
+                        jf.write(json.dumps({"row": row.to_dict()}, allow_nan=False) + "\n")
+                        jf.flush()
+                        progress.finished(row)
+                    return on_row
 
-            grader.grade_many([paths[i] for i in todo], jobs=args.jobs, exercise=args.exercise, on_row=finished,
-                              executor=self._executor())
+                for todo, who, merge in ((full, grader, False), (partial, only, True)):
+                    if todo:
+                        who.grade_many([paths[i] for i in todo], jobs=opts["jobs"], exercise=args.exercise,
+                                       on_row=finished(todo, merge), executor=executor,
+                                       roots=[roots[i] for i in todo])
+        finally:
+            progress.close()
 
-        if args.task:
-            rows = [self._merge(row, previous.get((row["submission"], row.get("digest")))) for row in rows]
         refs = similarity.references(course) if course.role == "instructor" else None
         sim = similarity.report(rows, refs)
         similarity.review(rows, sim)
-        report.write_json(args.report, rows, settings, sim)
-        if args.csv:
-            report.write_csv(args.csv, rows)
+        settings = (only or grader).settings()
+        settings["fingerprint"] = fingerprint.run_fingerprint(grader, opts["roster"])
+        report.write_json(report_path, rows, settings, sim)
+        if opts["csv"]:
+            report.write_csv(opts["csv"], rows)
         notes = []
-        if args.gradebook:
-            roster_path = args.roster or course.roster
-            roster = report.read_roster(roster_path) if roster_path else None
-            notes = report.write_gradebook(args.gradebook, rows, course, roster)
-        if args.feedback:
-            report.write_feedback(rows, args.feedback)
+        if opts["gradebook"]:
+            text, notes = gradebook.gradebook(rows, course, roster, opts["gradebook_layout"])
+            report.atomic_write_text(opts["gradebook"], text)
+        if opts["feedback"]:
+            report.write_feedback(rows, opts["feedback"], course.show_hidden_cases)
         journal.unlink(missing_ok=True)
 
-        for row in rows:
-            status = f"{row['score']:g}/{row['max_score']:g}" if row["status"] == "graded" else "ERROR"
-            self._say(f"{status:>8}  {row['submission']}  {row['reason'][:100]}")
+        if progress.lines_at_the_end:
+            for row in rows:
+                self._say(row_line(row))
         for line in similarity.describe(sim) + notes:
             self._say(line)
         graded = sum(1 for r in rows if r["status"] == "graded")
-        print(f"graded {graded} of {len(rows)} submission(s); report written to {clean_text(args.report)}")
+        print(f"graded {graded} of {len(rows)} submission(s); report written to {clean_text(report_path)}")
         return 0
+
+    def _report_plan(self, total, full, partial, rows):
+        kept = sum(1 for r in rows if r is not None)
+        if self.args.task:
+            names = ", ".join(self.args.task)
+            self._say(f"--task {names}: regrading it in {len(partial)} submission(s); {kept} kept (their exercise "
+                      f"has no such task); {len(full)} graded in full (no matching row in the report: a late "
+                      f"hand-in, a changed notebook, changed hidden tests or settings)")
+        elif kept:
+            self._say(f"resuming: {kept} submission(s) kept from the previous run, {len(full)} to grade "
+                      f"(new, changed, or graded with other hidden tests or settings)")
 
     def _executor(self):
         """None (local threads), or the Dask executor the command line asks for."""
@@ -178,13 +291,25 @@ class GradeRun:
             executors.parse_cluster(cluster)  # refuse a bad value before anything is graded
         return lambda grader, items: executors.dask(grader, items, scheduler=scheduler, cluster=cluster)
 
-    def _merge(self, row, old):
-        """The old row with the regraded tasks replaced (``--task``); the new row if there is no old one."""
-        if old is None or old.get("status") != "graded" or row["status"] != "graded":
-            return row
-        new = {t.task: t for t in row.tasks}
-        merged = copy.copy(old)
-        merged.tasks = [new.get(t.task, t) for t in old.tasks]
-        merged.score = points(sum(t.points for t in merged.tasks))
-        merged.regraded_tasks = sorted(new)
-        return merged
+
+def _merge(row, old):
+    """The old row with the regraded tasks of `row` in place of its own (``--task``).
+
+    Only called for an old row of the same submission whose fingerprint matches
+    on every task kept, so every task of the exercise is in the result and the
+    maximum is the exercise's. A regrade that could not run returns its own
+    (error) row.
+    """
+    if row.status != "graded":
+        return row
+    from camtheory.grading.pipeline import summary
+
+    new = {t.task: t for t in row.tasks}
+    merged = copy.copy(old)
+    merged.tasks = [new.get(t.task, t) for t in old.tasks]
+    merged.score = points(sum(t.points for t in merged.tasks))
+    merged.max_score = points(sum(t.max_points for t in merged.tasks))
+    merged.regraded_tasks = sorted(new)
+    merged.reason = summary(merged.tasks, {e.cell: e for e in merged.notebook_errors}, None)
+    merged.seconds = row.seconds
+    return merged

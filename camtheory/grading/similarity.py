@@ -13,8 +13,8 @@ code of a constant string passed to ``exec``. For each exercise it lists
   (``identical`` when the fingerprints are the same);
 * functions close to the instructor's solution of the same task (Jaccard),
   or contained in a function of camtheory's own code (containment), at least
-  ``REFERENCE_THRESHOLD``: the release installs camtheory, and the book
-  publishes its source.
+  ``REFERENCE_THRESHOLD``: the book publishes camtheory's source (the
+  student release installs only the checker, no model).
 
 The handout is subtracted first: fingerprints of the notebook as handed out
 (its stubs) never count, so two untouched notebooks are not similar. Short

@@ -83,3 +83,26 @@ def plant_notebook(exercise, path, function, code, variant="solution", exercises
     path = Path(path)
     path.write_text(notebook_text(nb), encoding="utf-8")
     return path
+
+
+def release_course(release_dir, folder):
+    """The course that the student release in `release_dir` carries in its checker, unpacked into `folder`.
+
+    For checking a release's public checks from the instructor's environment,
+    where the checker itself is not installed: returns a
+    :class:`~camtheory.grading.course.Course` with ``role = "student"``.
+    """
+    import zipfile
+
+    from camtheory.grading.course import BUNDLED_COURSE, COURSE_FILE, Course
+
+    (wheel,) = Path(release_dir).glob("*.whl")
+    prefix = f"camtheory/grading/{BUNDLED_COURSE}/"
+    folder = Path(folder)
+    with zipfile.ZipFile(wheel) as zf:
+        for name in zf.namelist():
+            if name.startswith(prefix) and not name.endswith("/"):
+                target = folder / name[len(prefix):]
+                target.parent.mkdir(parents=True, exist_ok=True)
+                target.write_bytes(zf.read(name))
+    return Course.load(folder / COURSE_FILE)
