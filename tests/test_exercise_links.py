@@ -132,6 +132,8 @@ def test_every_page_of_the_book_offers_the_release_notebooks_not_the_repositorys
     offered = []
     for page in sorted((ROOT / "book").glob("*.md")):
         for target in re.findall(r"\{download\}`[^`<]*<([^>]+\.ipynb)>`", page.read_text(encoding="utf-8")):
+            if target == f"_notebooks/{page.stem}.ipynb":
+                continue  # the page itself as a notebook (book/_ext/chapter_notebooks.py), not an exercise
             assert target.startswith("_generated/downloads/notebooks/"), f"{page.name} offers {target}"
             offered.append(target)
     assert len(offered) >= 7  # each chapter's graded notebook (the Exercises page builds its table in code)
