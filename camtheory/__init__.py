@@ -12,6 +12,7 @@ The numeric modules follow the chapters of the book:
 :mod:`camtheory.pinhole`         the physical and the virtual pinhole, thin lens
 :mod:`camtheory.frames`          object, camera, image and row-column frames
 :mod:`camtheory.camera`          W, M, P = W M and the :class:`Camera`
+:mod:`camtheory.projective`      points at infinity, vanishing points, the centre, rays
 :mod:`camtheory.approximations`  weak perspective, orthographic, ...
 :mod:`camtheory.affine`          the affine camera and :class:`AffineCamera`
 :mod:`camtheory.rotations`       Euler angles, Rodrigues, quaternions
@@ -21,11 +22,21 @@ The numeric modules follow the chapters of the book:
 ===============================  ===============================================
 
 Shared by them, private: ``_validate`` (input checks), ``_depth`` (the depth
-rules of every projection), ``_numeric`` (float64 range), ``_projective``
-(homogeneous coordinates, Hartley normalisation).
+rules of every projection), ``_numeric`` (float64 range, cache-sized blocks).
 """
 
-from camtheory import affine, approximations, camera, conics, frames, homographies, invariants, pinhole, rotations
+from camtheory import (
+    affine,
+    approximations,
+    camera,
+    conics,
+    frames,
+    homographies,
+    invariants,
+    pinhole,
+    projective,
+    rotations,
+)
 from camtheory.affine import AffineCamera
 from camtheory.camera import Camera
 from camtheory.frames import BehindCameraWarning
@@ -46,5 +57,6 @@ __all__ = [
     "homographies",
     "invariants",
     "pinhole",
+    "projective",
     "rotations",
 ]

@@ -4,17 +4,21 @@ A point with ``zc = 0`` lies on the camera plane: its image is at infinity and
 a ValueError is raised. A point with ``zc < 0`` lies behind the camera: it is
 projected anyway (the formula is well defined) and announced by a
 :class:`BehindCameraWarning`, unless the caller asks for the ``in_front`` mask
-with ``return_mask=True`` (which must be a bool). :mod:`camtheory.frames`
-states these rules for the reader (chapter 2); :mod:`camtheory.pinhole`,
-:mod:`camtheory.frames` and :mod:`camtheory.camera` apply them through the
-functions here, so the error and the warning read the same everywhere.
+with ``return_mask=True``. :mod:`camtheory.frames` states these rules for the
+reader (chapter 2); :mod:`camtheory.pinhole`, :mod:`camtheory.frames` and
+:mod:`camtheory.camera` apply them through the functions here, so the error
+and the warning read the same everywhere. The callers have checked their
+arguments (``return_mask`` is a bool); nothing here checks them again.
 """
 
+import os
+import sys
 import warnings
 
 import numpy as np
 
-from camtheory._validate import as_flag
+#: The folder of the package: a warning points at the first frame outside it, the caller's line.
+_PACKAGE = os.path.dirname(__file__) + os.sep
 
 #: A depth counts as zero when ``|zc| <= ZERO_DEPTH_RTOL * scale``, where
 #: ``scale`` bounds the magnitudes that entered that point's ``zc`` (its own
@@ -38,8 +42,22 @@ class BehindCameraWarning(UserWarning):
 BehindCameraWarning.__module__ = "camtheory.frames"  # where readers meet it (chapter 2, the API page)
 
 
-def screen_depths(zc, tol, return_mask, stacklevel, name="X"):
-    """Apply the package's depth rules to the denominators of a projection.
+def tolerance(d, X, row, xmax):
+    """The zero-depth tolerance of the depths ``d = row (X, 1)`` of the points X (N, 3), ``max |X| = xmax``.
+
+    ``ZERO_DEPTH_RTOL`` times the size of the terms summed into each point's
+    d, ``|row[:3]| . |X| + |row[3]|``. Returns the bound of the whole batch
+    (a float, with xmax for every coordinate) when no ``|d|`` falls under it,
+    since then no point can fall under its own; otherwise each point's own.
+    """
+    bound = ZERO_DEPTH_RTOL * (float(np.abs(row[:3]).sum()) * xmax + abs(float(row[3])))
+    if float(d.min()) > bound or not np.any(np.abs(d) <= bound):
+        return bound
+    return ZERO_DEPTH_RTOL * (np.abs(X) @ np.abs(row[:3]) + abs(float(row[3])))
+
+
+def screen_depths(zc, tol, return_mask, name="X"):
+    """Apply the zero-depth rule to the denominators of a projection, and say which points lie in front.
 
     Parameters
     ----------
@@ -50,16 +68,17 @@ def screen_depths(zc, tol, return_mask, stacklevel, name="X"):
         (``ZERO_DEPTH_RTOL`` times that point's scale), or one bound that
         is known to lie below every depth.
     return_mask : bool
-        If True return the ``in_front`` mask instead of warning.
-    stacklevel : int
-        1 points a warning at the function calling this one, 2 at its caller.
+        Whether the caller wants the mask (otherwise None may stand for
+        "every point in front").
     name : str
         The points' argument name, for the error message.
 
     Returns
     -------
     in_front : ndarray of bool, shape (N,), or None
-        ``zc > 0``; None when `return_mask` is False.
+        ``zc > 0``; None when `return_mask` is False and every depth clears a
+        single bound. :func:`report_in_front` turns it into the caller's mask
+        or warning.
 
     Raises
     ------
@@ -68,32 +87,43 @@ def screen_depths(zc, tol, return_mask, stacklevel, name="X"):
     """
     # Common case, every point clearly in front of a single bound: one reduction and no
     # full-size temporaries. (A NaN compares False and takes the full path.)
-    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not as_flag(return_mask, "return_mask"):
+    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not return_mask:
         return None
     n_zero = int(np.count_nonzero(np.abs(zc) <= tol))
     if n_zero:
-        raise on_camera_plane(name, n_zero, zc.size)
-    return report_in_front(zc > 0, return_mask, stacklevel + 1)
+        raise ValueError(
+            f"{name} must not lie on the camera plane zc = 0 (the image is at infinity), got {n_zero} of "
+            f"{zc.size} point(s) on it (|zc| <= {ZERO_DEPTH_RTOL:g} times the point's own scale)"
+        )
+    return zc > 0
 
 
-def on_camera_plane(name, n_zero, n):
-    """The error for points with zc = 0, the same wherever it is raised."""
-    return ValueError(
-        f"{name} must not lie on the camera plane zc = 0 (the image is at infinity), got {n_zero} of {n} "
-        f"point(s) on it (|zc| <= {ZERO_DEPTH_RTOL:g} times the point's own scale)"
-    )
+def report_in_front(in_front, return_mask):
+    """The ``in_front`` mask if the caller asked for it; otherwise a warning for the points not in front.
 
-
-def report_in_front(in_front, return_mask, stacklevel):
-    """Return the mask if asked for, else warn when some points are not in front (see :func:`screen_depths`)."""
-    if as_flag(return_mask, "return_mask"):
+    `in_front` is a boolean array, or None for "every point in front" (from
+    :func:`screen_depths`). The warning points at the caller's line: the
+    first frame of the call stack outside camtheory, however many of the
+    package's functions the points went through.
+    """
+    if return_mask:
         return in_front
+    if in_front is None:
+        return None
     n_behind = int(in_front.size - np.count_nonzero(in_front))
     if n_behind:
         warnings.warn(
             f"{n_behind} of {in_front.size} point(s) lie behind the camera (zc <= 0); they were projected "
             "anyway. Pass return_mask=True to get the in_front mask instead of this warning.",
             BehindCameraWarning,
-            stacklevel=stacklevel + 1,
+            stacklevel=_caller_level(),
         )
     return None
+
+
+def _caller_level():
+    """The ``stacklevel`` of a warning issued by this module's caller that names the first frame outside camtheory."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE):
+        frame, level = frame.f_back, level + 1
+    return level

@@ -22,8 +22,6 @@ import numbers
 
 import numpy as np
 
-from camtheory._numeric import unit_size
-
 #: Tolerance used to decide whether a matrix is a rotation (orthonormal, det +1).
 ROTATION_ATOL = 1e-6
 
@@ -31,6 +29,13 @@ ROTATION_ATOL = 1e-6
 #: (0, 0, 1), relative to max(|f sx|, |f sy|) for W[1, 0]; also the tolerance of the
 #: structural zeros in the last row of a non-perspective projection matrix, relative to p34.
 INTRINSIC_RTOL = 1e-12
+
+#: Relative size at or below which a matrix counts as rank deficient: a determinant over the
+#: product of the row norms of its matrix (1 for orthogonal rows, 0 for dependent ones, about
+#: 1e-16 from rounding alone). :func:`as_camera_matrix` applies it to the largest 3x3 minor of P
+#: after scaling its rows and last column to unit size; the decomposition of P and its centre, to
+#: the left 3x3 block (:func:`camtheory._numeric.relative_determinant`).
+RANK_RTOL = 1e-13
 
 #: Largest relative asymmetry accepted in a conic matrix (rounding noise is symmetrised away).
 SYMMETRY_RTOL = 1e-9
@@ -164,7 +169,7 @@ def as_array(a, name, tail, allow_batch=True):
     return check_finite(arr, name)
 
 
-def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
+def as_points(X, name="X", dim=3, allow_empty=False):
     """Return points as a finite (N, dim) float array.
 
     A single point of shape ``(dim,)`` is accepted and returned as ``(1, dim)``.
@@ -182,14 +187,10 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
         is almost always a caller's mistake upstream. True for the few
         callers to which an empty set is a legitimate answer (no corners
         detected in an image).
-    finite : bool
-        If False, NaN and infinity are let through: for a caller that checks
-        finiteness itself on the way (with :func:`check_finite`, for the same
-        error), such as the blocked projection.
     """
     if type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2 and X.shape[1] == dim and len(X):
         # The common case, a float64 array of points: nothing to convert.
-        return check_finite(X, name) if finite else X
+        return check_finite(X, name)
     arr = as_float_array(X, name)
     if arr.ndim == 1 and arr.shape == (dim,):
         arr = arr[None, :]
@@ -197,7 +198,7 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
         raise ValueError(f"{name} must have shape (N, {dim}) or ({dim},), got shape {arr.shape}")
     if not allow_empty and len(arr) == 0:
         raise ValueError(f"{name} must hold at least one point, shape (N, {dim}) with N >= 1, got shape {arr.shape}")
-    return check_finite(arr, name) if finite else arr
+    return check_finite(arr, name)
 
 
 def as_scalar(x, name, nonzero=False, positive=False):
@@ -264,9 +265,6 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     The matrix is not silently orthogonalised.
     """
     R = as_array(R, name, (3, 3), allow_batch=allow_batch)
-    if R.shape == (3, 3):
-        _check_one_rotation(R.tolist(), name, atol)
-        return R
     # Entries of a rotation are at most 1 in size; larger ones are refused before R^T R, which
     # would overflow (to inf, or to NaN, which compares False with any tolerance).
     big = float(np.abs(R).max(initial=0.0))
@@ -285,56 +283,20 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     return R
 
 
-def rotation_rows(R, name="R", atol=ROTATION_ATOL):
-    """One rotation matrix as nested lists of floats (rows), checked as :func:`as_rotation` checks it.
+def as_unit_vectors(v, name, length):
+    """`v`, shape (..., length), finite and nonzero, scaled to unit length; ValueError naming `name` for a zero vector.
 
-    A float64 array or nested lists of floats go straight to plain-float checks
-    (a camera is made in microseconds); anything else through :func:`as_rotation`.
+    Each vector is divided by its largest component first, so that axes of
+    size 1e-300 or 1e300 normalise without underflow or overflow.
     """
-    rows = None
-    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
-        rows = R.tolist()
-    elif type(R) is list and len(R) == 3 and all(type(r) is list and len(r) == 3 for r in R):
-        if all(type(x) is float for r in R for x in r):
-            rows = [list(r) for r in R]
-    if rows is None or not all(math.isfinite(x) for r in rows for x in r):
-        return as_rotation(R, name, atol, allow_batch=False).tolist()
-    _check_one_rotation(rows, name, atol)
-    return rows
-
-
-def vector_floats(v, name, n):
-    """A finite vector of `n` entries as a list of floats (float64 arrays and lists of floats directly)."""
-    if type(v) is np.ndarray and v.shape == (n,) and v.dtype == np.float64:
-        out = v.tolist()
-    elif type(v) is list and len(v) == n and all(type(x) is float for x in v):
-        out = list(v)
-    else:
-        return as_array(v, name, (n,), allow_batch=False).tolist()
-    if not all(math.isfinite(x) for x in out):
-        check_finite(np.asarray(out), name)
-    return out
-
-
-def _check_one_rotation(r, name, atol):
-    """:func:`as_rotation` for one finite matrix given as nested lists: plain floats, no numpy calls."""
-    big = max(abs(x) for row in r for x in row)
-    if big > 2.0:
-        raise ValueError(
-            f"{name} must be orthonormal (R^T R = I to within {atol:g}), got an entry of size {big:.3g} (> 1)"
-        )
-    err = 0.0
-    for j in range(3):
-        for k in range(j, 3):
-            g = r[0][j] * r[0][k] + r[1][j] * r[1][k] + r[2][j] * r[2][k] - (j == k)
-            err = max(err, abs(g))
-    if not err <= atol:
-        raise ValueError(f"{name} must be orthonormal (R^T R = I to within {atol:g}), got a deviation of {err:.3g}")
-    det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
-           - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
-           + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
-    if det < 0:
-        raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {det:.6g} (a reflection)")
+    v = as_array(v, name, (length,))
+    big = np.abs(v).max(axis=-1, keepdims=True)
+    zero = big[..., 0] == 0
+    if np.any(zero):
+        where = "" if v.ndim == 1 else f" ({int(np.count_nonzero(zero))} of {zero.size} in the batch)"
+        raise ValueError(f"{name} must be a nonzero vector of length {length}, got the zero vector{where}")
+    u = v / big
+    return u / np.sqrt(np.einsum("...i,...i->...", u, u))[..., None]
 
 
 def broadcast_shapes(shapes, what="shapes"):
@@ -365,18 +327,25 @@ def as_pose(R, T):
     return as_rotation(R, "R", allow_batch=False), as_translation(T)
 
 
-def focal_products(f, sx, sy):
-    """``f sx`` and ``f sy`` (the diagonal of W), refused when they overflow or underflow to 0."""
-    products = []
+def as_interior(f, sx, sy, c0, r0):
+    """The interior parameters of eq. 7, ``(f, sx, sy, c0, r0)`` as floats.
+
+    f, sx and sy must be nonzero (``det W = f^2 sx sy``), and the diagonal
+    ``f sx``, ``f sy`` of W finite and nonzero in float64 (``f = sx = 1e200``
+    would overflow, ``1e-200`` underflow to a singular W).
+    """
+    f, sx, sy = (as_scalar(value, name) for value, name in ((f, "f"), (sx, "sx"), (sy, "sy")))
+    for name, value in (("f", f), ("sx", sx), ("sy", sy)):
+        if value == 0:
+            raise ValueError(f"{name} must be nonzero: det W = f^2 sx sy would be 0, got {name} = 0")
+    c0, r0 = as_scalar(c0, "c0"), as_scalar(r0, "r0")
     for name, value in (("sx", sx), ("sy", sy)):
-        prod = f * value
-        if not math.isfinite(prod) or prod == 0:
+        if not math.isfinite(f * value) or f * value == 0:
             raise ValueError(
                 f"f and {name} must have a product f {name} (an entry of W) that is finite and nonzero in "
-                f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {prod:g}"
+                f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {f * value:g}"
             )
-        products.append(prod)
-    return products
+    return f, sx, sy, c0, r0
 
 
 def as_intrinsic(W, name="W"):
@@ -410,6 +379,40 @@ def positive_depth(value, name, quantity=None):
 def as_projection_matrix(P, name="P"):
     """A 3x4 projection matrix: a finite array of shape (3, 4)."""
     return as_array(P, name, (3, 4), allow_batch=False)
+
+
+def as_camera_matrix(P, name="P"):
+    """A projection matrix that is a camera: finite, shape (3, 4), a nonzero last row and rank 3.
+
+    A rank-2 P sends all of space onto one image line, a rank-1 P onto one
+    pixel; a zero last row gives every point the depth 0. P has rank 3
+    exactly when one of its four 3x3 minors is nonzero.
+    """
+    P = as_projection_matrix(P, name)
+    if not P[2].any():
+        raise ValueError(f"{name} must have a nonzero last row (it gives the depth lambda of every point), "
+                         f"got {P[2].tolist()}")
+    rows = np.abs(P).max(axis=1)
+    if not rows.all():
+        raise ValueError(f"{name} must have rank 3 (a camera), got a zero row {int(np.argmin(rows))}")
+    # The rank does not change when rows (pixel units) or the last column (the unit of X) are
+    # scaled: equilibrate both, so that a large translation does not pass for a small minor.
+    B = P / rows[:, None]
+    left, last = float(np.abs(B[:, :3]).max()), float(np.abs(B[:, 3]).max())
+    if left == 0:
+        raise ValueError(f"{name} must have rank 3 (a camera), got a zero left 3x3 block (rank 1)")
+    if last > 0:
+        B[:, 3] *= left / last
+    B /= np.abs(B).max(axis=1, keepdims=True)
+    minors = [np.linalg.det(B[:, cols]) for cols in ((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2))]
+    # Hadamard: no minor exceeds the product of the row norms; rounding alone leaves about 1e-16 of it.
+    relative = max(abs(float(m)) for m in minors) / float(np.prod(np.linalg.norm(B, axis=1)))
+    if relative <= RANK_RTOL:
+        raise ValueError(
+            f"{name} must have rank 3 (a camera), got a matrix whose 3x3 minors all vanish "
+            f"(largest {relative:.3g} of the Hadamard bound, after scaling its rows and last column)"
+        )
+    return P
 
 
 def as_affine_projection_matrix(P, name="P"):
@@ -465,11 +468,6 @@ def as_conic(C, name):
     if asym > SYMMETRY_RTOL:
         raise ValueError(f"{name} must be symmetric, got a relative asymmetry of {asym:.3g}")
     return 0.5 * (C + C.T)
-
-
-def as_unit_conic(C, name):
-    """A validated conic scaled to unit size: every conic test is independent of the scale of C."""
-    return unit_size(as_conic(C, name), axis=None)
 
 
 # ----------------------------------------------------------------- images (camtheory.images)

@@ -5,35 +5,55 @@ In homogeneous coordinates the whole chain of chapter 2 is one matrix::
     lambda (c, r, 1) = W (xc, yc, zc) = W [R T] (x, y, z, 1) = P (x, y, z, 1)
 
 with the intrinsic matrix ``W`` (eq. 7), the exterior matrix ``M = [R T]``
-(eq. 8) and ``lambda = zc`` (eq. 9). :class:`Camera` holds the interior
-parameters ``f, sx, sy, c0, r0`` and the pose ``R, T``, and projects with the
-full perspective model or any of the linear approximations of chapters 4
-and 5 (:mod:`camtheory.approximations`, :mod:`camtheory.affine`).
+(eq. 8) and ``lambda = zc`` (eq. 9). :func:`project_homogeneous` is eq. 9.
+:class:`Camera` holds the interior parameters ``f, sx, sy, c0, r0`` and the
+pose ``R, T``, and projects with the full perspective model or any of the
+linear approximations of chapters 4 and 5: :data:`MODELS` names them, and
+each model's matrix comes from the formula of its chapter
+(:mod:`camtheory.approximations`, :mod:`camtheory.affine`). The projective
+geometry of P (points at infinity, vanishing points, lines, the centre and
+the rays) is :mod:`camtheory.projective`.
 """
 
-import math
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 
-from camtheory import affine as _affine
-from camtheory import approximations as _approx
-from camtheory import _kernels_projection as _kernels
-from camtheory._depth import BehindCameraWarning
-from camtheory._numeric import exponent
+from camtheory.affine import AffineCamera, affine_matrix
+from camtheory.approximations import (
+    orthographic_matrix,
+    paraperspective_matrix,
+    scaled_orthographic_matrix,
+    weak_perspective_matrix,
+)
+from camtheory.frames import object_to_camera
+from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths, tolerance
+from camtheory._numeric import blocks, centroid, exponent, in_range, relative_determinant
 from camtheory._validate import (
+    RANK_RTOL,
     as_array,
+    as_camera_matrix,
     as_flag,
+    as_interior,
     as_points,
+    as_pose,
     as_projection_matrix,
-    as_rotation,
     as_scalar,
-    as_translation,
-    check_finite,
     check_result,
-    focal_products,
-    rotation_rows,
-    vector_floats,
+    positive_depth,
+)
+
+# The projective geometry of P had its home here before camtheory.projective; its names still import.
+from camtheory.projective import (  # noqa: F401
+    INFINITY_RTOL,
+    back_project,
+    camera_center,
+    is_on_line,
+    join,
+    meet,
+    point_at_infinity,
+    to_pixels,
+    vanishing_point,
 )
 
 __all__ = [
@@ -47,26 +67,9 @@ __all__ = [
     "BehindCameraWarning",
 ]
 
-#: Projection models understood by :meth:`Camera.project`.
-MODELS = ("perspective", "weak_perspective", "orthographic", "scaled_orthographic", "paraperspective", "affine")
-
-#: Relative size at or below which a matrix counts as rank deficient: a
-#: determinant over the product of the row norms of its matrix (1 for
-#: orthogonal rows, 0 for dependent ones, about 1e-16 from rounding alone).
-#: :func:`decompose_projection_matrix` applies it to the left 3x3 block of P,
-#: :func:`project_homogeneous` to the largest 3x3 minor of P after scaling
-#: its rows and last column to unit size.
-RANK_RTOL = _kernels.RANK_RTOL
-
 
 def intrinsic_matrix(f, sx, sy, c0, r0):
     """The intrinsic matrix W (eq. 7).
-
-    ::
-
-        W = [[f sx, 0,    c0],
-             [0,    f sy, r0],
-             [0,    0,    1 ]]
 
     Parameters
     ----------
@@ -87,16 +90,10 @@ def intrinsic_matrix(f, sx, sy, c0, r0):
         If f, sx or sy is zero (then ``det W = f^2 sx sy = 0``), naming which,
         or if ``f sx`` or ``f sy`` overflows or underflows to 0 in float64.
     """
-    values = {}
-    for name, value in (("f", f), ("sx", sx), ("sy", sy)):
-        values[name] = as_scalar(value, name)
-        if values[name] == 0:
-            raise ValueError(f"{name} must be nonzero: det W = f^2 sx sy would be 0, got {name} = 0")
-    c0 = as_scalar(c0, "c0")
-    r0 = as_scalar(r0, "r0")
-    # f sx may overflow to inf (f = sx = 1e200) or underflow to 0 (W singular after all).
-    fsx, fsy = focal_products(values["f"], values["sx"], values["sy"])
-    return np.array([[fsx, 0.0, c0], [0.0, fsy, r0], [0.0, 0.0, 1.0]])
+    f, sx, sy, c0, r0 = as_interior(f, sx, sy, c0, r0)
+    return np.array([[f * sx, 0.0, c0],
+                     [0.0, f * sy, r0],
+                     [0.0, 0.0, 1.0]])
 
 
 def exterior_matrix(R, T):
@@ -114,35 +111,37 @@ def exterior_matrix(R, T):
     M : ndarray, shape (3, 4)
         Maps homogeneous object points ``(x, y, z, 1)`` to ``(xc, yc, zc)``.
     """
-    R = as_rotation(R, "R", allow_batch=False)
-    T = as_translation(T)
-    return np.hstack([R, T[:, None]])
+    R, T = as_pose(R, T)
+    return np.column_stack([R, T])
 
 
-def project_homogeneous(P, X, return_mask=False):
-    """Project points with a 3x4 matrix: ``lambda (c, r, 1) = P (X, 1)`` (eq. 9).
-
-    The formula as the book writes it is ``project_homogeneous_reference``;
-    this function computes the same pixels with a blocked kernel and adds the
-    checks and the depth rules.
+def project_homogeneous(P, X, return_mask=False, *, depth=None):
+    """Project points with a 3x4 matrix: ``lambda (c, r, 1) = P (x, y, z, 1)`` (eq. 9).
 
     Parameters
     ----------
     P : array_like, shape (3, 4)
-        Projection matrix. For ``P = W M``, ``lambda`` is the depth zc; for
-        any other P it is a multiple of it, and "in front" means
+        Projection matrix of rank 3. For ``P = W M``, ``lambda`` is the depth
+        zc; for any other P it is a multiple of it, and "in front" means
         ``lambda > 0`` (so ``-P`` puts every point behind).
     X : array_like, shape (N, 3) or (3,)
         Points in the object frame.
     return_mask : bool
         If True, return ``(p, in_front)`` and do not warn.
+    depth : array_like, shape (4,), optional
+        The row ``d`` of the depth ``zc = d (x, y, z, 1)`` that says which
+        points are in front, when that is not lambda: a linear model of
+        chapters 4 and 5 has the same ``lambda = p34`` for every point, and
+        :meth:`Camera.project` passes its camera's ``(r3, tz)`` here. A point
+        with ``zc = 0`` is then projected, and counts as not in front.
 
     Returns
     -------
     p : ndarray, shape (N, 2)
         Pixel coordinates ``(c, r)``.
     in_front : ndarray of bool, shape (N,)
-        ``lambda > 0``; only when `return_mask` is True.
+        ``lambda > 0`` (or ``zc > 0``, with `depth`); only when `return_mask`
+        is True.
 
     Raises
     ------
@@ -156,55 +155,28 @@ def project_homogeneous(P, X, return_mask=False):
     Warns
     -----
     BehindCameraWarning
-        If some ``lambda < 0`` and `return_mask` is False.
+        If some point is not in front and `return_mask` is False.
     """
-    P = as_projection_matrix(P)
-    _kernels.check_projection_rank(P)
+    P = as_camera_matrix(P)
+    X = as_points(X)
     return_mask = as_flag(return_mask, "return_mask")
-    X = as_points(X, "X", finite=False)  # the kernel checks finiteness on its way
-    return _kernels.perspective(P, X, return_mask, stacklevel=2)
-
-
-# ----------------------------------------------------------------------------
-# Reference formulas. They read like the equations of chapters 3 to 5 and are what
-# the book shows; the public functions compute the same numbers with the kernels of
-# camtheory/_kernels_projection.py (tests/test_kernels.py holds them together). They
-# check nothing: give them what the public functions accept after their checks.
-
-
-def project_homogeneous_reference(P, X):
-    """Eq. 9 as written: ``lambda (c, r, 1) = P (x, y, z, 1)``, then divide by lambda.
-
-    P (3, 4), X (N, 3) finite; returns the pixels (N, 2).
-    """
-    X1 = np.column_stack([X, np.ones(len(X))])  # homogeneous object points (x, y, z, 1)
-    lam_c_r_1 = X1 @ P.T  # each row is lambda (c, r, 1)
-    lam = lam_c_r_1[:, 2:]
-    return lam_c_r_1[:, :2] / lam
-
-
-def project_linear_reference(P, X):
-    """A linear model (eqs. 13, 15, 17): ``(c, r) = P[:2] (x, y, z, 1) / p34``, one depth for all.
-
-    P (3, 4) with last row ``(0, 0, 0, p34)``, X (N, 3); returns the pixels (N, 2).
-    """
-    X1 = np.column_stack([X, np.ones(len(X))])
-    return X1 @ P[:2].T / P[2, 3]
-
-
-def project_reference(camera, X, model="perspective", *, zbar=None, s=None, Xbar=None):
-    """:meth:`Camera.project` in equations: the model's matrix, then eq. 9 or its linear form.
-
-    The references default to the centroid of X, as in :meth:`Camera.project`;
-    the affine matrix of eq. 17 acts on centroid-relative points ``X - Xbar``.
-    """
-    if model == "affine":
-        Xbar = X.mean(axis=0) if Xbar is None else np.asarray(Xbar, dtype=float)
-        return project_linear_reference(camera.projection_matrix("affine", Xbar=Xbar), X - Xbar)
-    P = camera.projection_matrix(model, X, zbar=zbar, s=s, Xbar=Xbar)
-    if model == "perspective":
-        return project_homogeneous_reference(P, X)
-    return project_linear_reference(P, X)
+    rows = P if depth is None else np.vstack([P, as_array(depth, "depth", (4,), allow_batch=False)])
+    rows, X, xmax = in_range(rows, X)  # scaled by powers of two: the same pixels, and no product overflows
+    p, lam_zc = np.empty((len(X), 2)), np.empty((len(rows) - 2, len(X)))
+    with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0 is reported below, by the depth rules
+        for b in blocks(len(X)):  # a block of points at a time, each read from memory once
+            H = rows[:, :3] @ X[b].T + rows[:, 3:]  # column i is lambda_i (c_i, r_i, 1) (and zc_i)
+            p[b] = (H[:2] / H[2]).T
+            lam_zc[:, b] = H[2:]
+    if depth is None:  # lambda = 0: the point has no image
+        lam = lam_zc[0]
+        in_front = screen_depths(lam, tolerance(lam, X, rows[2], xmax), return_mask)
+    else:  # one lambda for all: every point has an image, in front of the camera or not
+        zc = lam_zc[1]
+        in_front = zc > tolerance(zc, X, rows[3], xmax)
+    p = check_result(p, "X", "the projection")
+    in_front = report_in_front(in_front, return_mask)
+    return (p, in_front) if return_mask else p
 
 
 class ProjectionDecomposition(NamedTuple):
@@ -300,19 +272,13 @@ def decompose_projection_matrix(P):
     # that neither det nor the products below overflow or underflow (P * 1e-200 is the same camera).
     P = np.ldexp(P, -exponent(amax))
     A = P[:, :3]
-    rows = np.abs(A).max(axis=1)
-    # |det| over the product of the row norms does not depend on the row scales: compute it on
-    # rows of unit size, so that very unequal rows (f sx = 1e10 above r3) do not underflow.
-    An = A / np.where(rows > 0, rows, 1.0)[:, None]
-    det = float(np.linalg.det(An))
-    hadamard = float(np.prod(np.linalg.norm(An, axis=1)))
-    relative = abs(det) / hadamard if hadamard else 0.0
+    relative = relative_determinant(A)
     if not relative > RANK_RTOL:
         raise ValueError(
             f"P must have an invertible left 3x3 block (rank 3), got |det| = {relative:.3g} "
             "of the product of its row norms"
         )
-    sign = 1.0 if det > 0 else -1.0
+    sign = 1.0 if np.linalg.det(A) > 0 else -1.0
     K, Q = _rq(sign * A)
     # Flip paired signs so that K has a positive diagonal; K D D Q = K Q.
     D = np.sign(np.diag(K))
@@ -326,6 +292,82 @@ def decompose_projection_matrix(P):
     W[2, 2] = 1.0
     T = check_result(np.linalg.solve(W, P[:, 3] / scale), "P", "the translation T")
     return ProjectionDecomposition(W, Q, T)
+
+
+#: A projection model: the formula of its chapter for the 3x4 matrix, and the references it takes.
+class Model(NamedTuple):
+    """One projection model of :class:`Camera`: an entry of :data:`MODELS`.
+
+    Attributes
+    ----------
+    matrix : callable
+        ``matrix(camera, reference)``: the model's 3x4 matrix, from the
+        formula of its chapter (``reference`` is None for a model without).
+    references : tuple of str
+        The reference arguments the model takes, from the one its matrix uses
+        to the one every other follows from: ``s = f / zbar``,
+        ``zbar = r3 Xbar + tz``; by default Xbar is the centroid of X.
+    linear : bool
+        The matrix has last row ``(0, 0, 0, p34)``: one lambda for every point.
+    relative : bool
+        The matrix acts on ``(X - Xbar, 1)`` (eq. 17), not on ``(X, 1)``.
+    """
+
+    matrix: Callable
+    references: tuple = ()
+    linear: bool = True
+    relative: bool = False
+
+
+#: The models of :meth:`Camera.project`, by name. Adding one is an entry here and its chapter's function.
+MODEL_TABLE = {
+    "perspective": Model(lambda cam, _: cam.P.copy(), linear=False),
+    "weak_perspective": Model(lambda cam, zbar: weak_perspective_matrix(cam.W, cam.R, cam.T, zbar), ("zbar", "Xbar")),
+    "orthographic": Model(lambda cam, _: orthographic_matrix(cam.sx, cam.sy, cam.c0, cam.r0, cam.R, cam.T)),
+    "scaled_orthographic": Model(
+        lambda cam, s: scaled_orthographic_matrix(cam.sx, cam.sy, cam.c0, cam.r0, cam.R, cam.T, s), ("s", "zbar", "Xbar")
+    ),
+    "paraperspective": Model(lambda cam, Xbar: paraperspective_matrix(cam.W, cam.R, cam.T, Xbar), ("Xbar",)),
+    "affine": Model(lambda cam, Xbar: affine_matrix(cam.W, cam.R, cam.T, Xbar), ("Xbar",), relative=True),
+}
+
+#: Projection models understood by :meth:`Camera.project`.
+MODELS = tuple(MODEL_TABLE)
+
+
+def _depth_of(camera, Xbar):
+    """The reference depth ``zbar = r3 Xbar + tz`` of a reference point, which must lie in front."""
+    Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
+    return positive_depth(float(camera.R[2] @ Xbar + camera.T[2]), "Xbar", "zbar = r3 Xbar + tz")
+
+
+def _scale_of(camera, zbar):
+    """The scale ``s = f / zbar`` of scaled orthography that makes it weak perspective."""
+    return camera.f / positive_depth(as_scalar(zbar, "zbar"), "zbar")
+
+
+#: How a reference follows from the next one: zbar from Xbar, s from zbar.
+_FOLLOWS = {"zbar": _depth_of, "s": _scale_of}
+
+
+def _model(model, zbar=None, s=None, Xbar=None):
+    """The table entry of `model`; refuses unknown models, references it does not take, and more than one."""
+    entry = MODEL_TABLE.get(model) if isinstance(model, str) else None
+    if entry is None:
+        raise ValueError(f"model must be one of {', '.join(MODELS)}; got {model!r}")
+    given = {k: v for k, v in (("zbar", zbar), ("s", s), ("Xbar", Xbar)) if v is not None}
+    unused = [k for k in given if k not in entry.references]
+    if unused:
+        accepts = ", ".join(entry.references) if entry.references else "no reference"
+        got = ", ".join(f"{k}={np.asarray(given[k]).tolist()!r}"[:40] for k in unused)
+        raise ValueError(
+            f"{', '.join(unused)} must not be given for model {model!r}, which does not use "
+            f"{', '.join(unused)} (it accepts {accepts}); got {got}"
+        )
+    if len(given) > 1:
+        raise ValueError(f"{' and '.join(given)}: at most one reference must be given for model {model!r}, "
+                         f"got {len(given)}")
+    return entry
 
 
 def _readonly(a):
@@ -371,44 +413,12 @@ class Camera:
     """
 
     def __init__(self, f, sx, sy, c0, r0, R, T):
-        # Checked once, here; from then on the camera's own W, R, T are trusted by project.
-        f, sx, sy, c0, r0 = (as_scalar(v, n) for v, n in ((f, "f"), (sx, "sx"), (sy, "sy"), (c0, "c0"), (r0, "r0")))
-        for name, value in (("f", f), ("sx", sx), ("sy", sy)):
-            if value == 0:
-                raise ValueError(f"{name} must be nonzero: det W = f^2 sx sy would be 0, got {name} = 0")
-        fsx, fsy = focal_products(f, sx, sy)
-        rows = rotation_rows(R, "R")
-        T = vector_floats(T, "T", 3)
-        self._f, self._sx, self._sy, self._c0, self._r0, self._fsx, self._fsy = f, sx, sy, c0, r0, fsx, fsy
-        # M = [R T] and P = W M (eqs. 8-9) in plain floats: W's rows are (f sx, 0, c0), (0, f sy, r0), (0, 0, 1).
-        M = [r + [t] for r, t in zip(rows, T)]
-        P = [[fsx * a + c0 * c for a, c in zip(M[0], M[2])], [fsy * b + r0 * c for b, c in zip(M[1], M[2])], M[2]]
-        if not all(math.isfinite(x) for row in P for x in row):
-            with np.errstate(over="ignore", invalid="ignore"):
-                check_result(np.array(P), "T", "P = W M")  # raises
-        self._W = _readonly([[fsx, 0.0, c0], [0.0, fsy, r0], [0.0, 0.0, 1.0]])
-        self._M = _readonly(M)
-        self._P = _readonly(P)
+        self._f, self._sx, self._sy, self._c0, self._r0 = as_interior(f, sx, sy, c0, r0)
+        self._W = _readonly(intrinsic_matrix(self._f, self._sx, self._sy, self._c0, self._r0))
+        self._M = _readonly(exterior_matrix(R, T))
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported by check_result
+            self._P = _readonly(check_result(self._W @ self._M, "T", "P = W M"))
         self._R, self._T = self._M[:, :3], self._M[:, 3]
-        # Per-camera constants of the kernels, computed once.
-        self._pmax = max(abs(x) for row in P for x in row)
-        self._rows = M  # (r_i, t_i) as plain floats, for the model matrices
-        self._Prows = P
-        self._orthographic = self._linear_rows(sx, sy, c0, r0)
-
-    def _linear_rows(self, a, b, c, r, zc=None):
-        """Kernel rows ``[a r1, a tx + c], [b r2, b ty + r], [r3, tz]`` (3, 4), or None on overflow.
-
-        The first two are a linear model's ``P[:2] / p34``; the third gives the
-        true depth of each point. `zc`, when given, replaces tz (the affine
-        model, whose kernel works on X - Xbar).
-        """
-        (r11, r12, r13, tx), (r21, r22, r23, ty), (r31, r32, r33, tz) = self._rows
-        rows = [[a * r11, a * r12, a * r13, a * tx + c], [b * r21, b * r22, b * r23, b * ty + r],
-                [r31, r32, r33, tz if zc is None else zc]]
-        if not math.isfinite(sum(rows[0]) + sum(rows[1])):  # (a NaN or inf entry makes the sum non-finite)
-            return None
-        return np.array(rows)
 
     # -- parameters ---------------------------------------------------------
     f = property(lambda self: self._f, doc="float: image distance.")
@@ -497,90 +507,35 @@ class Camera:
     # -- frames -------------------------------------------------------------
     def to_camera(self, X):
         """Camera-frame coordinates ``Xc = R X + T`` (eq. 1), shape (N, 3)."""
-        # (camtheory.frames.object_to_camera, without checking the camera's own R and T again)
-        X = as_points(X, "X")
-        return check_result(X @ self._R.T + self._T, "X", "R X + T")
+        return object_to_camera(X, self._R, self._T)
 
     def depth(self, X):
-        """Depths ``zc = r3 X + tz`` of object points, shape (N,)."""
+        """Depths ``zc = r3 X + tz`` of object points (eq. 11), shape (N,)."""
         X = as_points(X, "X")
         return check_result(X @ self._R[2] + self._T[2], "X", "the depth r3 X + tz")
 
     # -- models -------------------------------------------------------------
-    def _kernel_rows(self, model, X, zbar, s, Xbar):
-        """The rows of :func:`camtheory._kernels_projection.linear` for a linear model, and its Xbar.
+    def _reference(self, model, X, zbar, s, Xbar):
+        """The reference of the model's matrix: the one given, or the one that follows from it or from X.
 
-        The same matrices as :meth:`projection_matrix` (held to them by
-        tests/test_kernels.py), from the camera's constants. Whenever a
-        reference is refused, or a matrix overflows, the checked matrix
-        functions are called instead: they raise the documented error.
+        Along ``Xbar -> zbar -> s`` each follows from the next (:data:`_FOLLOWS`),
+        and Xbar is by default the centroid of X. None for a model without one.
         """
-        if model == "orthographic":
-            return self._orthographic, None
-        if model == "weak_perspective" or model == "scaled_orthographic":
-            if s is not None:
-                s = as_scalar(s, "s", nonzero=True)
-            else:
-                if zbar is not None:
-                    zbar = as_scalar(zbar, "zbar")
-                else:
-                    Xbar = _kernels.centroid(X) if Xbar is None else as_array(Xbar, "Xbar", (3,), allow_batch=False)
-                    x, y, z = Xbar.tolist()
-                    r31, r32, r33, tz = self._rows[2]
-                    zbar = r31 * x + r32 * y + r33 * z + tz
-                if not zbar > 0:
-                    self._reference_depth(X, None if Xbar is not None else zbar, Xbar, model)  # raises
-                if model == "weak_perspective":
-                    A = self._linear_rows(self._fsx / zbar, self._fsy / zbar, self._c0, self._r0)
-                    return A, None
-                s = self._f / zbar
-            return self._linear_rows(s * self._sx, s * self._sy, self._c0, self._r0), None
-        Xbar = _kernels.centroid(X) if Xbar is None else as_array(Xbar, "Xbar", (3,), allow_batch=False)
-        if model == "affine":
-            x = Xbar.tolist()
-            xc, yc, zc = (r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + r[3] for r in self._rows)
-            if not zc > 0:
-                return None, Xbar
-            # Eq. 17 divided by zbar_c, acting on X - Xbar; row 3 then gives r3 (X - Xbar) + zbar_c = zc.
-            k = 1.0 / zc
-            A = self._linear_rows(self._fsx * k, self._fsy * k, 0.0, 0.0, zc)
-            if A is not None:
-                A[0, 3], A[1, 3] = self._fsx * xc * k + self._c0, self._fsy * yc * k + self._r0
-            return A, Xbar
-        # Paraperspective: pbar = f(Xbar), J = (A - pbar r3) / dbar, P_para = [[J, pbar - J Xbar], [0, 1]].
-        x = Xbar.tolist() + [1.0]
-        rows = self._Prows  # [A a] in its first two rows, (r3, tz) in its last
-        dbar = sum(pk * xk for pk, xk in zip(rows[2], x))
-        if not dbar > 0:
-            return None, Xbar
-        out = []
-        for row in rows[:2]:
-            pbar = sum(pk * xk for pk, xk in zip(row, x)) / dbar
-            J = [(row[j] - pbar * rows[2][j]) / dbar for j in range(3)]
-            out.append(J + [pbar - (J[0] * x[0] + J[1] * x[1] + J[2] * x[2])])
-        out.append(rows[2])
-        if not math.isfinite(sum(out[0]) + sum(out[1])):
-            return None, Xbar
-        return np.array(out), None
-
-    def _centroid(self, X, Xbar, model, need):
-        if Xbar is not None:
-            return as_array(Xbar, "Xbar", (3,), allow_batch=False)
-        if X is None:
-            raise ValueError(f"X or a reference must be given for model {model!r}, which needs {need}; got neither")
-        return as_points(X, "X").mean(axis=0)
-
-    def _reference_depth(self, X, zbar, Xbar, model):
-        if zbar is not None:
-            zbar = as_scalar(zbar, "zbar")
-            what = "the reference depth"
+        names = MODEL_TABLE[model].references
+        if not names:
+            return None
+        given = {"zbar": zbar, "s": s, "Xbar": Xbar}
+        k = next((i for i, name in enumerate(names) if given[name] is not None), None)
+        if k is not None:
+            value = given[names[k]]
+        elif X is None:
+            raise ValueError(f"X or a reference must be given for model {model!r}, which needs a reference "
+                             f"({', '.join(names)} or the points X); got neither")
         else:
-            Xbar = self._centroid(X, Xbar, model, "a reference depth (zbar, Xbar or X)")
-            zbar = float(self._R[2] @ Xbar + self._T[2])
-            what = "the reference point (Xbar or the centroid of X)"
-        if not zbar > 0:
-            raise ValueError(f"zbar must be positive: {what} must lie in front of the camera, got zbar = {zbar:.6g}")
-        return zbar
+            k, value = len(names) - 1, centroid(as_points(X, "X"))
+        for name in reversed(names[:k]):
+            value = _FOLLOWS[name](self, value)
+        return value
 
     def projection_matrix(self, model="perspective", X=None, *, zbar=None, s=None, Xbar=None):
         """The 3x4 projection matrix of a model.
@@ -619,23 +574,8 @@ class Camera:
             the reference arguments nor X given); if an argument the model
             does not use is given, or more than one reference is given.
         """
-        _check_references(model, zbar, s, Xbar)
-
-        if model == "perspective":
-            return self._P.copy()
-        if model == "orthographic":
-            return _approx.orthographic_matrix(self._sx, self._sy, self._c0, self._r0, self._R, self._T)
-        if model == "weak_perspective":
-            zbar = self._reference_depth(X, zbar, Xbar, model)
-            return _approx.weak_perspective_matrix(self._W, self._R, self._T, zbar)
-        if model == "scaled_orthographic":
-            if s is None:
-                s = self._f / self._reference_depth(X, zbar, Xbar, model)
-            return _approx.scaled_orthographic_matrix(self._sx, self._sy, self._c0, self._r0, self._R, self._T, s)
-        Xbar = self._centroid(X, Xbar, model, "a reference point (Xbar or X)")
-        if model == "paraperspective":
-            return _approx.paraperspective_matrix(self._W, self._R, self._T, Xbar)
-        return _affine.affine_matrix(self._W, self._R, self._T, Xbar)
+        entry = _model(model, zbar, s, Xbar)
+        return entry.matrix(self, self._reference(model, X, zbar, s, Xbar))
 
     def project(self, X, model="perspective", *, zbar=None, s=None, Xbar=None, return_mask=False):
         """Project object points to pixels ``(c, r)`` with the chosen model.
@@ -674,32 +614,17 @@ class Camera:
             depth, so they project points at ``zc = 0`` too (and count them
             as not in front, as they do a depth within ``ZERO_DEPTH_RTOL``
             of the size of the terms summed into it).
-
-        Notes
-        -----
-        The formulas are ``project_reference`` (the model's matrix, then
-        eq. 9 or its linear form); this method computes the same pixels with
-        the kernels of the package, from constants the camera computed when
-        it was made, in one pass over X that gives the pixels and the depths
-        together.
         """
-        if not (type(model) is str and model == "perspective" and zbar is None and s is None and Xbar is None):
-            _check_references(model, zbar, s, Xbar)
-        return_mask = as_flag(return_mask, "return_mask")
-        X = as_points(X, "X", finite=False)  # the kernels check finiteness on their way
-        if model == "perspective":
-            return _kernels.perspective(self._P, X, return_mask, 2, self._pmax)
-        A, Xbar = self._kernel_rows(model, X, zbar, s, Xbar)
-        if A is None:
-            # Paraperspective, or a reference the fast rows refuse: the checked matrix (it raises
-            # the documented error for a bad reference), brought to the kernel's rows.
-            check_finite(X, "X")
-            P = self.projection_matrix(model, X, zbar=zbar, s=s, Xbar=Xbar)
-            A = np.vstack([P[:2] / P[2, 3], np.append(self._R[2], self._T[2])])
-            if model == "affine":
-                A[2, 3] = float(self._R[2] @ Xbar + self._T[2])
-            Xbar = Xbar if model == "affine" else None
-        return _kernels.linear(A, X, return_mask, 2, origin=Xbar)
+        entry = _model(model, zbar, s, Xbar)
+        P = self._object_matrix(entry, self._reference(model, X, zbar, s, Xbar))
+        return project_homogeneous(P, X, return_mask, depth=self._M[2] if entry.linear else None)
+
+    def _object_matrix(self, entry, reference):
+        """The model's matrix acting on object points ``(X, 1)``: eq. 17's ``(X - Xbar, 1)`` folded in."""
+        P = entry.matrix(self, reference)
+        if entry.relative:
+            P[:, 3] -= P[:, :3] @ reference
+        return P
 
     def affine_camera(self, model, X=None, *, zbar=None, s=None, Xbar=None):
         """The :class:`~camtheory.affine.AffineCamera` ``(M, v)`` of a linear model.
@@ -719,423 +644,14 @@ class Camera:
         -------
         AffineCamera
         """
-        model = _check_model(model)
-        if model == "perspective":
-            raise ValueError(
-                f"model must be one of {', '.join(MODELS[1:])} (the affine cameras), got 'perspective'"
-            )
-        P = self.projection_matrix(model, X, zbar=zbar, s=s, Xbar=Xbar)
-        cam = _affine.AffineCamera.from_P(P)
-        if model == "affine":
-            Xbar = self._centroid(X, Xbar, model, "a reference point (Xbar or X)")
-            cam = _affine.AffineCamera(cam.M, cam.v - cam.M @ Xbar)
-        return cam
+        entry = _model(model, zbar, s, Xbar)
+        if not entry.linear:
+            linear = ", ".join(name for name, m in MODEL_TABLE.items() if m.linear)
+            raise ValueError(f"model must be one of {linear} (the affine cameras), got {model!r}")
+        return AffineCamera.from_P(self._object_matrix(entry, self._reference(model, X, zbar, s, Xbar)))
 
     def __repr__(self):
         return (
             f"Camera(f={self._f!r}, sx={self._sx!r}, sy={self._sy!r}, c0={self._c0!r}, r0={self._r0!r}, "
             f"R={self._R.tolist()!r}, T={self._T.tolist()!r})"
         )
-
-
-#: Optional reference arguments each model accepts.
-_MODEL_REFERENCES = {
-    "perspective": (),
-    "orthographic": (),
-    "weak_perspective": ("zbar", "Xbar"),
-    "scaled_orthographic": ("s", "zbar", "Xbar"),
-    "paraperspective": ("Xbar",),
-    "affine": ("Xbar",),
-}
-
-
-def _check_model(model):
-    if not isinstance(model, str) or model not in MODELS:
-        raise ValueError(f"model must be one of {', '.join(MODELS)}; got {model!r}")
-    return model
-
-
-def _check_references(model, zbar, s, Xbar):
-    """Reject unknown models, references a model does not use, and more than one reference."""
-    _check_model(model)
-    given = [k for k, v in (("zbar", zbar), ("s", s), ("Xbar", Xbar)) if v is not None]
-    allowed = _MODEL_REFERENCES[model]
-    unused = [k for k in given if k not in allowed]
-    if unused:
-        accepts = ", ".join(allowed) if allowed else "no reference"
-        values = {"zbar": zbar, "s": s, "Xbar": Xbar}
-        got = ", ".join(f"{k}={np.asarray(values[k]).tolist()!r}"[:40] for k in unused)
-        raise ValueError(
-            f"{', '.join(unused)} must not be given for model {model!r}, which does not use "
-            f"{', '.join(unused)} (it accepts {accepts}); got {got}"
-        )
-    if len(given) > 1:
-        raise ValueError(f"{' and '.join(given)}: at most one reference must be given for model {model!r}, got {len(given)}")
-
-
-# ----------------------------------------------------------------------------
-# Points at infinity, lines, the centre and the rays of a camera (chapter 3).
-#
-# Plain, readable numpy: each function is the formula of the chapter, in its
-# notation. Homogeneous image points and lines are 3-vectors x = (x1, x2, x3)
-# and l = (l1, l2, l3); x lies on l when l . x = 0.
-
-__all__ += [
-    "INFINITY_RTOL",
-    "point_at_infinity",
-    "vanishing_point",
-    "to_pixels",
-    "join",
-    "meet",
-    "is_on_line",
-    "camera_center",
-    "back_project",
-]
-
-#: Relative size at or below which a homogeneous coordinate counts as zero: a
-#: point (x1, x2, x3) is at infinity when ``|x3| <= INFINITY_RTOL * |x|``, a
-#: direction d is parallel to the image plane when ``|p3 . d| <= INFINITY_RTOL
-#: * |p3| |d|`` (p3 the left part of the last row of P), and a join or meet is
-#: undefined when ``|x1 x x2| <= INFINITY_RTOL * |x1| |x2|``.
-INFINITY_RTOL = 1e-12
-
-
-def _homogeneous_vectors(x, name, length):
-    """Finite homogeneous vectors, shape (N, length) (one vector gives (1, length)); none may be zero."""
-    x = as_points(x, name, dim=length)
-    zero = ~np.any(x != 0, axis=1)
-    if np.any(zero):
-        raise ValueError(
-            f"{name} must hold nonzero homogeneous vectors (the zero vector is no point and no line), "
-            f"got the zero vector at index {int(np.argmax(zero))}"
-        )
-    return x
-
-
-def _unit_rows(x):
-    """Each row divided by its Euclidean norm (no overflow: the largest entry is divided out first)."""
-    x = x / np.abs(x).max(axis=1, keepdims=True)
-    return x / np.linalg.norm(x, axis=1, keepdims=True)
-
-
-def point_at_infinity(d):
-    """The point at infinity ``(d, 0)`` of the direction d: where parallel lines along d meet.
-
-    A point ``X0 + t d`` of a line has the homogeneous coordinates
-    ``(X0 + t d, 1) ~ (X0 / t + d, 1 / t)``, which tend to ``(d, 0)`` as t
-    grows: every line with direction d, whatever its X0, ends there.
-
-    Parameters
-    ----------
-    d : array_like, shape (N, 3) or (3,)
-        Directions; any nonzero length (``d`` and ``k d`` give the same point).
-
-    Returns
-    -------
-    ndarray, shape (N, 4)
-        ``(d / |d|, 0)``.
-
-    Raises
-    ------
-    ValueError
-        If a direction is zero or not finite.
-    """
-    d = _unit_rows(_homogeneous_vectors(d, "d", 3))
-    return np.hstack([d, np.zeros((len(d), 1))])
-
-
-def vanishing_point(P, d, homogeneous=False):
-    """The image of the direction d: ``x = P (d, 0) = P[:, :3] d`` (the vanishing point).
-
-    The images of all lines with direction d converge there. The first three
-    columns of P are the vanishing points of the object's x, y and z axes
-    (``d = e1, e2, e3``); the fourth column is the image of the origin
-    ``(0, 0, 0, 1)``, not a vanishing point.
-
-    Parameters
-    ----------
-    P : array_like, shape (3, 4)
-        Projection matrix (rank 3).
-    d : array_like, shape (N, 3) or (3,)
-        Directions in the object frame, nonzero.
-    homogeneous : bool
-        If False (the default), return pixels and refuse a direction parallel
-        to the image plane. If True, return the homogeneous 3-vectors, whose
-        last coordinate is 0 for such a direction (a vanishing point at
-        infinity: the images of the lines are parallel).
-
-    Returns
-    -------
-    ndarray, shape (N, 2) or (N, 3)
-        Pixels ``(c, r)``, or unit homogeneous vectors ``x`` with the sign
-        of ``P[:, :3] d``.
-
-    Raises
-    ------
-    ValueError
-        For bad input; if P has rank below 3; without `homogeneous`, if a
-        direction is parallel to the image plane: ``|p3 . d| <= INFINITY_RTOL
-        |p3| |d|`` with p3 = ``P[2, :3]``.
-    """
-    P = as_projection_matrix(P)
-    _kernels.check_projection_rank(P)
-    d = _unit_rows(_homogeneous_vectors(d, "d", 3))
-    x = point_at_infinity(d) @ P.T  # = d @ P[:, :3].T
-    if homogeneous:
-        return _unit_rows(x)
-    p3 = P[2, :3]
-    parallel = np.abs(d @ p3) <= INFINITY_RTOL * np.linalg.norm(p3)
-    if np.any(parallel):
-        i = int(np.argmax(parallel))
-        raise ValueError(
-            "d must not be parallel to the image plane for a vanishing point in pixels (its vanishing point is "
-            f"at infinity: the images of the lines are parallel; pass homogeneous=True), got d = {d[i].tolist()} "
-            f"at index {i}, with p3 . d = {float(d[i] @ p3):.3g}"
-        )
-    return x[:, :2] / x[:, 2:]
-
-
-def to_pixels(x):
-    """Pixels ``(x1 / x3, x2 / x3)`` of homogeneous image points.
-
-    Parameters
-    ----------
-    x : array_like, shape (N, 3) or (3,)
-        Homogeneous image points, nonzero.
-
-    Returns
-    -------
-    ndarray, shape (N, 2)
-
-    Raises
-    ------
-    ValueError
-        If a point is at infinity, ``|x3| <= INFINITY_RTOL |x|`` (it has no
-        pixel: it is a direction in the image).
-    """
-    x = _unit_rows(_homogeneous_vectors(x, "x", 3))
-    at_infinity = np.abs(x[:, 2]) <= INFINITY_RTOL
-    if np.any(at_infinity):
-        i = int(np.argmax(at_infinity))
-        raise ValueError(
-            f"x must not be a point at infinity (last coordinate 0: a direction, with no pixel), "
-            f"got x = {x[i].tolist()} (unit length) at index {i}"
-        )
-    return x[:, :2] / x[:, 2:]
-
-
-def _cross_checked(a, b, names, what):
-    """``a x b`` for unit rows a, b; refuse (near-)parallel pairs, for which it is undefined."""
-    a = _unit_rows(_homogeneous_vectors(a, names[0], 3))
-    b = _unit_rows(_homogeneous_vectors(b, names[1], 3))
-    if len(a) != len(b) and 1 not in (len(a), len(b)):
-        raise ValueError(f"{names[0]} and {names[1]} must hold as many vectors (or one), got {len(a)} and {len(b)}")
-    out = np.cross(a, b)
-    size = np.linalg.norm(out, axis=1)
-    same = size <= INFINITY_RTOL
-    if np.any(same):
-        i = int(np.argmax(same))
-        raise ValueError(
-            f"{names[0]} and {names[1]} must be distinct {what} (their cross product is zero, so the result is "
-            f"undefined), got {a[min(i, len(a) - 1)].tolist()} and {b[min(i, len(b) - 1)].tolist()} (unit length) "
-            f"at index {i}"
-        )
-    return out / size[:, None]
-
-
-def join(x1, x2):
-    """The line through two image points: ``l = x1 x x2``.
-
-    ``l . x1 = l . x2 = 0`` because a cross product is perpendicular to both
-    factors, so both points lie on l.
-
-    Parameters
-    ----------
-    x1, x2 : array_like, shape (N, 3) or (3,)
-        Homogeneous image points (a pixel (c, r) is ``(c, r, 1)``); either
-        may be a single point, used with every point of the other.
-
-    Returns
-    -------
-    l : ndarray, shape (N, 3)
-        Unit homogeneous lines; the points ``x`` with ``l . x = 0``.
-
-    Raises
-    ------
-    ValueError
-        If two points coincide (``|x1 x x2| <= INFINITY_RTOL``, unit vectors):
-        the line through them is undefined.
-    """
-    return _cross_checked(x1, x2, ("x1", "x2"), "points")
-
-
-def meet(l1, l2):
-    """The intersection of two image lines: ``x = l1 x l2``.
-
-    Parallel lines meet too, at a point at infinity (last coordinate 0),
-    which :func:`to_pixels` refuses.
-
-    Parameters
-    ----------
-    l1, l2 : array_like, shape (N, 3) or (3,)
-        Homogeneous lines; either may be a single line.
-
-    Returns
-    -------
-    x : ndarray, shape (N, 3)
-        Unit homogeneous points.
-
-    Raises
-    ------
-    ValueError
-        If two lines coincide: they meet everywhere, not in one point.
-    """
-    return _cross_checked(l1, l2, ("l1", "l2"), "lines")
-
-
-def is_on_line(x, l, rtol=1e-9):
-    """Whether the points x lie on the lines l: ``l . x = 0``.
-
-    Parameters
-    ----------
-    x : array_like, shape (N, 3) or (3,)
-        Homogeneous points.
-    l : array_like, shape (N, 3) or (3,)
-        Homogeneous lines; either argument may be a single vector.
-    rtol : float
-        Tolerance on ``|l . x| / (|l| |x|)``, the cosine of the angle
-        between the two 3-vectors.
-
-    Returns
-    -------
-    ndarray of bool, shape (N,)
-    """
-    rtol = as_scalar(rtol, "rtol")
-    if rtol < 0:
-        raise ValueError(f"rtol must be >= 0, got {rtol}")
-    x = _unit_rows(_homogeneous_vectors(x, "x", 3))
-    l = _unit_rows(_homogeneous_vectors(l, "l", 3))
-    if len(x) != len(l) and 1 not in (len(x), len(l)):
-        raise ValueError(f"x and l must hold as many vectors (or one), got {len(x)} and {len(l)}")
-    return np.abs(np.sum(x * l, axis=1)) <= rtol
-
-
-def _centre_at_infinity(P):
-    """Whether the left 3x3 block of P is singular (the test of decompose_projection_matrix)."""
-    A = P[:, :3]
-    rows = np.abs(A).max(axis=1)
-    An = A / np.where(rows > 0, rows, 1.0)[:, None]
-    hadamard = float(np.prod(np.linalg.norm(An, axis=1)))
-    return not (hadamard > 0 and abs(float(np.linalg.det(An))) / hadamard > RANK_RTOL)
-
-
-def camera_center(P, homogeneous=False):
-    """The centre of projection: the null vector C of P, ``P C = 0``.
-
-    The centre is the one point with no image (every ray passes through it).
-    For ``P = W [R T]`` it is ``(-R^T T, 1)``. An affine camera (eqs. 13, 15,
-    17: left 3x3 block singular) has its centre at infinity, ``(D, 0)``: all
-    its rays are parallel to D.
-
-    Parameters
-    ----------
-    P : array_like, shape (3, 4)
-        Projection matrix of rank 3.
-    homogeneous : bool
-        If True, return the unit 4-vector C (last coordinate >= 0; for a
-        centre at infinity, the direction D with ``det([P[0, :3]; P[1, :3];
-        D]) > 0``, which is r3 for a weak-perspective camera). If False, the
-        centre in the object frame, which must be finite.
-
-    Returns
-    -------
-    ndarray, shape (3,) or (4,)
-
-    Raises
-    ------
-    ValueError
-        For bad input or rank below 3; without `homogeneous`, if the centre is
-        at infinity (an affine camera).
-    """
-    P = as_projection_matrix(P)
-    _kernels.check_projection_rank(P)
-    # The null vector: the right singular vector of the zero singular value (rank 3 leaves one).
-    P = np.ldexp(P, -exponent(float(np.abs(P).max())))
-    C = np.linalg.svd(P)[2][-1]
-    if _centre_at_infinity(P):
-        D = np.cross(P[0, :3], P[1, :3])
-        C = np.append(C[:3], 0.0)
-        if C[:3] @ D < 0:
-            C = -C
-        if homogeneous:
-            return C + 0.0
-        raise ValueError(
-            "P must have an invertible left 3x3 block for a finite centre (this camera is affine: its centre is "
-            f"at infinity, all rays parallel to D; pass homogeneous=True), got C = {C.tolist()}"
-        )
-    # Finite centre: solve the left block exactly rather than divide the rounded null vector.
-    c = np.linalg.solve(P[:, :3], -P[:, 3])
-    if homogeneous:
-        return np.append(c, 1.0) / np.linalg.norm(np.append(c, 1.0))
-    return c
-
-
-def back_project(P, p):
-    """The ray of each pixel: every object point that projects to it (the inverse of eq. 9 up to depth).
-
-    ``X+ = P^+ x``, with ``P^+ = P^T (P P^T)^-1`` the pseudo-inverse and
-    ``x = (c, r, 1)``, is one point of the ray (``P X+ = x``), and the
-    centre C is another (``P C = 0``), so the ray is the line through them:
-    ``X(mu) = X+ + mu C``. For a finite camera, with ``X+ = (a, b)`` and
-    ``C = (c, 1)``, the ray starts at the centre and leaves it along
-    ``a - b c``, towards the points in front (``lambda > 0``). For an affine
-    camera (centre ``(D, 0)`` at infinity) the rays are parallel to D and
-    pass through the points ``a / b``.
-
-    Parameters
-    ----------
-    P : array_like, shape (3, 4)
-        Projection matrix of rank 3.
-    p : array_like, shape (N, 2) or (2,)
-        Pixels ``(c, r)``.
-
-    Returns
-    -------
-    origin : ndarray, shape (N, 3)
-        A point of each ray: the centre (finite camera), or the point
-        ``a / b`` of ``X+`` (affine camera).
-    direction : ndarray, shape (N, 3)
-        Unit directions; ``origin + mu direction`` projects to the pixel for
-        every mu > 0 (every mu, for an affine camera).
-
-    Raises
-    ------
-    ValueError
-        For bad input or rank below 3; if the camera's centre is at infinity
-        and a pixel's ray lies at infinity too (b = 0: no finite point
-        projects to it, which happens when the left block is singular but
-        the last row of P is not ``(0, 0, 0, p34)``).
-    """
-    P = as_projection_matrix(P)
-    _kernels.check_projection_rank(P)
-    p = as_points(p, "p", dim=2)
-    x = np.column_stack([p, np.ones(len(p))])
-    X_plus = x @ np.linalg.pinv(P).T  # rows: P^+ x, shape (N, 4)
-    a, b = X_plus[:, :3], X_plus[:, 3]
-    C = camera_center(P, homogeneous=True)
-    if C[3] != 0:
-        c = C[:3] / C[3]
-        direction = a - b[:, None] * c
-        origin = np.broadcast_to(c, a.shape).copy()
-    else:
-        size = np.linalg.norm(X_plus, axis=1)
-        undefined = np.abs(b) <= INFINITY_RTOL * size
-        if np.any(undefined):
-            i = int(np.argmax(undefined))
-            raise ValueError(
-                f"p must be pixels with a finite ray: P's centre is at infinity and no finite point projects to "
-                f"pixel {p[i].tolist()} (index {i}; P^+ x has last coordinate {b[i]:.3g})"
-            )
-        origin = a / b[:, None]
-        direction = np.broadcast_to(C[:3], a.shape).copy()
-    return origin, _unit_rows(direction)

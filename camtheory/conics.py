@@ -20,17 +20,17 @@ Notes
 import numpy as np
 
 from camtheory._numeric import unit_size
-from camtheory._projective import hartley_normalization, homogeneous
 from camtheory._validate import (
     as_array,
+    as_conic,
     as_float_array,
     as_point_arrays,
     as_points,
     as_scalar,
-    as_unit_conic,
     check_finite,
     check_result,
 )
+from camtheory.projective import hartley_normalization, homogeneous
 
 __all__ = [
     "DEFAULT_RTOL",
@@ -228,7 +228,7 @@ def conic_length_scale(C):
     -------
     float
     """
-    C = as_unit_conic(C, "C")  # C * 1e-200 used to give L = 0, C * 1e200 an overflow
+    C = unit_size(as_conic(C, "C"), axis=None)  # C * 1e-200 used to give L = 0, C * 1e200 an overflow
     Q = C[:2, :2]
     denom = abs(np.trace(Q)) ** 3 + abs(np.linalg.det(Q)) ** 1.5
     if denom == 0:
@@ -280,7 +280,7 @@ def conic_residual(C, points):
         0 on the conic; infinite where the gradient vanishes off the conic
         (e.g. the centre of an ellipse).
     """
-    C = as_unit_conic(C, "C")
+    C = unit_size(as_conic(C, "C"), axis=None)
     (pts,) = as_point_arrays((points,), ("points",), dims=(2,))
     F, grad, _, k = _conic_terms(C, pts)
     return _distance(F, k * grad)
@@ -319,7 +319,7 @@ def is_on_conic(C, points, rtol=DEFAULT_RTOL, atol=0.0):
     atol = as_scalar(atol, "atol")
     if rtol < 0 or atol < 0:
         raise ValueError(f"rtol and atol must be >= 0, got rtol={rtol}, atol={atol}")
-    C = as_unit_conic(C, "C")
+    C = unit_size(as_conic(C, "C"), axis=None)
     (pts,) = as_point_arrays((points,), ("points",), dims=(2,))
     F, grad, rounding, k = _conic_terms(C, pts)
     # residual <= tol + slack, multiplied through by |grad| so that a zero gradient

@@ -32,16 +32,9 @@ empty result that hides a mistake upstream.
 import numpy as np
 
 from camtheory import _depth
-from camtheory._depth import BehindCameraWarning, screen_depths
+from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths
 from camtheory._numeric import LARGE, exponent
-from camtheory._validate import (
-    as_array,
-    as_points,
-    as_pose,
-    as_scalar,
-    check_result,
-    focal_products,
-)
+from camtheory._validate import as_array, as_flag, as_interior, as_points, as_pose, as_scalar, check_result
 
 __all__ = [
     "BehindCameraWarning",
@@ -121,11 +114,13 @@ def camera_to_image(Xc, f, return_mask=False):
     """
     Xc = as_points(Xc, "Xc")
     f = as_scalar(f, "f", nonzero=True)
+    return_mask = as_flag(return_mask, "return_mask")
     zc = Xc[:, 2]
     scale = np.abs(Xc).max(axis=1)  # per point
-    in_front = screen_depths(zc, ZERO_DEPTH_RTOL * scale, return_mask, stacklevel=2, name="Xc")
+    in_front = screen_depths(zc, ZERO_DEPTH_RTOL * scale, return_mask, name="Xc")
     # xc / zc first: it is bounded by 1 / ZERO_DEPTH_RTOL, whereas f / zc alone may overflow.
     U = check_result(f * (Xc[:, :2] / zc[:, None]), "f", "f xc / zc")
+    in_front = report_in_front(in_front, return_mask)
     return (U, in_front) if return_mask else U
 
 
@@ -230,10 +225,9 @@ def collinearity(X, f, sx, sy, c0, r0, R, T, return_mask=False):
         If some ``zc < 0`` and `return_mask` is False.
     """
     X = as_points(X, "X")
-    f = as_scalar(f, "f", nonzero=True)
-    sx, sy, c0, r0 = _pixel_parameters(sx, sy, c0, r0)
+    f, sx, sy, c0, r0 = as_interior(f, sx, sy, c0, r0)
     R, T = as_pose(R, T)
-    fsx, fsy = focal_products(f, sx, sy)
+    return_mask = as_flag(return_mask, "return_mask")
     big = max(float(np.abs(X).max()), float(np.abs(T).max()))
     if big > LARGE:
         # Numerator and denominator are both linear in (X, T): scaling the two together (by a
@@ -247,11 +241,12 @@ def collinearity(X, f, sx, sy, c0, r0, R, T, return_mask=False):
     den = r31 * x + r32 * y + r33 * z + tz
     # Per point, the sum of the magnitudes of the terms in the denominator: its rounding-error scale.
     scale = np.abs(r31 * x) + np.abs(r32 * y) + np.abs(r33 * z) + abs(tz)
-    in_front = screen_depths(den, ZERO_DEPTH_RTOL * scale, return_mask, stacklevel=2)
+    in_front = screen_depths(den, ZERO_DEPTH_RTOL * scale, return_mask)
 
-    c = fsx * ((r11 * x + r12 * y + r13 * z + tx) / den) + c0
-    r = fsy * ((r21 * x + r22 * y + r23 * z + ty) / den) + r0
+    c = sx * f * ((r11 * x + r12 * y + r13 * z + tx) / den) + c0
+    r = sy * f * ((r21 * x + r22 * y + r23 * z + ty) / den) + r0
     p = check_result(np.stack([c, r], axis=1), "X", "the projection")
+    in_front = report_in_front(in_front, return_mask)
     return (p, in_front) if return_mask else p
 
 

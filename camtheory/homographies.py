@@ -9,8 +9,8 @@ invariant. It sends lines to lines and conics to conics.
 import numpy as np
 
 from camtheory._numeric import exponent, unit_size
-from camtheory._projective import homogeneous
 from camtheory._validate import as_array, as_conic, as_point_arrays, check_result
+from camtheory.projective import homogeneous
 
 __all__ = ["SINGULAR_RTOL", "apply_homography", "transform_conic"]
 

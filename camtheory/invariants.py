@@ -33,9 +33,9 @@ Notes
 import numpy as np
 
 from camtheory._numeric import scalar_or_array, unit_size
-from camtheory._projective import hartley_normalization
 from camtheory._validate import SYMMETRY_RTOL  # noqa: F401 (importable from here, as before the split)
-from camtheory._validate import as_array, as_point_arrays, as_scalar, as_unit_conic, as_value_arrays, check_result
+from camtheory._validate import as_array, as_conic, as_point_arrays, as_scalar, as_value_arrays, check_result
+from camtheory.projective import hartley_normalization
 # The conic and homography names below (all but DEFAULT_RTOL and is_on_conic, conic_residual,
 # which Chasles' check uses) are imported for code written before chapter 7 was split into three
 # modules: camtheory.invariants.fit_conic and camtheory.invariants.apply_homography still work.
@@ -404,7 +404,7 @@ def conic_cross_ratio(P, A, B, C, D, conic=None, rtol=DEFAULT_RTOL):
                     f"got {names[i]} == {names[j]}{_where(same)}"
                 )
     if conic is not None:
-        Cm = as_unit_conic(conic, "conic")
+        Cm = unit_size(as_conic(conic, "conic"), axis=None)
         flat = stacked.reshape(-1, 2)
         degeneracy = _degeneracy(Cm, flat)
         if degeneracy <= rtol:

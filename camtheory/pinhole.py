@@ -23,7 +23,7 @@ helpers below quantify how close.
 
 import numpy as np
 
-from camtheory._depth import ZERO_DEPTH_RTOL, screen_depths
+from camtheory._depth import ZERO_DEPTH_RTOL, report_in_front, screen_depths
 from camtheory._numeric import exponent, scalar_or_array
 from camtheory._validate import as_flag, as_float_array, as_points, as_scalar, check_finite, check_result
 
@@ -93,10 +93,11 @@ def image_plane_point(Xc, f, model="virtual", return_mask=False):
         raise ValueError(f"model must be one of {IMAGE_PLANE_MODELS}, got {model!r}")
     zc = Xc[:, 2]
     # Per-point relative test, the same as in every projection: below it zc is rounding noise.
-    in_front = screen_depths(zc, ZERO_DEPTH_RTOL * np.abs(Xc).max(axis=1), return_mask, stacklevel=2, name="Xc")
+    in_front = screen_depths(zc, ZERO_DEPTH_RTOL * np.abs(Xc).max(axis=1), return_mask, name="Xc")
     sign = 1.0 if model == "virtual" else -1.0
     # xc / zc first: it is bounded by 1 / ZERO_DEPTH_RTOL, whereas f * xc alone may overflow.
     U = check_result(sign * f * (Xc[:, :2] / zc[:, None]), "f", "f xc / zc")
+    in_front = report_in_front(in_front, return_mask)
     return (U, in_front) if return_mask else U
 
 

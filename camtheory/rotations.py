@@ -32,14 +32,20 @@ Every function accepts a single input or a batch with leading dimensions;
 batches broadcast against each other the way numpy does.
 """
 
-import math
 import warnings
 
 import numpy as np
 
-from camtheory import _kernels_rotations as _kernels
 from camtheory._numeric import norm, scalar_or_array
-from camtheory._validate import as_array, as_float_array, as_rotation, as_scalar, broadcast_shapes, rotation_error
+from camtheory._validate import (
+    as_array,
+    as_float_array,
+    as_rotation,
+    as_scalar,
+    as_unit_vectors,
+    broadcast_shapes,
+    rotation_error,
+)
 
 __all__ = [
     "GimbalLockWarning",
@@ -87,38 +93,35 @@ def _angle(x, name):
     return as_array(x, name, ())
 
 
-def _unit(v, name, length):
-    """Return `v` (shape (..., length)) scaled to unit length; raise ValueError if any is zero."""
-    return _kernels.unit(as_array(v, name, (length,)), name, length)
-
-
-def _canonical(q):
-    """Flip each quaternion so that its first nonzero component is positive (q0 >= 0)."""
-    return _kernels.canonical(q)
-
-
-def _wrap_pi(a):
-    """Map atan2 output from [-pi, pi] into (-pi, pi]; also turn -0.0 into 0.0."""
-    return np.where(a <= -np.pi, np.pi, a) + 0.0
-
-
 def _broadcast(**shapes):
     """Broadcast the leading (batch) shapes of the named arguments, or raise ValueError naming them."""
     return broadcast_shapes(shapes, "leading shapes")
 
 
-def _frame_rotation(angle, name, i, j):
-    """Passive rotation about the axis not in {i, j}: rows i, j hold [c, s] and [-s, c]."""
-    a = _angle(angle, name)
-    c, s = np.cos(a), np.sin(a)
-    R = np.zeros(a.shape + (3, 3))
-    k = 3 - i - j
-    R[..., k, k] = 1.0
-    R[..., i, i] = c
-    R[..., i, j] = s
-    R[..., j, i] = -s
-    R[..., j, j] = c
-    return R
+def _matrix(rows, shape):
+    """The matrices, shape ``shape + (3, 3)`` (or (4, 4)), whose entry (i, j) is ``rows[i][j]``.
+
+    The entries are numbers or arrays that broadcast to `shape`: a formula
+    written as the matrix of the notes works for one rotation and for a batch.
+    """
+    out = np.empty(tuple(shape) + (len(rows), len(rows[0])))
+    for i, row in enumerate(rows):
+        for j, entry in enumerate(row):
+            out[..., i, j] = entry
+    return out
+
+
+def _canonical(q):
+    """Flip each quaternion so that its first nonzero component is positive (q0 >= 0)."""
+    first = np.argmax(q != 0, axis=-1)
+    lead = np.take_along_axis(q, first[..., None], axis=-1)
+    # "+ 0.0" turns -0.0 into +0.0 so the output is deterministic.
+    return np.where(lead < 0, -q, q) + 0.0
+
+
+def _wrap_pi(a):
+    """Map atan2 output from [-pi, pi] into (-pi, pi]; also turn -0.0 into 0.0."""
+    return np.where(a <= -np.pi, np.pi, a) + 0.0
 
 
 # ----------------------------------------------------------------------------
@@ -139,7 +142,9 @@ def rotation_x(omega):
         ``[[1, 0, 0], [0, cos w, sin w], [0, -sin w, cos w]]``. Applied to a
         point it turns the point by ``-omega`` about x.
     """
-    return _frame_rotation(omega, "omega", 1, 2)
+    w = _angle(omega, "omega")
+    c, s = np.cos(w), np.sin(w)
+    return _matrix([[1, 0, 0], [0, c, s], [0, -s, c]], w.shape)
 
 
 def rotation_y(phi):
@@ -155,8 +160,9 @@ def rotation_y(phi):
     ndarray, shape (..., 3, 3)
         ``[[cos p, 0, -sin p], [0, 1, 0], [sin p, 0, cos p]]``.
     """
-    # Rows (z, x) hold [c, s], [-s, c]: R[2,0] = sin, R[0,2] = -sin.
-    return _frame_rotation(phi, "phi", 2, 0)
+    p = _angle(phi, "phi")
+    c, s = np.cos(p), np.sin(p)
+    return _matrix([[c, 0, -s], [0, 1, 0], [s, 0, c]], p.shape)
 
 
 def rotation_z(kappa):
@@ -172,7 +178,9 @@ def rotation_z(kappa):
     ndarray, shape (..., 3, 3)
         ``[[cos k, sin k, 0], [-sin k, cos k, 0], [0, 0, 1]]``.
     """
-    return _frame_rotation(kappa, "kappa", 0, 1)
+    k = _angle(kappa, "kappa")
+    c, s = np.cos(k), np.sin(k)
+    return _matrix([[c, s, 0], [-s, c, 0], [0, 0, 1]], k.shape)
 
 
 def euler_to_matrix(omega, phi, kappa):
@@ -196,22 +204,8 @@ def euler_to_matrix(omega, phi, kappa):
         with ``c* = cos``, ``s* = sin`` of omega (w), phi (p), kappa (k).
         Equal to scipy's ``Rotation.from_euler('xyz', [omega, phi, kappa]).inv()``.
     """
-    angles = _kernels.scalar(omega), _kernels.scalar(phi), _kernels.scalar(kappa)
-    if None not in angles:
-        return _kernels.euler_to_matrix_one(*angles)
     Rx, Ry, Rz = rotation_x(omega), rotation_y(phi), rotation_z(kappa)
     _broadcast(omega=Rx.shape[:-2], phi=Ry.shape[:-2], kappa=Rz.shape[:-2])
-    return Rx @ Ry @ Rz
-
-
-def euler_to_matrix_reference(omega, phi, kappa):
-    """The notes' ``R = Rx(omega) Ry(phi) Rz(kappa)``: three frame rotations multiplied."""
-    cw, sw = np.cos(omega), np.sin(omega)
-    cp, sp = np.cos(phi), np.sin(phi)
-    ck, sk = np.cos(kappa), np.sin(kappa)
-    Rx = np.array([[1, 0, 0], [0, cw, sw], [0, -sw, cw]])
-    Ry = np.array([[cp, 0, -sp], [0, 1, 0], [sp, 0, cp]])
-    Rz = np.array([[ck, sk, 0], [-sk, ck, 0], [0, 0, 1]])
     return Rx @ Ry @ Rz
 
 
@@ -252,11 +246,6 @@ def matrix_to_euler(R, gimbal_tol=GIMBAL_TOL):
     gimbal_tol = as_scalar(gimbal_tol, "gimbal_tol")
     if gimbal_tol < 0:
         raise ValueError(f"gimbal_tol must be >= 0, got {gimbal_tol}")
-    if R.shape == (3, 3):
-        omega, phi, kappa, locked = _kernels.matrix_to_euler_one(R.tolist(), gimbal_tol)
-        if locked:
-            _warn_gimbal_lock(np.bool_(True), gimbal_tol)
-        return omega, phi, kappa
     # Row 0 is (cp ck, cp sk, -sp), so its first two entries give cos(phi) >= 0 and kappa.
     cos_phi = np.hypot(R[..., 0, 0], R[..., 0, 1])
     locked = cos_phi < gimbal_tol
@@ -272,20 +261,9 @@ def matrix_to_euler(R, gimbal_tol=GIMBAL_TOL):
     return scalar_or_array(_wrap_pi(omega)), scalar_or_array(phi + 0.0), scalar_or_array(_wrap_pi(kappa))
 
 
-def matrix_to_euler_reference(R):
-    """Angles read off the notes' matrix: row 0 is ``(cp ck, cp sk, -sp)``, column 2 ``(-sp, sw cp, cw cp)``.
-
-    One rotation away from gimbal lock (``cos phi > 0``); returns ``(omega, phi, kappa)``.
-    """
-    phi = np.arctan2(-R[0, 2], np.hypot(R[0, 0], R[0, 1]))
-    kappa = np.arctan2(R[0, 1], R[0, 0])
-    omega = np.arctan2(R[1, 2], R[2, 2])
-    return omega, phi, kappa
-
-
 def _warn_gimbal_lock(locked, gimbal_tol):
     n = int(np.count_nonzero(locked))
-    where = "" if locked.ndim == 0 else f" for {n} of {locked.size} matrices"
+    where = "" if np.ndim(locked) == 0 else f" for {n} of {locked.size} matrices"
     warnings.warn(
         f"gimbal lock{where}: |cos phi| < {gimbal_tol:g} (phi = +-pi/2), so omega and kappa are "
         "not separately determined; returning kappa = 0 with the whole rotation about the "
@@ -312,35 +290,24 @@ def axis_angle_to_matrix(axis, theta):
     Returns
     -------
     ndarray, shape (..., 3, 3)
-        ``R = cos(theta) I + (1 - cos(theta)) w w^T + sin(theta) [w]_x`` with
+        ``R = cos(theta) I + sin(theta) [w]_x + (1 - cos(theta)) w w^T`` with
         ``w`` the unit axis, entry by entry the notes' matrix.
 
     Notes
     -----
-    The formula as the book writes it is ``axis_angle_to_matrix_reference``.
-    The kernel computes the matrix from ``u = tan(theta / 4)`` (one
-    trigonometric call) and the unnormalised quaternion ``(1 - u^2, 2 u w)``,
-    which keeps tiny angles accurate and the result orthogonal to rounding.
+    ``1 - cos(theta)`` is computed as ``2 sin^2(theta / 2)``, its equal: for
+    ``theta = 1e-8`` the difference ``1 - cos(theta)`` is 0 in float64, and
+    the off-diagonal entries of order ``theta^2`` would be lost.
     """
-    w, t = _kernels.floats(axis, 3), _kernels.scalar(theta)
-    if w is not None and t is not None and (w := _kernels.unit_floats(w)) is not None:
-        return _kernels.axis_angle_to_matrix_one(w, t)
-    v = as_array(axis, "axis", (3,))
+    w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
-    shape = _broadcast(axis=v.shape[:-1], theta=theta.shape)
-    return _kernels.axis_angle_to_matrix(v, theta, shape)
-
-
-def axis_angle_to_matrix_reference(w, theta):
-    """Rodrigues' formula, ``R = cos(theta) I + sin(theta) [w]_x + (1 - cos(theta)) w w^T``.
-
-    One unit axis w (3,) and one angle theta.
-    """
-    w_x = np.array([[0, -w[2], w[1]],
-                    [w[2], 0, -w[0]],
-                    [-w[1], w[0], 0]])  # the cross-product matrix: w_x @ v = w x v
-    I = np.eye(3)
-    return np.cos(theta) * I + np.sin(theta) * w_x + (1 - np.cos(theta)) * np.outer(w, w)
+    shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
+    wx, wy, wz = np.moveaxis(w, -1, 0)
+    c, s = np.cos(theta), np.sin(theta)
+    k = 2 * np.sin(theta / 2) ** 2  # 1 - cos(theta)
+    return _matrix([[c + wx * wx * k, wx * wy * k - wz * s, wy * s + wx * wz * k],
+                    [wz * s + wx * wy * k, c + wy * wy * k, -wx * s + wy * wz * k],
+                    [-wy * s + wx * wz * k, wx * s + wy * wz * k, c + wz * wz * k]], shape)
 
 
 def matrix_to_axis_angle(R):
@@ -362,31 +329,17 @@ def matrix_to_axis_angle(R):
 
     Notes
     -----
-    Computed through :func:`matrix_to_quaternion` and
-    :func:`quaternion_to_axis_angle`, which stay accurate at theta -> 0 and
+    Computed through the quaternion (:func:`matrix_to_quaternion`, then
+    :func:`quaternion_to_axis_angle`), which stays accurate at theta -> 0 and
     theta -> pi, where formulas based on ``acos((trace - 1) / 2)`` do not.
     Within rounding of pi the sign of the axis follows the sign of the tiny
     q0 that the matrix carries; both signs describe R to rounding.
     """
-    R = as_rotation(R, "R")
-    if R.shape == (3, 3):
-        axis, theta = _kernels.quaternion_to_axis_angle_one(_kernels.matrix_to_quaternion_one(R.tolist()))
-        return np.array(axis), theta
-    return _quaternion_to_axis_angle(_kernels.matrix_to_quaternion(R))
-
-
-def matrix_to_axis_angle_reference(R):
-    """Axis and angle of one rotation R through its quaternion: ``theta = 2 atan2(|v|, q0)``, ``w = v / |v|``."""
-    return quaternion_to_axis_angle_reference(matrix_to_quaternion_reference(R))
+    return _axis_angle(_shepperd(as_rotation(R, "R")))
 
 
 # ----------------------------------------------------------------------------
 # quaternions
-
-
-def _as_quaternion(q, name="q"):
-    """Finite, nonzero quaternion(s) of shape (..., 4), normalised to unit length."""
-    return _unit(q, name, 4)
 
 
 def quaternion_to_matrix(q):
@@ -401,35 +354,14 @@ def quaternion_to_matrix(q):
     Returns
     -------
     ndarray, shape (..., 3, 3)
-        The notes' matrix::
-
-            [[q0q0+q1q1-q2q2-q3q3, 2(q1q2-q0q3),        2(q1q3+q0q2)       ],
-             [2(q2q1+q0q3),        q0q0-q1q1+q2q2-q3q3, 2(q2q3-q0q1)       ],
-             [2(q3q1-q0q2),        2(q3q2+q0q1),        q0q0-q1q1-q2q2+q3q3]]
-
-        ``q`` and ``-q`` give the same matrix.
+        The notes' matrix; ``q`` and ``-q`` give the same one.
     """
-    one = _kernels.floats(q, 4)
-    if one is not None and (one := _kernels.unit_floats(one)) is not None:
-        return quaternion_to_matrix_reference(one)  # for one rotation the formula itself is the fast path
-    q = _as_quaternion(q)
-    q0, q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    rows = [
-        [q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-        [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
-        [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3],
-    ]
-    return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
-
-
-def quaternion_to_matrix_reference(q):
-    """The notes' rotation matrix of one unit quaternion ``q = (q0, q1, q2, q3)``."""
-    q0, q1, q2, q3 = q
-    return np.array([
-        [q0**2 + q1**2 - q2**2 - q3**2, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-        [2 * (q2 * q1 + q0 * q3), q0**2 - q1**2 + q2**2 - q3**2, 2 * (q2 * q3 - q0 * q1)],
-        [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0**2 - q1**2 - q2**2 + q3**2],
-    ])
+    q = as_unit_vectors(q, "q", 4)
+    q0, q1, q2, q3 = np.moveaxis(q, -1, 0)
+    return _matrix([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
+                    [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
+                    [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]],
+                   q.shape[:-1])
 
 
 def matrix_to_quaternion(R):
@@ -448,35 +380,31 @@ def matrix_to_quaternion(R):
 
     Notes
     -----
-    Shepperd's method (``matrix_to_quaternion_reference``): of
-    ``4 q0^2 = 1 + tr R`` and ``4 qi^2 = 1 + 2 Rii - tr R`` the largest is
-    picked, and the other components come from sums and differences of
-    off-diagonal entries, so nothing divides by a small number.
+    Shepperd's method: of ``4 q0^2 = 1 + tr R`` and ``4 qi^2 = 1 + 2 Rii - tr R``
+    the largest is picked, and the other components come from sums and
+    differences of off-diagonal entries, so nothing divides by a small number.
     """
-    R = as_rotation(R, "R")
-    if R.shape == (3, 3):
-        return np.array(_kernels.matrix_to_quaternion_one(R.tolist()))
-    return _kernels.matrix_to_quaternion(R)
+    return _shepperd(as_rotation(R, "R"))
 
 
-def matrix_to_quaternion_reference(R):
-    """Shepperd's method for one rotation R: the largest row of ``S = 4 q q^T``, read off R, divided by its root.
+def _shepperd(R):
+    """Shepperd's method on checked rotations: the largest row of ``S = 4 q q^T``, read off R, over its norm.
 
-    ``S[0, 0] = 1 + tr R``, ``S[i, i] = 1 + 2 R[i-1, i-1] - tr R``; the
-    off-diagonal entries are sums and differences of R's. Returns the unit q
-    with its first nonzero component positive.
+    ``S[0, 0] = 1 + tr R`` and ``S[i, i] = 1 + 2 R[i-1, i-1] - tr R``; the
+    off-diagonal entries are sums and differences of R's. Row k is ``4 q_k q``;
+    the largest diagonal entry is at least 1, so nothing small is divided by.
     """
-    tr = np.trace(R)
-    S = np.array([
-        [1 + tr, R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]],
-        [R[2, 1] - R[1, 2], 1 + 2 * R[0, 0] - tr, R[0, 1] + R[1, 0], R[0, 2] + R[2, 0]],
-        [R[0, 2] - R[2, 0], R[0, 1] + R[1, 0], 1 + 2 * R[1, 1] - tr, R[1, 2] + R[2, 1]],
-        [R[1, 0] - R[0, 1], R[0, 2] + R[2, 0], R[1, 2] + R[2, 1], 1 + 2 * R[2, 2] - tr],
-    ])
-    k = np.argmax(np.diag(S))  # the largest 4 q_k^2: at least 1, so nothing small is divided by
-    q = S[k] / np.linalg.norm(S[k])  # row k is 4 q_k q
-    lead = q[np.flatnonzero(q)[0]]
-    return q if lead > 0 else -q
+    r = [[R[..., i, j] for j in range(3)] for i in range(3)]
+    tr = r[0][0] + r[1][1] + r[2][2]
+    S = _matrix([
+        [1 + tr, r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]],
+        [r[2][1] - r[1][2], 1 + 2 * r[0][0] - tr, r[0][1] + r[1][0], r[0][2] + r[2][0]],
+        [r[0][2] - r[2][0], r[0][1] + r[1][0], 1 + 2 * r[1][1] - tr, r[1][2] + r[2][1]],
+        [r[1][0] - r[0][1], r[0][2] + r[2][0], r[1][2] + r[2][1], 1 + 2 * r[2][2] - tr],
+    ], R.shape[:-2])
+    k = np.argmax(np.diagonal(S, axis1=-2, axis2=-1), axis=-1)  # the largest 4 q_k^2
+    row = np.take_along_axis(S, k[..., None, None], axis=-2)[..., 0, :]
+    return _canonical(row / np.sqrt(np.einsum("...i,...i->...", row, row))[..., None])
 
 
 def axis_angle_to_quaternion(axis, theta):
@@ -495,34 +423,11 @@ def axis_angle_to_quaternion(axis, theta):
         Unit quaternion, exactly the formula (not sign-canonicalised, so
         theta in (pi, 2 pi) gives q0 < 0; it is still the same rotation).
     """
-    w, t = _kernels.floats(axis, 3), _kernels.scalar(theta)
-    if w is not None and t is not None and (w := _kernels.unit_floats(w)) is not None:
-        s = math.sin(t / 2)
-        return np.array([math.cos(t / 2), w[0] * s, w[1] * s, w[2] * s])
-    v = as_array(axis, "axis", (3,))
+    w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
-    shape = _broadcast(axis=v.shape[:-1], theta=theta.shape)
-    return _kernels.axis_angle_to_quaternion(v, theta, shape)
-
-
-def axis_angle_to_quaternion_reference(w, theta):
-    """The notes' ``q = (cos(theta/2), w sin(theta/2))``, one unit axis w (3,) and angle theta."""
-    return np.concatenate([[np.cos(theta / 2)], np.sin(theta / 2) * np.asarray(w)])
-
-
-def _quaternion_to_axis_angle(q):
-    """Axis/angle of unit quaternions (no input checks)."""
-    q = _canonical(q)
-    v = q[..., 1:]
-    n = norm(v)
-    # atan2 of the vector norm and q0 >= 0 is accurate at both ends, unlike acos(q0).
-    theta = 2.0 * np.arctan2(n, q[..., 0])
-    # Divide by the largest component first: v may be subnormal (theta ~ 1e-310).
-    big = np.max(np.abs(v), axis=-1, keepdims=True)
-    u = v / np.where(big > 0, big, 1.0)
-    un = np.where(n > 0, norm(u), 1.0)[..., None]
-    axis = np.where(n[..., None] > 0, u / un, np.array([1.0, 0.0, 0.0]))
-    return axis, scalar_or_array(theta)
+    shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
+    half = np.broadcast_to(theta, shape)[..., None] / 2
+    return np.concatenate([np.cos(half), w * np.sin(half)], axis=-1)
 
 
 def quaternion_to_axis_angle(q):
@@ -542,21 +447,21 @@ def quaternion_to_axis_angle(q):
     theta : float or ndarray, shape (...)
         Angle in [0, pi], ``2 atan2(|(q1, q2, q3)|, |q0|)``.
     """
-    one = _kernels.floats(q, 4)
-    if one is not None and (one := _kernels.unit_floats(one)) is not None:
-        axis, theta = _kernels.quaternion_to_axis_angle_one(one)
-        return np.array(axis), theta
-    return _quaternion_to_axis_angle(_as_quaternion(q))
+    return _axis_angle(_canonical(as_unit_vectors(q, "q", 4)))
 
 
-def quaternion_to_axis_angle_reference(q):
-    """``theta = 2 atan2(|v|, q0)`` and ``w = v / |v|`` of one unit quaternion ``q = (q0, v)``, made q0 >= 0 first."""
-    q = np.asarray(q, dtype=float)
-    q = q if q[np.flatnonzero(q)[0]] > 0 else -q
-    v = q[1:]
-    theta = 2 * np.arctan2(np.linalg.norm(v), q[0])
-    w = v / np.linalg.norm(v) if theta > 0 else np.array([1.0, 0.0, 0.0])
-    return w, theta
+def _axis_angle(q):
+    """``w = v / |v|`` and ``theta = 2 atan2(|v|, q0)`` of unit quaternions ``q = (q0, v)`` with q0 >= 0."""
+    v = q[..., 1:]
+    n = norm(v)
+    # atan2 of the vector norm and q0 >= 0 is accurate at both ends, unlike acos(q0).
+    theta = 2.0 * np.arctan2(n, q[..., 0])
+    # Divide by the largest component first: v may be subnormal (theta ~ 1e-310).
+    big = np.max(np.abs(v), axis=-1, keepdims=True)
+    u = v / np.where(big > 0, big, 1.0)
+    un = np.where(n > 0, norm(u), 1.0)[..., None]
+    axis = np.where(n[..., None] > 0, u / un, np.array([1.0, 0.0, 0.0])) + 0.0
+    return axis, scalar_or_array(theta)
 
 
 def quaternion_multiply(p, q):
@@ -622,42 +527,23 @@ def slerp(q0, q1, t):
 
     Notes
     -----
-    The angle between the quaternions is ``2 atan2(|a - b|, |a + b|)``, accurate
-    for nearly equal quaternions; below 1e-6 rad the normalised lerp is used,
-    which differs from slerp by far less than rounding there.
+    The angle between the quaternions is ``2 atan2(|q0 - q1|, |q0 + q1|)``,
+    accurate for nearly equal quaternions; below 1e-6 rad the normalised lerp
+    is used, which differs from slerp by far less than rounding there.
     """
-    a, b, s = _kernels.floats(q0, 4), _kernels.floats(q1, 4), _kernels.scalar(t)
-    if a is not None and b is not None and s is not None:
-        a, b = _kernels.unit_floats(a), _kernels.unit_floats(b)
-        if a is not None and b is not None:
-            return _kernels.slerp_one(a, b, s, _SLERP_NLERP_ANGLE)
-    a = _as_quaternion(q0, "q0")
-    b = _as_quaternion(q1, "q1")
+    q0 = as_unit_vectors(q0, "q0", 4)
+    q1 = as_unit_vectors(q1, "q1", 4)
     t = _angle(t, "t")
-    _broadcast(q0=a.shape[:-1], q1=b.shape[:-1], t=t.shape)
+    _broadcast(q0=q0.shape[:-1], q1=q1.shape[:-1], t=t.shape)
     t = t[..., None]
-    b = np.where(np.sum(a * b, axis=-1, keepdims=True) < 0, -b, b)
-    angle = 2.0 * np.arctan2(norm(a - b), norm(a + b))[..., None]
-    near = angle < _SLERP_NLERP_ANGLE
-    sin_angle = np.where(near, 1.0, np.sin(angle))
-    wa = np.where(near, 1.0 - t, np.sin((1.0 - t) * angle) / sin_angle)
-    wb = np.where(near, t, np.sin(t * angle) / sin_angle)
-    out = wa * a + wb * b
-    return out / norm(out)[..., None]
-
-
-def slerp_reference(q0, q1, t):
-    """Slerp, ``(sin((1 - t) Omega) q0 + sin(t Omega) q1) / sin(Omega)``.
-
-    Omega is the angle between the unit quaternions q0 and q1 (one pair),
-    ``q1`` flipped to ``-q1`` first when ``q0 . q1 < 0`` (the short way
-    round); Omega must not be 0.
-    """
-    q0, q1 = np.asarray(q0, dtype=float), np.asarray(q1, dtype=float)
-    if q0 @ q1 < 0:
-        q1 = -q1
-    Omega = 2 * np.arctan2(np.linalg.norm(q0 - q1), np.linalg.norm(q0 + q1))
-    return (np.sin((1 - t) * Omega) * q0 + np.sin(t * Omega) * q1) / np.sin(Omega)
+    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)  # the short way round
+    Omega = 2.0 * np.arctan2(norm(q0 - q1), norm(q0 + q1))[..., None]
+    near = Omega < _SLERP_NLERP_ANGLE
+    sin_Omega = np.where(near, 1.0, np.sin(Omega))
+    w0 = np.where(near, 1.0 - t, np.sin((1.0 - t) * Omega) / sin_Omega)
+    w1 = np.where(near, t, np.sin(t * Omega) / sin_Omega)
+    q = w0 * q0 + w1 * q1
+    return q / norm(q)[..., None]
 
 
 def euler_interpolate(e0, e1, t):
@@ -812,7 +698,7 @@ def rodrigues_parts(axis, v):
         ``v_par + v_perp = v``; ``v_perp . w = 0``; ``w_cross_v . v_perp = 0``
         and ``|w_cross_v| = |v_perp|``.
     """
-    w = _unit(axis, "axis", 3)
+    w = as_unit_vectors(axis, "axis", 3)
     v = as_array(v, "v", (3,))
     _broadcast(axis=w.shape[:-1], v=v.shape[:-1])
     v_par = np.sum(w * v, axis=-1, keepdims=True) * w
@@ -871,7 +757,7 @@ def quaternion_rotate(q, v):
     -------
     ndarray, shape (..., 3)
     """
-    q = _as_quaternion(q)
+    q = as_unit_vectors(q, "q", 4)
     v = as_array(v, "v", (3,))
     _broadcast(q=q.shape[:-1], v=v.shape[:-1])
     pure = np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], axis=-1)

@@ -18,6 +18,7 @@ from camtheory.camera import (
     project_homogeneous,
 )
 from camtheory.frames import BehindCameraWarning, camera_to_image, collinearity, image_to_pixel, object_to_camera
+from camtheory._numeric import BLOCK
 
 import reference
 from reference import C0, F, R0, ROW0, SX, SY, T_NEAR, quaternions, reference_camera
@@ -425,9 +426,7 @@ def test_from_euler_rejects_array_angles_naming_them(name):
 
 
 def test_project_homogeneous_across_block_boundaries():
-    from camtheory import _kernels_projection as kernels
-
-    n = 2 * kernels.BLOCK + 7
+    n = 2 * BLOCK + 7
     X = RNG.uniform(-1, 1, size=(n, 3))
     Xc = X @ R0.T + T0
     expected = np.column_stack([F * SX * Xc[:, 0] / Xc[:, 2] + C0, F * SY * Xc[:, 1] / Xc[:, 2] + ROW0])
@@ -438,16 +437,14 @@ def test_project_homogeneous_across_block_boundaries():
 
 
 def test_project_homogeneous_screens_every_block():
-    from camtheory import _kernels_projection as kernels
-
-    n = 2 * kernels.BLOCK + 7
+    n = 2 * BLOCK + 7
     X = RNG.uniform(-1, 1, size=(n, 3))
     X[-1] = -CAM.R.T @ CAM.T + [0, 0, -1]  # behind the camera, in the last (partial) block
     with pytest.warns(BehindCameraWarning, match=f"1 of {n} point"):
         project_homogeneous(CAM.P, X)
     _, in_front = project_homogeneous(CAM.P, X, return_mask=True)
     assert np.count_nonzero(~in_front) == 1 and not in_front[-1]
-    X[kernels.BLOCK + 3] = CAM.center + CAM.R[0]  # on the camera plane, in the second block
+    X[BLOCK + 3] = CAM.center + CAM.R[0]  # on the camera plane, in the second block
     with pytest.raises(ValueError, match=f"1 of {n} point"):
         project_homogeneous(CAM.P, X)
     with pytest.raises(ValueError, match=f"1 of {n} point"):
@@ -458,12 +455,10 @@ def test_project_homogeneous_screens_every_block():
 def test_project_finds_non_finite_points_in_a_later_block(bad):
     # The finiteness of X is checked inside the block loop: a bad value in the last
     # (partial) block must still raise the usual error, with its count, and no warning.
-    from camtheory import _kernels_projection as kernels
-
-    n = 2 * kernels.BLOCK + 7
+    n = 2 * BLOCK + 7
     X = RNG.uniform(-1, 1, size=(n, 3))
     X[-2, 1] = bad
-    X[kernels.BLOCK + 1, 2] = bad
+    X[BLOCK + 1, 2] = bad
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         for project in (lambda: CAM.project(X), lambda: project_homogeneous(CAM.P, X)):
@@ -474,9 +469,7 @@ def test_project_finds_non_finite_points_in_a_later_block(bad):
 def test_project_rescales_when_a_later_block_is_huge():
     # A coordinate of 1e300 in the last block only: the loop must switch to the rescaled
     # path (X @ A would overflow), and every pixel must equal the one of the scaled-down scene.
-    from camtheory import _kernels_projection as kernels
-
-    n = kernels.BLOCK + 5
+    n = BLOCK + 5
     X = RNG.uniform(-1, 1, size=(n, 3))
     X[-1] = CAM.center + 1e300 * CAM.R[2] + 3e299 * CAM.R[0]  # far in front, off axis
     p, in_front = CAM.project(X, return_mask=True)

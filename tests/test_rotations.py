@@ -14,7 +14,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation, Slerp
 
-from camtheory import _kernels_rotations
 from camtheory import rotations as rot
 from camtheory.rotations import GimbalLockWarning
 from camtheory import rotations
@@ -22,6 +21,8 @@ from reference import MATRIX_R
 
 PI = np.pi
 SETTINGS = settings(max_examples=200, deadline=None)
+#: The long batches below hold 2 BATCH + 5 rotations, edge cases spread over them.
+BATCH = 8192
 
 # ---------------------------------------------------------------------------
 # strategies and helpers
@@ -727,7 +728,7 @@ def test_rotation_error_matches_matmul_and_det(shape):
 
 def test_axis_angle_to_matrix_blocks_broadcasts_and_tiny_axes_match_scipy():
     rng = np.random.default_rng(4)
-    n = 2 * _kernels_rotations.BLOCK + 5
+    n = 2 * BATCH + 5
     axis = rng.normal(size=(n, 3))
     axis[-1] *= 1e-300  # a tiny axis in the last block takes the scaled path
     theta = rng.uniform(-7, 7, size=n)
@@ -749,10 +750,10 @@ def test_matrix_to_quaternion_across_blocks_with_half_turns():
     # A batch longer than two blocks, with exact half turns (q0 == 0, sign from the first nonzero
     # component) and -0.0 entries placed in the second and last blocks, given as a strided view.
     rng = np.random.default_rng(11)
-    n = 2 * _kernels_rotations.BLOCK + 5
+    n = 2 * BATCH + 5
     Rs = Rotation.random(n, random_state=rng)
     R = Rs.as_matrix()
-    half = {_kernels_rotations.BLOCK + 3: (0.0, -1.0, 0.0), n - 1: (0.6, -0.8, 0.0), n - 2: (0.0, 0.0, -1.0)}
+    half = {BATCH + 3: (0.0, -1.0, 0.0), n - 1: (0.6, -0.8, 0.0), n - 2: (0.0, 0.0, -1.0)}
     for i, w in half.items():
         w = np.array(w)
         R[i] = 2 * np.outer(w, w) - np.eye(3)

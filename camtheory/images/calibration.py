@@ -13,9 +13,9 @@ from typing import NamedTuple
 import numpy as np
 from skimage.feature import corner_harris, corner_peaks, corner_subpix
 
-from camtheory._projective import hartley_normalization, homogeneous
 from camtheory._validate import as_array, as_image, as_points, as_positive_int, as_scalar
 from camtheory.camera import decompose_projection_matrix, project_homogeneous
+from camtheory.projective import hartley_normalization, homogeneous
 from camtheory.images.rig import Rig
 
 __all__ = [
