@@ -1,7 +1,8 @@
 """Read one submitted notebook and analyse its code, inside a bounded child process.
 
-This file is the whole program of the intake child (standard library only,
-so it starts in a few milliseconds). The grader opens the submission itself
+This file is the main program of the intake child (standard library only,
+so it starts in a few milliseconds; its resource limits come from
+:mod:`camtheory.grading.sandbox`, loaded before it). The grader opens the submission itself
 (regular files only, size checked) and hands the open file to this program
 as its standard input; the program runs under a memory and CPU limit, so no
 notebook (huge, deeply nested, pathological for the parser) can cost the
@@ -30,6 +31,11 @@ import sys
 import threading
 import zlib
 
+try:  # in the intake child: loaded by the program's first lines (sandbox.child_program)
+    import camtheory_child_sandbox as sandbox
+except ImportError:  # imported in the grading process
+    from camtheory.grading import sandbox
+
 #: CPython 3.11 (3.11.7 here) keeps ast.parse's recursion depth in per-interpreter state (gh-106905): when a
 #: garbage collection during one thread's parse lets another thread parse, the first fails with
 #: "SystemError: AST constructor recursion depth mismatch" (seen with --jobs 2). Every parse in the
@@ -47,6 +53,10 @@ REFERENCE_PACKAGE = "camtheory"
 #: Tokens per k-gram and k-grams per winnowing window.
 KGRAM = 6
 WINDOW = 4
+#: Fingerprints kept per graded function and per notebook: the smallest hashes (a bottom-k sketch, so that
+#: similarities are still estimated fairly), and a row of the report stays small whatever the notebook holds.
+MAX_FUNCTION_PRINTS = 500
+MAX_PRINTS = 2000
 #: Calls through which a rule on names could be dodged.
 DYNAMIC = ("eval", "exec", "compile", "__import__", "getattr", "globals", "vars", "locals", "setattr",
            "importlib", "modules", "__builtins__", "builtins", "__dict__", "__getattribute__")
@@ -359,7 +369,7 @@ def _fingerprints(trees, functions):
             toks.extend(tokens(last[name]))
             todo.extend(sorted(_names_used(last[name]) - seen))
         if toks:
-            per[fn] = sorted(winnow(toks))
+            per[fn] = sorted(winnow(toks))[:MAX_FUNCTION_PRINTS]
     return per
 
 
@@ -387,27 +397,21 @@ def inspect_bytes(data, tasks):
         "claimed_exercise": claimed,
         "cells": cells,
         "flags": flags,
-        "fingerprints": sorted(everything),
+        "fingerprints": sorted(everything)[:MAX_PRINTS],
         "function_fingerprints": per,
         "code_hash": normal,
     }
 
 
-def _set_limits(limits):
-    # Set before the first byte of the submission is read.
-    import resource
-
-    for key, which in (("as", resource.RLIMIT_AS), ("cpu", resource.RLIMIT_CPU)):
-        if key in limits:
-            soft = int(limits[key])
-            resource.setrlimit(which, (soft, soft + 1 if key == "cpu" else soft))
-    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-    resource.setrlimit(resource.RLIMIT_FSIZE, (0, 0))
-
-
 def main():
     config = json.loads(sys.argv[1])
-    _set_limits(config.get("limits", {}))
+    # Set before the first byte of the submission is read; without them, nothing is read.
+    limits = config.get("limits", {})
+    held = sandbox.set_limits(limits)
+    if sorted(held) != sorted(limits):
+        sys.stdout.write(json.dumps({"error": f"the grader could not limit its reading of the notebook "
+                                              f"(limits held: {held})"}))
+        return
     sys.setrecursionlimit(20000)
     limit = int(config["max_bytes"])
     data = sys.stdin.buffer.read(limit + 1)

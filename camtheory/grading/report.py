@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 from camtheory.grading import feedback
+from camtheory.grading.row import Record, points
 from camtheory.grading.sanitize import clean_text, csv_cell
 
 REPORT_VERSION = 2
@@ -72,8 +73,35 @@ def report_document(rows, settings=None, similarity=None):
     return doc
 
 
+def plain(value):
+    """`value` with every row (a :class:`~camtheory.grading.row.Record`) as its JSON object."""
+    return json.loads(json.dumps(value, default=_record, allow_nan=False))
+
+
+def _record(value):
+    if isinstance(value, Record):
+        return value.to_dict()
+    raise TypeError(f"{type(value).__name__} is not part of a report")
+
+
+def writable(row):
+    """`row` as the JSON object the report holds, or an error row saying why it could not be written."""
+    from camtheory.grading.row import Row
+
+    try:
+        doc = row.to_dict() if isinstance(row, Record) else row
+        json.dumps(doc, allow_nan=False)
+        return doc
+    except (TypeError, ValueError, RecursionError) as exc:
+        name = row.get("submission") if hasattr(row, "get") else None
+        return Row(submission=clean_text(name if isinstance(name, str) else "?"),
+                   reason=f"this row could not be written ({type(exc).__name__})").to_dict()
+
+
 def write_json(path, rows, settings=None, similarity=None):
-    atomic_write_text(path, json.dumps(report_document(rows, settings, similarity), indent=1) + "\n")
+    """Write the JSON report, strict JSON (RFC 8259: no NaN or infinity anywhere); a bad row costs only itself."""
+    doc = report_document([writable(r) for r in rows], settings, similarity)
+    atomic_write_text(path, json.dumps(doc, indent=1, default=_record, allow_nan=False) + "\n")
 
 
 def read_report(path):
@@ -89,7 +117,7 @@ def read_report(path):
 
 def stable_view(doc):
     """The report without what legitimately differs between two runs (times), for comparing gradings."""
-    doc = json.loads(json.dumps(doc))
+    doc = plain(doc)
     doc.pop("generated", None)
     for row in doc.get("submissions", []):
         row.pop("seconds", None)
@@ -208,7 +236,7 @@ def gradebook(rows, course, roster=None):
         scores = [best.get((s["student"], e), {}).get("score") for e in exercises]
         total = sum(x for x in scores if x is not None)
         writer.writerow([csv_cell(s["id"]), csv_cell(s["name"]), *[("" if x is None else x) for x in scores],
-                         round(total, 6)])
+                         points(total)])
     return buf.getvalue(), notes
 
 
@@ -251,7 +279,12 @@ def write_feedback(rows, folder):
             md, page = md.with_name(f"{md.stem}-{suffix}.md"), page.with_name(f"{page.stem}-{suffix}.html")
         used.add(md)
         md.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(md, feedback.markdown(row))
-        atomic_write_text(page, feedback.html_page(row))
+        try:
+            texts = feedback.markdown(row), feedback.html_page(row)
+        except Exception as exc:  # one row's feedback must not cost the others theirs
+            note = f"The feedback of this submission could not be written ({type(exc).__name__}).\n"
+            texts = note, f"<!DOCTYPE html>\n<html lang=\"en\"><body><p>{note}</p></body></html>\n"
+        atomic_write_text(md, texts[0])
+        atomic_write_text(page, texts[1])
         written += [md, page]
     return written

@@ -1,18 +1,22 @@
 """Judge a task in the grading process: decode the child's outputs, compare, score each group.
 
 Nothing from the child is trusted but as data: every output is decoded by
-:func:`camtheory.grading._child.decode` (which validates the wire format),
+:func:`camtheory.grading.wire.decode` (which validates the wire format),
 a sympy answer is parsed by :mod:`camtheory.grading.symtext`, and every
 comparison is made here against answers this process computed itself.
 """
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
-from camtheory.grading import _child
+from camtheory.grading import wire
+from camtheory.grading.row import Detail, GroupResult, TaskResult, points
 from camtheory.grading.symtext import SympyAnswer
 
+#: Seconds the grading process spends judging one submission's answers, all its tasks together.
+JUDGE_SECONDS = 60.0
 #: Task statuses, from best to worst, and how the feedback names them.
 STATUSES = {
     "passed": "passed",
@@ -115,10 +119,10 @@ def decode_result(task, raw):
     if "ok" not in raw:
         return "unreadable", "the grader received no readable result"
     try:
-        got = _child.decode(raw["ok"])
-    except _child.WireError as exc:
+        got = wire.decode(raw["ok"])
+    except wire.WireError as exc:
         return "unreadable", f"it returned a value the grader cannot read ({exc})"
-    if isinstance(got, _child.SympyText):
+    if isinstance(got, wire.SympyText):
         got = SympyAnswer(got.text)
     return "ok", got
 
@@ -130,8 +134,7 @@ def judge_case(task, case, exp, outcome, warnings_seen=()):
     student against the reference and against a misconception's mutant.
     """
     kind, got = outcome
-    call = describe_call(task, case)
-    detail = {"call": call, "note": case.note, "expected": describe_expected(exp), "got": "", "reason": ""}
+    detail = Detail(call=describe_call(task, case), note=case.note, expected=describe_expected(exp))
     if kind == "unreadable":
         detail["reason"] = got
         return "error", detail
@@ -189,29 +192,17 @@ def warned(raw):
 # ---------------------------------------------------------------------------------------------
 
 
-def _group_rows(prep):
-    rows = {}
-    for g in prep.task.groups:
-        rows[g.name] = {"name": g.name, "points": 0, "max_points": g.points, "passed": False,
-                        "cases_passed": 0, "cases_total": 0, "failure": None, "simplest": None,
-                        "misconception": None, "status": "not_run"}
-    return rows
-
-
 def _task_row(prep, flags):
     task = prep.task
-    return {
-        "task": task.function,
-        "points": 0,
-        "max_points": task.points,
-        "status": "not_run",
-        "summary": f"{task.function} was not run",
-        "groups": list(_group_rows(prep).values()),
-        "flags": list(flags or ()),
-        "flagged": bool(flags),
-        "cases_passed": 0,
-        "cases_total": sum(1 for c in prep.cases if c.scored),
-    }
+    return TaskResult(
+        task=task.function,
+        max_points=task.points,
+        summary=f"{task.function} was not run",
+        groups=[GroupResult(name=g.name, max_points=g.points) for g in task.groups],
+        flags=list(flags or ()),
+        flagged=bool(flags),
+        cases_total=sum(1 for c in prep.cases if c.scored),
+    )
 
 
 def _cell_hint(cell_errors):
@@ -221,8 +212,8 @@ def _cell_hint(cell_errors):
     return ""
 
 
-def judge(prep, raw, flags, cell_errors, diagnose=None):
-    """Turn the child's raw result for one task into the task's row of the report.
+def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
+    """Turn the child's raw result for one task into its :class:`~camtheory.grading.row.TaskResult`.
 
     Parameters
     ----------
@@ -235,6 +226,9 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
         Errors of the notebook's cells, by cell index.
     diagnose : callable, optional
         ``diagnose(prep, group_name, outcomes)`` -> (simplest, misconception) for a failed group.
+    deadline : float, optional
+        ``time.monotonic()`` after which no more case is judged (they fail, saying so) and no group
+        diagnosed: what a submission's answers cost to check here is bounded (see :data:`JUDGE_SECONDS`).
     """
     task = prep.task
     name = task.function
@@ -267,7 +261,11 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
     groups = {g["name"]: g for g in out["groups"]}
     outcomes = []  # (prepared case, outcome, status, detail) in request order
     for i, pc in enumerate(prep.cases):
-        if i >= len(results):
+        if deadline is not None and time.monotonic() > deadline:
+            outcome = ("unreadable", f"the grader stopped judging this submission's answers: checking them took "
+                                     f"longer than {JUDGE_SECONDS:g} s")
+            status, detail = judge_case(task, pc.case, pc.expected, outcome)
+        elif i >= len(results):
             outcome = ("unreadable", f"no result for this case (the task stopped after {len(results)} calls)")
             status, detail = judge_case(task, pc.case, pc.expected, outcome)
         else:
@@ -287,19 +285,19 @@ def judge(prep, raw, flags, cell_errors, diagnose=None):
     for gname, g in groups.items():
         if g["cases_total"] and g["cases_passed"] == g["cases_total"]:
             g["passed"], g["points"], g["status"] = True, g["max_points"], "passed"
-        elif diagnose is not None and g["failure"] is not None:
+        elif diagnose is not None and g["failure"] is not None and (deadline is None or time.monotonic() < deadline):
             g["simplest"], g["misconception"] = diagnose(prep, gname, outcomes)
         statuses.append(g["status"])
         out["cases_passed"] += g["cases_passed"]
     _no_credit_for_refusing_everything(prep, groups)
-    out["points"] = _round(sum(g["points"] for g in groups.values()))
+    out["points"] = points(sum(g["points"] for g in groups.values()))
     passed = [g for g in groups.values() if g["passed"]]
     if len(passed) == len(groups):
         out["status"] = "passed"
         out["summary"] = f"{name}: all {out['cases_total']} checks passed"
         return out
     failing = [g for g in groups.values() if not g["passed"]]
-    first = failing[0]["failure"] or {"reason": "no checks ran"}
+    first = failing[0]["failure"] or Detail(reason="no checks ran")
     if all(g["status"] == "not_implemented" for g in failing) and not passed:
         out["status"] = "not_implemented"
         out["summary"] = first["reason"]
@@ -335,11 +333,6 @@ def _no_credit_for_refusing_everything(prep, groups):
         g = groups[n]
         if g["passed"]:
             g["passed"], g["points"], g["status"] = False, 0, "failed"
-            g["failure"] = {"call": "", "note": "", "expected": "", "got": "",
-                            "reason": "these input checks count once the function also gets valid input right "
-                                      "(no other check group passed)"}
+            g["failure"] = Detail(reason="these input checks count once the function also gets valid input right "
+                                         "(no other check group passed)")
 
-
-def _round(x):
-    x = round(float(x), 6)
-    return int(x) if x == int(x) else x
