@@ -64,6 +64,7 @@ __all__ = [
     "MAX_ITERATIONS",
     "distort",
     "distortion_jacobian",
+    "coefficient_jacobian",
     "undistort",
     "fold_radius",
     "fisheye_distort",
@@ -163,6 +164,33 @@ def distortion_jacobian(xn, coefficients):
     k = _brown_coefficients(coefficients)
     _, _, a, b, d = _brown_conrady(xn[:, 0], xn[:, 1], *k, jacobian=True)
     return np.stack([np.stack([a, b], axis=-1), np.stack([b, d], axis=-1)], axis=-2)
+
+
+def coefficient_jacobian(xn):
+    """The derivatives of Brown-Conrady distortion with respect to its coefficients, ``d xd / d (k1, k2, p1, p2, k3)``.
+
+    D is linear in the coefficients, so this is also the matrix with
+    ``distort(xn, k) = xn + J k``::
+
+        [[xn r^2, xn r^4, 2 xn yn,        r^2 + 2 xn^2, xn r^6],
+         [yn r^2, yn r^4, r^2 + 2 yn^2,   2 xn yn,      yn r^6]]
+
+    Parameters
+    ----------
+    xn : array_like, shape (N, 2) or (2,)
+        Normalised coordinates.
+
+    Returns
+    -------
+    ndarray, shape (N, 2, 5)
+    """
+    xn = as_points(xn, "xn", dim=2)
+    x, y = xn[:, 0], xn[:, 1]
+    r2 = x * x + y * y
+    J = np.empty((len(xn), 2, 5))
+    J[:, 0] = np.column_stack([x * r2, x * r2 * r2, 2.0 * x * y, r2 + 2.0 * x * x, x * r2 ** 3])
+    J[:, 1] = np.column_stack([y * r2, y * r2 * r2, r2 + 2.0 * y * y, 2.0 * x * y, y * r2 ** 3])
+    return J
 
 
 def _blockwise(points, solve, lens, W=None):
@@ -553,7 +581,6 @@ def undistort_pixels(p, W, coefficients, model="brown", return_mask=False):
     -------
     ndarray, shape (N, 2), and with `return_mask` the valid mask (N,).
     """
-    _lens(model)
     return _inverse(model, as_points(p, "p", dim=2), coefficients, return_mask, "p", as_intrinsic(W))
 
 

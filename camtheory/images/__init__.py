@@ -16,6 +16,12 @@ submodule per job; every public name is importable from here:
   :func:`homography_pose`);
 * ``camtheory.images.ellipses``: conics -- :func:`detect_ellipse` (Canny edges
   and ``skimage.measure.EllipseModel``) and :func:`ellipse_from_conic`;
+* ``camtheory.images.pose``: the pose of a known object (PnP) --
+  :func:`pnp_linear`, :func:`refine_pose`, :func:`solve_pnp` (chapter 9);
+* ``camtheory.images.lens_calibration``: calibration with distortion from
+  views of a plane -- :func:`zhang_intrinsics`, :func:`calibrate_lens`, and
+  the synthetic views of chapter 9 (:func:`board_views`,
+  :func:`render_board_views`, :func:`detect_board`);
 * :mod:`camtheory.images.experiments`: the experiments of chapter 8, chaining
   the above; ``camtheory.figures.images`` draws their results.
 
@@ -35,7 +41,7 @@ Notes
 
 from camtheory.approximations import relative_depth_spread
 from camtheory.frames import look_at
-from camtheory.images import calibration, ellipses, render, rig
+from camtheory.images import calibration, ellipses, lens_calibration, pose, render, rig
 from camtheory.images.calibration import (
     DLT_RTOL,
     INTRINSICS_RTOL,
@@ -50,6 +56,7 @@ from camtheory.images.calibration import (
     homography_intrinsics,
     homography_pose,
     match_corners,
+    match_pixels,
     reprojection_errors,
 )
 from camtheory.images.ellipses import EllipseDetection, detect_ellipse, ellipse_from_conic
@@ -65,11 +72,22 @@ from camtheory.images.render import (
     rectify,
     render_faces,
 )
+from camtheory.images.lens_calibration import (
+    BoardViews,
+    LensCalibration,
+    board_views,
+    calibrate_lens,
+    detect_board,
+    render_board_views,
+    zhang_constraints,
+    zhang_intrinsics,
+)
+from camtheory.images.pose import PoseEstimate, pnp_linear, refine_pose, solve_pnp
 from camtheory.images.rig import Rig, calibration_rig, rig_camera
 from camtheory.rotations import rotation_difference
 
 #: Every public name of the submodules, and the three that live in their chapters.
 __all__ = [
-    *render.__all__, *rig.__all__, *calibration.__all__, *ellipses.__all__,
+    *render.__all__, *rig.__all__, *calibration.__all__, *ellipses.__all__, *pose.__all__, *lens_calibration.__all__,
     "look_at", "relative_depth_spread", "rotation_difference",
 ]

@@ -25,6 +25,7 @@ __all__ = [
     "detect_corners",
     "Matches",
     "match_corners",
+    "match_pixels",
     "hartley_normalization",
     "dlt_projection_matrix",
     "dlt_homography",
@@ -165,14 +166,46 @@ def match_corners(detected, X, P_guess, max_distance):
     max_distance = as_scalar(max_distance, "max_distance", positive=True)
     if len(detected) == 0 or len(X) == 0:
         return Matches(np.zeros((0, 3)), np.zeros((0, 2)), np.zeros(0, dtype=int))
-    predicted = project_homogeneous(P_guess, X)
+    index, p = _mutual_nearest(detected, project_homogeneous(P_guess, X), max_distance)
+    return Matches(X[index], p, index)
+
+
+def match_pixels(detected, predicted, max_distance):
+    """Label detected corners with the predicted pixels they are nearest to (mutual nearest neighbours).
+
+    Parameters
+    ----------
+    detected : array_like, shape (M, 2)
+        Detected corners ``(c, r)``.
+    predicted : array_like, shape (N, 2)
+        Where the N known points are expected, e.g. projected through a lens
+        with distortion (:func:`camtheory.distortion.project_distorted`).
+    max_distance : float
+        Largest accepted distance, pixels.
+
+    Returns
+    -------
+    index : ndarray of int, shape (K,)
+        The rows of `predicted` that were matched.
+    p : ndarray, shape (K, 2)
+        Their detected pixels.
+    """
+    detected = as_points(detected, "detected", dim=2, allow_empty=True)
+    predicted = as_points(predicted, "predicted", dim=2, allow_empty=True)
+    max_distance = as_scalar(max_distance, "max_distance", positive=True)
+    if len(detected) == 0 or len(predicted) == 0:
+        return np.zeros(0, dtype=int), np.zeros((0, 2))
+    return _mutual_nearest(detected, predicted, max_distance)
+
+
+def _mutual_nearest(detected, predicted, max_distance):
+    """Rows of `predicted` whose nearest detection is within `max_distance` and has them as its nearest."""
     d = np.linalg.norm(predicted[:, None, :] - detected[None, :, :], axis=2)  # (N, M)
     nearest_detection = d.argmin(axis=1)
     nearest_point = d.argmin(axis=0)
-    idx = np.arange(len(X))
+    idx = np.arange(len(predicted))
     ok = (d[idx, nearest_detection] <= max_distance) & (nearest_point[nearest_detection] == idx)
-    index = idx[ok]
-    return Matches(X[index], detected[nearest_detection[ok]], index)
+    return idx[ok], detected[nearest_detection[ok]]
 
 
 def _dlt_solve(A, what, dof):

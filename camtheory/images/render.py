@@ -214,7 +214,7 @@ def disk_texture(radius, size, texels=400, ink=0.15, paper=0.95):
     return paper + (as_scalar(ink, "ink") - paper) * inside
 
 
-def render_faces(P, faces, output_shape=IMAGE_SHAPE, *, background=0.5, supersample=2, window=None):
+def render_faces(P, faces, output_shape=IMAGE_SHAPE, *, background=0.5, supersample=2, window=None, undistort=None):
     """Render textured planar faces through the projection matrix P.
 
     Each output pixel is traced back to each face through the inverse of the
@@ -243,6 +243,13 @@ def render_faces(P, faces, output_shape=IMAGE_SHAPE, *, background=0.5, supersam
         so that output pixel ``[r, c]`` is camera pixel ``(c, r)``. A larger
         window shows the picture zoomed out (used for images that overflow
         the sensor).
+    undistort : callable, optional
+        A lens with distortion: ``undistort(p)`` maps observed pixels (M, 2)
+        to the pixels of the ideal camera P, and ``(ideal, valid)`` with a
+        valid mask (M,), as ``functools.partial(camtheory.distortion.undistort_pixels,
+        W=W, coefficients=k, return_mask=True)`` does. Each sample then sees the
+        plane point of its ideal pixel; samples with no ideal pixel (beyond
+        the lens's fold) show the background.
 
     Returns
     -------
@@ -271,6 +278,14 @@ def render_faces(P, faces, output_shape=IMAGE_SHAPE, *, background=0.5, supersam
     D = np.array([[dc, 0.0, c_min + 0.5 * dc], [0.0, dr, r_min + 0.5 * dr], [0.0, 0.0, 1.0]])
     x = np.arange(C, dtype=float)[None, :]
     y = np.arange(R, dtype=float)[:, None]
+    seen = np.ones((R, C), dtype=bool)
+    if undistort is not None:
+        # Trace each sample through the lens first: its ideal pixel is then seen through P as before.
+        x, y = (np.broadcast_to(a, (R, C)).ravel() for a in (x, y))
+        ideal, seen = undistort(np.column_stack([D[0, 0] * x + D[0, 2], D[1, 1] * y + D[1, 2]]))
+        x, y, seen = ideal[:, 0].reshape(R, C), ideal[:, 1].reshape(R, C), seen.reshape(R, C)
+        x, y = np.where(seen, x, 0.0), np.where(seen, y, 0.0)
+        D = np.eye(3)  # x, y are camera pixels already
     out = np.full((R, C), background)
     depth = np.full((R, C), np.inf)
     for face in faces:
@@ -283,14 +298,18 @@ def render_faces(P, faces, output_shape=IMAGE_SHAPE, *, background=0.5, supersam
         with np.errstate(divide="ignore", invalid="ignore"):
             a, b, lam = qa / qw, qb / qw, 1.0 / qw
         width, height = face.extent
-        visible = (qw > 0) & (a >= 0) & (a <= width) & (b >= 0) & (b <= height) & (lam < depth)
+        visible = seen & (qw > 0) & (a >= 0) & (a <= width) & (b >= 0) & (b <= height) & (lam < depth)
         if not visible.any():
             continue
         th, tw = face.texture.shape
         # Plane (a, b) -> texel (tc, tr), whose integer values are texel centres.
         to_texel = np.array([[tw / width, 0.0, -0.5], [0.0, th / height, -0.5], [0.0, 0.0, 1.0]])
-        sample = warp(face.texture, ProjectiveTransform(to_texel @ to_plane), output_shape=(R, C),
-                      order=1, mode="edge", preserve_range=True)
+        if undistort is None:
+            sample = warp(face.texture, ProjectiveTransform(to_texel @ to_plane), output_shape=(R, C),
+                          order=1, mode="edge", preserve_range=True)
+        else:  # no homography from samples to texels: their texel coordinates (row, col), one by one
+            texel = np.stack([th / height * b - 0.5, tw / width * a - 0.5])
+            sample = warp(face.texture, np.where(visible, texel, 0.0), order=1, mode="edge", preserve_range=True)
         out[visible] = sample[visible]
         depth[visible] = lam[visible]
     return out.reshape(rows, k, cols, k).mean(axis=(1, 3))
