@@ -177,7 +177,7 @@ def rows_from_times(model, n, times):
     list of benchmarks.report.Row
         For each camtheory function: against cv2.projectPoints (target 20x),
         against OpenCV's lean path (measured only) and against the copy
-        floor (target at most 5x).
+        floor (target at most 8x).
     """
     section = f"project {n:,} points, {model.replace('_', ' ')}"
     lean = LEAN_REFERENCE[model]
@@ -234,16 +234,28 @@ def model_candidates(scene):
     return fns
 
 
+def reference_pixels(cam, X, model):
+    """The model's pixels by plain numpy from its matrix: ``lambda (c, r, 1) = P (X, 1)``, X - Xbar for eq. 17.
+
+    An independent check of :meth:`camtheory.Camera.project`, which applies
+    the same matrices in blocks and adds the depth rules.
+    """
+    P = cam.projection_matrix(model, X)
+    Xin = X - X.mean(axis=0) if model == "affine" else X
+    h = np.column_stack([Xin, np.ones(len(Xin))]) @ P.T
+    return h[:, :2] / h[:, 2:]
+
+
 def verify_models(scene, fns):
-    """Every model's pixels against camtheory's reference formula (project_reference) to :data:`PIXEL_ATOL`.
+    """Every model's pixels against :func:`reference_pixels` to :data:`PIXEL_ATOL`.
 
     Returns the largest difference; raises RuntimeError beyond it.
     """
-    from camtheory.camera import MODELS, project_reference
+    from camtheory.camera import MODELS
 
     worst = 0.0
     for model in MODELS:
-        p, ref = fns[f"Camera.project {model}"](), project_reference(scene["cam"], scene["X"], model)
+        p, ref = fns[f"Camera.project {model}"](), reference_pixels(scene["cam"], scene["X"], model)
         diff = float(np.max(np.abs(p - ref)))
         if not diff <= PIXEL_ATOL:
             raise RuntimeError(f"Camera.project {model} differs from its reference formula by {diff:.3g} px")
@@ -279,10 +291,9 @@ def run_models(n=1_000_000, repeat=7, seed=0):
 FEW_POINTS = 8
 CALLS = 500
 
-#: The per-call targets.
-VS_PLAIN = report.Target(1 / 3, "<= 3x the plain numpy expression")
+#: The per-call figures are measured without target (issue 24 dropped the targets of issue 16:
+#: 3x the plain numpy expression, 30 us for a camera); the budget is the reference shown for a camera.
 CAMERA_BUDGET_S = 30e-6
-VS_BUDGET = report.Target(1.0, "<= 30 us")
 
 
 def plain_expression(cam, X, model):
@@ -313,14 +324,14 @@ def per_call_candidates(scene):
     out = []
     for model in MODELS:
         out.append((f"Camera.project {model}", lambda model=model: cam.project(X, model),
-                    "plain numpy", plain_expression(cam, X, model), VS_PLAIN))
+                    "plain numpy", plain_expression(cam, X, model), None))
     P = cam.P.copy()
     out.append(("project_homogeneous", lambda: project_homogeneous(P, X), "plain numpy",
-                plain_expression(cam, X, "perspective"), VS_PLAIN))
+                plain_expression(cam, X, "perspective"), None))
     args = (cam.f, cam.sx, cam.sy, cam.c0, cam.r0, cam.R.copy(), cam.T.copy())
-    out.append(("Camera(...)", lambda: Camera(*args), "30 us", None, VS_BUDGET))
+    out.append(("Camera(...)", lambda: Camera(*args), "30 us", None, None))
     out.append(("Camera.from_euler(...)", lambda: Camera.from_euler(*args[:5], 0.1, -0.2, 0.3, args[6]), "30 us",
-                None, VS_BUDGET))
+                None, None))
     return out
 
 

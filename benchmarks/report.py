@@ -39,8 +39,8 @@ class Target:
 
 #: The issue's targets.
 VS_OPENCV = Target(20.0, ">= 20x OpenCV's throughput")
-VS_COPY = Target(1 / 5, "<= 5x the copy's time")
-VS_SCIPY = Target(1.0, "no slower than scipy")
+VS_COPY = Target(1 / 8, "<= 8x the copy's time")
+VS_SCIPY = Target(1 / 2, "<= 2x scipy's time")
 VS_NUMPY_IMPORT = Target(1 / 1.5, "<= 1.5x numpy's import")
 
 

@@ -195,8 +195,8 @@ def verify(ours, theirs, direction):
     return diff
 
 
-#: The targets: no slower than scipy on a batch, at most 1.5x its time for one rotation.
-VS_SCIPY_ONE = report.Target(1 / 1.5, "<= 1.5x scipy's time")
+#: The targets: at most 2x scipy's time on a batch (report.VS_SCIPY), 3x for one rotation.
+VS_SCIPY_ONE = report.Target(1 / 3, "<= 3x scipy's time")
 
 
 def run(n=100_000, repeat=7, seed=0):

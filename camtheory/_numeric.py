@@ -98,9 +98,10 @@ def unit_size(a, axis):
 
 def norm(v):
     """Euclidean norm over the last axis without overflow or underflow (hypot chain)."""
-    n = np.abs(v[..., 0])
-    for k in range(1, v.shape[-1]):
-        n = np.hypot(n, v[..., k])
+    components = v if v.ndim == 1 else np.moveaxis(v, -1, 0)
+    n = np.abs(components[0])
+    for x in components[1:]:
+        n = np.hypot(n, x)
     return n
 
 

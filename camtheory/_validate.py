@@ -239,22 +239,17 @@ def as_flag(x, name):
 def rotation_error(R):
     """Return (orthonormality error, determinant) of a batch of 3x3 matrices."""
     R = np.asarray(R, dtype=float)
-    # The nine entries as contiguous rows over the batch (one transposing copy): the Gram
-    # entries and the determinant are then a few dozen streaming 1-D operations, instead of a
-    # stacked (..., 3, 3) matmul and one LAPACK LU per matrix, both slow for 3x3 blocks.
-    e = np.moveaxis(R, (-2, -1), (0, 1)).reshape(3, 3, -1).copy()
-    err = np.zeros(e.shape[2])
-    for j in range(3):
-        for k in range(j, 3):
-            g = e[0, j] * e[0, k] + e[1, j] * e[1, k] + e[2, j] * e[2, k]
-            if j == k:
-                g -= 1.0
-            np.maximum(err, np.abs(g), out=err)
+    # e[i, j] is entry (i, j) of every matrix: a number for one matrix, a contiguous row over the
+    # batch otherwise (one transposing copy). The Gram entries and the determinant are then a few
+    # dozen streaming operations, instead of a stacked matmul and one LAPACK LU per matrix.
+    e = R if R.ndim == 2 else np.ascontiguousarray(np.moveaxis(R, (-2, -1), (0, 1)))
+    gram_minus_identity = [e[0, j] * e[0, k] + e[1, j] * e[1, k] + e[2, j] * e[2, k] - (j == k)
+                           for j in range(3) for k in range(j, 3)]
+    err = np.abs(gram_minus_identity).max(axis=0)
     det = (e[0, 0] * (e[1, 1] * e[2, 2] - e[1, 2] * e[2, 1])
            - e[0, 1] * (e[1, 0] * e[2, 2] - e[1, 2] * e[2, 0])
            + e[0, 2] * (e[1, 0] * e[2, 1] - e[1, 1] * e[2, 0]))
-    shape = R.shape[:-2]
-    return err.reshape(shape), det.reshape(shape)
+    return err, det
 
 
 def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
@@ -290,6 +285,9 @@ def as_unit_vectors(v, name, length):
     size 1e-300 or 1e300 normalise without underflow or overflow.
     """
     v = as_array(v, name, (length,))
+    n2 = np.einsum("...i,...i->...", v, v)
+    if v.size and 1e-280 < n2.min() and n2.max() < 1e280:  # the squares neither underflow nor overflow
+        return v / np.sqrt(n2)[..., None]
     big = np.abs(v).max(axis=-1, keepdims=True)
     zero = big[..., 0] == 0
     if np.any(zero):

@@ -58,6 +58,8 @@ from camtheory.projective import (  # noqa: F401
 
 __all__ = [
     "MODELS",
+    "MODEL_TABLE",
+    "Model",
     "intrinsic_matrix",
     "exterior_matrix",
     "project_homogeneous",
@@ -294,7 +296,6 @@ def decompose_projection_matrix(P):
     return ProjectionDecomposition(W, Q, T)
 
 
-#: A projection model: the formula of its chapter for the 3x4 matrix, and the references it takes.
 class Model(NamedTuple):
     """One projection model of :class:`Camera`: an entry of :data:`MODELS`.
 

@@ -9,9 +9,10 @@ centre of P is its null vector, and the ray of a pixel joins the centre to
 one point that projects there. Each function is the formula of the chapter, in
 its notation; :func:`camtheory.camera.project_homogeneous` is eq. 9 itself.
 
-Two helpers of the later chapters live here too: :func:`homogeneous` (append
-the 1 of homogeneous coordinates) and :func:`hartley_normalization` (the
-conditioning of every fit of a projective matrix to points).
+Two helpers of the later chapters live here too: ``homogeneous`` (append the
+1 of homogeneous coordinates, for modules that have checked their points) and
+:func:`hartley_normalization` (the conditioning of every fit of a projective
+matrix to points, re-exported by :mod:`camtheory.images`).
 """
 
 import numpy as np
@@ -29,7 +30,6 @@ __all__ = [
     "is_on_line",
     "camera_center",
     "back_project",
-    "homogeneous",
     "hartley_normalization",
 ]
 
@@ -376,7 +376,7 @@ def back_project(P, p):
 
 
 def homogeneous(pts):
-    """Points of shape (..., k) with a 1 appended: shape (..., k + 1)."""
+    """Checked points of shape (..., k) with a 1 appended: shape (..., k + 1)."""
     return np.concatenate([pts, np.ones(pts.shape[:-1] + (1,))], axis=-1)
 
 

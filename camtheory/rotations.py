@@ -98,6 +98,15 @@ def _broadcast(**shapes):
     return broadcast_shapes(shapes, "leading shapes")
 
 
+def _parts(a, k=1):
+    """`a` with its last k axes first: ``a[i]`` (``a[i, j]``) is that component of every vector (matrix).
+
+    For one vector or matrix the components are numbers, for a batch arrays
+    over it, so that a formula written with them serves both.
+    """
+    return a if a.ndim == k else np.moveaxis(a, tuple(range(-k, 0)), tuple(range(k)))
+
+
 def _matrix(rows, shape):
     """The matrices, shape ``shape + (3, 3)`` (or (4, 4)), whose entry (i, j) is ``rows[i][j]``.
 
@@ -302,7 +311,7 @@ def axis_angle_to_matrix(axis, theta):
     w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
-    wx, wy, wz = np.moveaxis(w, -1, 0)
+    wx, wy, wz = _parts(w)
     c, s = np.cos(theta), np.sin(theta)
     k = 2 * np.sin(theta / 2) ** 2  # 1 - cos(theta)
     return _matrix([[c + wx * wx * k, wx * wy * k - wz * s, wy * s + wx * wz * k],
@@ -357,7 +366,7 @@ def quaternion_to_matrix(q):
         The notes' matrix; ``q`` and ``-q`` give the same one.
     """
     q = as_unit_vectors(q, "q", 4)
-    q0, q1, q2, q3 = np.moveaxis(q, -1, 0)
+    q0, q1, q2, q3 = _parts(q)
     return _matrix([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
                     [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
                     [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]],
@@ -394,13 +403,13 @@ def _shepperd(R):
     off-diagonal entries are sums and differences of R's. Row k is ``4 q_k q``;
     the largest diagonal entry is at least 1, so nothing small is divided by.
     """
-    r = [[R[..., i, j] for j in range(3)] for i in range(3)]
-    tr = r[0][0] + r[1][1] + r[2][2]
+    r = _parts(R, 2)
+    tr = r[0, 0] + r[1, 1] + r[2, 2]
     S = _matrix([
-        [1 + tr, r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]],
-        [r[2][1] - r[1][2], 1 + 2 * r[0][0] - tr, r[0][1] + r[1][0], r[0][2] + r[2][0]],
-        [r[0][2] - r[2][0], r[0][1] + r[1][0], 1 + 2 * r[1][1] - tr, r[1][2] + r[2][1]],
-        [r[1][0] - r[0][1], r[0][2] + r[2][0], r[1][2] + r[2][1], 1 + 2 * r[2][2] - tr],
+        [1 + tr, r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]],
+        [r[2, 1] - r[1, 2], 1 + 2 * r[0, 0] - tr, r[0, 1] + r[1, 0], r[0, 2] + r[2, 0]],
+        [r[0, 2] - r[2, 0], r[0, 1] + r[1, 0], 1 + 2 * r[1, 1] - tr, r[1, 2] + r[2, 1]],
+        [r[1, 0] - r[0, 1], r[0, 2] + r[2, 0], r[1, 2] + r[2, 1], 1 + 2 * r[2, 2] - tr],
     ], R.shape[:-2])
     k = np.argmax(np.diagonal(S, axis1=-2, axis2=-1), axis=-1)  # the largest 4 q_k^2
     row = np.take_along_axis(S, k[..., None, None], axis=-2)[..., 0, :]
@@ -456,11 +465,8 @@ def _axis_angle(q):
     n = norm(v)
     # atan2 of the vector norm and q0 >= 0 is accurate at both ends, unlike acos(q0).
     theta = 2.0 * np.arctan2(n, q[..., 0])
-    # Divide by the largest component first: v may be subnormal (theta ~ 1e-310).
-    big = np.max(np.abs(v), axis=-1, keepdims=True)
-    u = v / np.where(big > 0, big, 1.0)
-    un = np.where(n > 0, norm(u), 1.0)[..., None]
-    axis = np.where(n[..., None] > 0, u / un, np.array([1.0, 0.0, 0.0])) + 0.0
+    turn = n > 0  # not the identity, whose axis is (1, 0, 0) by convention
+    axis = np.where(turn[..., None], v / np.where(turn, n, 1.0)[..., None], [1.0, 0.0, 0.0]) + 0.0
     return axis, scalar_or_array(theta)
 
 

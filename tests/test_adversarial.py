@@ -23,6 +23,7 @@ from hypothesis import strategies as st
 
 import camtheory
 from camtheory import affine, approximations, camera, conics, frames, homographies, invariants, pinhole, rotations
+from camtheory import projective
 from camtheory.affine import AffineCamera
 from camtheory.camera import Camera
 from reference import (
@@ -58,14 +59,15 @@ CALLS = [
     ("camera.exterior_matrix", camera.exterior_matrix, dict(R=R0, T=T0), ["R", "T"]),
     ("camera.project_homogeneous", camera.project_homogeneous, dict(P=CAM.P, X=X0), ["P", "X"]),
     ("camera.decompose_projection_matrix", camera.decompose_projection_matrix, dict(P=CAM.P), ["P"]),
-    ("camera.point_at_infinity", camera.point_at_infinity, dict(d=X0), ["d"]),
-    ("camera.vanishing_point", camera.vanishing_point, dict(P=CAM.P, d=X0 + [0, 0, 1]), ["P", "d"]),
-    ("camera.to_pixels", camera.to_pixels, dict(x=X0 + [0, 0, 1]), ["x"]),
-    ("camera.join", camera.join, dict(x1=X0, x2=X0[::-1] + [0.5, 0, 0]), ["x1", "x2"]),
-    ("camera.meet", camera.meet, dict(l1=X0, l2=X0[::-1] + [0.5, 0, 0]), ["l1", "l2"]),
-    ("camera.is_on_line", camera.is_on_line, dict(x=X0, l=X0[::-1] + [0.5, 0, 0], rtol=1e-9), ["x", "l", "rtol"]),
-    ("camera.camera_center", camera.camera_center, dict(P=CAM.P), ["P"]),
-    ("camera.back_project", camera.back_project, dict(P=CAM.P, p=X0[:, :2] * 100), ["P", "p"]),
+    ("projective.point_at_infinity", projective.point_at_infinity, dict(d=X0), ["d"]),
+    ("projective.vanishing_point", projective.vanishing_point, dict(P=CAM.P, d=X0 + [0, 0, 1]), ["P", "d"]),
+    ("projective.to_pixels", projective.to_pixels, dict(x=X0 + [0, 0, 1]), ["x"]),
+    ("projective.join", projective.join, dict(x1=X0, x2=X0[::-1] + [0.5, 0, 0]), ["x1", "x2"]),
+    ("projective.meet", projective.meet, dict(l1=X0, l2=X0[::-1] + [0.5, 0, 0]), ["l1", "l2"]),
+    ("projective.is_on_line", projective.is_on_line, dict(x=X0, l=X0[::-1] + [0.5, 0, 0], rtol=1e-9), ["x", "l", "rtol"]),
+    ("projective.camera_center", projective.camera_center, dict(P=CAM.P), ["P"]),
+    ("projective.back_project", projective.back_project, dict(P=CAM.P, p=X0[:, :2] * 100), ["P", "p"]),
+    ("projective.hartley_normalization", projective.hartley_normalization, dict(pts=X0), ["pts"]),
     ("Camera", Camera, dict(f=F, sx=SX, sy=SY, c0=C0, r0=ROW0, R=R0, T=T0), ["f", "sx", "sy", "c0", "r0", "R", "T"]),
     ("Camera.from_P", Camera.from_P, dict(P=CAM.P, f=F, skew_rtol=1e-9), ["P", "f", "skew_rtol"]),
     ("Camera.from_euler", Camera.from_euler, dict(f=F, sx=SX, sy=SY, c0=C0, r0=ROW0, omega=0.1, phi=0.2, kappa=0.3, T=T0),
@@ -151,11 +153,12 @@ CALLS = [
 ]
 
 #: The modules of the numeric core, whose public functions the matrix must call.
-NUMERIC_CORE = (pinhole, frames, camera, approximations, affine, rotations, invariants, conics, homographies)
+NUMERIC_CORE = (pinhole, frames, camera, projective, approximations, affine, rotations, invariants, conics, homographies)
 
 #: Public callables of the numeric core that the matrix does not call, each with the reason.
 NOT_IN_THE_MATRIX = {
     "camera.ProjectionDecomposition": "a result type: built by decompose_projection_matrix, which the matrix calls",
+    "camera.Model": "a record type: the entries of camera.MODEL_TABLE, which Camera.project calls for every model",
     "frames.BehindCameraWarning": "a warning class",
     "camera.BehindCameraWarning": "a warning class (frames' own, re-exported)",
     "rotations.GimbalLockWarning": "a warning class",

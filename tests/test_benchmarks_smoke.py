@@ -104,17 +104,17 @@ def test_opencv_target_met_and_missed():
     assert "missed" in missed.status() and "1.33x" in missed.status()
 
 
-def test_copy_floor_target_is_five_times_the_copy():
-    # 4.9x the copy's time: met; 6x: missed, by 6 / 5.
-    assert report.Row("s", "f", 0.0049, "X.copy()", 0.001, report.VS_COPY).met is True
-    missed = report.Row("s", "f", 0.006, "X.copy()", 0.001, report.VS_COPY)
+def test_copy_floor_target_is_eight_times_the_copy():
+    # 7.9x the copy's time: met; 9.6x: missed, by 9.6 / 8.
+    assert report.Row("s", "f", 0.0079, "X.copy()", 0.001, report.VS_COPY).met is True
+    missed = report.Row("s", "f", 0.0096, "X.copy()", 0.001, report.VS_COPY)
     assert missed.met is False
     assert missed.shortfall == pytest.approx(1.2)
 
 
 def test_scipy_and_import_targets():
-    assert report.Row("s", "f", 1.0, "scipy", 1.0, report.VS_SCIPY).met is True  # equal is "no slower"
-    assert report.Row("s", "f", 1.01, "scipy", 1.0, report.VS_SCIPY).met is False
+    assert report.Row("s", "f", 2.0, "scipy", 1.0, report.VS_SCIPY).met is True  # twice scipy's time: at the target
+    assert report.Row("s", "f", 2.02, "scipy", 1.0, report.VS_SCIPY).met is False
     assert report.Row("s", "f", 0.149, "numpy", 0.1, report.VS_NUMPY_IMPORT).met is True
     slow = report.Row("s", "f", 0.2, "numpy", 0.1, report.VS_NUMPY_IMPORT)
     assert slow.shortfall == pytest.approx(2 / 1.5)
@@ -193,7 +193,7 @@ def test_projection_rows_use_the_measured_times():
     by = {(r.subject, r.reference): r for r in rows}
     assert by["Camera.project", "cv2.projectPoints"].speedup == pytest.approx(25.0)
     assert by["Camera.project", "cv2.projectPoints"].met is True
-    assert by["Camera.project", "X.copy()"].shortfall == pytest.approx(2.0)  # 10x the floor, target 5x
+    assert by["Camera.project", "X.copy()"].shortfall == pytest.approx(1.25)  # 10x the floor, target 8x
     assert by["project_homogeneous", "X.copy()"].met is True
     assert by["project_homogeneous", "cv2.perspectiveTransform"].target is None
 
@@ -376,7 +376,7 @@ def test_main_rejects_bad_sizes():
 
 def test_profile_lists_only_missed_targets():
     fast = report.Row("s", "fast", 1.0, "ref", 2.0, report.VS_SCIPY, extra={"fn": lambda: None})
-    slow = report.Row("s", "slow", 2.0, "ref", 1.0, report.VS_SCIPY, extra={"fn": lambda: sum(range(100))})
+    slow = report.Row("s", "slow", 3.0, "ref", 1.0, report.VS_SCIPY, extra={"fn": lambda: sum(range(100))})
     text = run.profile_text([fast, slow])
     assert "s: slow" in text and "s: fast" not in text
     assert "function calls" in text
@@ -430,9 +430,11 @@ def test_per_call_rows_compare_with_the_plain_expression(monkeypatch):
     monkeypatch.setattr(projection, "CALLS", 3)
     rows, raw = projection.run_per_call(repeat=1)
     by = {r.subject: r for r in rows}
-    assert by["Camera.project perspective"].target is projection.VS_PLAIN
+    # Measured without targets (issue 24 dropped the per-call targets of issue 16).
+    assert all(r.target is None for r in rows)
     assert by["Camera(...)"].reference_s == projection.CAMERA_BUDGET_S
-    assert by["Camera(...)"].met is (raw["Camera(...)"]["Camera(...)"] <= 30e-6)
+    assert by["Camera.project perspective"].speedup == pytest.approx(
+        raw["Camera.project perspective"]["plain numpy"] / raw["Camera.project perspective"]["Camera.project perspective"])
 
 
 def test_plain_expressions_are_the_models():

@@ -152,6 +152,9 @@ MOVED = {
     "camtheory.pinhole.IMAGE_PLANE_MODELS": ["camtheory.pinhole.MODELS"],
     "camtheory.images.experiments.calibration_experiment": ["camtheory.figures.images.calibration_experiment"],
     "camtheory.images.experiments.ground_experiment": ["camtheory.figures.images.ground_experiment"],
+    **{f"camtheory.projective.{name}": [f"camtheory.camera.{name}"]
+       for name in ("INFINITY_RTOL", "point_at_infinity", "vanishing_point", "to_pixels", "join", "meet", "is_on_line",
+                    "camera_center", "back_project")},
 }
 
 
@@ -169,3 +172,80 @@ def test_moved_names_still_import_from_where_they_were(new, old):
     if old.startswith("camtheory.figures"):
         pytest.importorskip("matplotlib")
     assert _get(old) is _get(new)
+
+
+# -- the code the book shows is the code that runs ----------------------------------------------------
+
+#: A literalinclude of a book page: its path, then its options, one a line.
+_LITERALINCLUDE = re.compile(r"```\{literalinclude\}\s+(\S+)\s*\n((?:[ \t]*:[\w-]+:.*\n)*)")
+
+
+def literal_includes(text):
+    """``(path, pyobject)`` of every literalinclude in a page's text; pyobject None without that option."""
+    found = []
+    for match in _LITERALINCLUDE.finditer(text):
+        options = dict(re.findall(r":([\w-]+):[ \t]*(.*)", match.group(2)))
+        found.append((match.group(1), options.get("pyobject", "").strip() or None))
+    return found
+
+
+def include_problems(path, pyobject):
+    """Why an included object is not a public function of the package that it runs, or None.
+
+    The object must be a function, or a method of a class, that its module lists in ``__all__`` (the
+    public API every caller goes through), named without an underscore or a ``_reference`` suffix.
+    """
+    import importlib
+    import inspect
+
+    rel = Path(path.replace("../", "", 1))
+    if rel.parts[0] != "camtheory" or rel.suffix != ".py":
+        return f"{path}: not a module of the package"
+    if pyobject is None:
+        return f"{path}: included without :pyobject: (a whole file, or lines that can drift)"
+    module = ".".join(rel.with_suffix("").parts)
+    parts = pyobject.split(".")
+    if any(p.startswith("_") for p in parts + list(rel.with_suffix("").parts[1:])) or parts[-1].endswith("_reference"):
+        return f"{path}:{pyobject}: a private name or a reference twin"
+    mod = importlib.import_module(module)
+    if parts[0] not in getattr(mod, "__all__", ()):
+        return f"{path}:{pyobject}: {parts[0]} is not in {module}.__all__"
+    obj = mod
+    for p in parts:
+        obj = getattr(obj, p, None)
+    if not (inspect.isfunction(obj) or inspect.ismethod(obj)):
+        return f"{path}:{pyobject}: not a function of {module}"
+    return None
+
+
+@pytest.mark.parametrize("page", sorted((ROOT / "book").glob("*.md")), ids=lambda p: p.name)
+def test_the_book_includes_only_public_functions_the_package_runs(page):
+    problems = [include_problems(path, obj) for path, obj in literal_includes(page.read_text(encoding="utf-8"))]
+    assert [p for p in problems if p] == []
+
+
+def test_the_book_shows_the_formulas_of_chapters_3_4_and_6():
+    shown = {obj for page in (ROOT / "book").glob("*.md") for _, obj in literal_includes(page.read_text())}
+    assert {"project_homogeneous", "weak_perspective_matrix", "euler_to_matrix", "axis_angle_to_matrix",
+            "quaternion_to_matrix", "slerp"} <= shown
+
+
+def test_the_include_check_can_fail():
+    page = ("```{literalinclude} ../camtheory/rotations.py\n:language: python\n:pyobject: %s\n```\n")
+    assert literal_includes(page % "slerp") == [("../camtheory/rotations.py", "slerp")]
+    assert include_problems("../camtheory/rotations.py", "slerp") is None
+    assert include_problems("../camtheory/camera.py", "Camera.project") is None
+    for path, obj in [("../camtheory/rotations.py", "slerp_reference"), ("../camtheory/rotations.py", "_matrix"),
+                      ("../camtheory/rotations.py", "np"), ("../camtheory/camera.py", "MODELS"),
+                      ("../camtheory/_numeric.py", "blocks"), ("../camtheory/rotations.py", None),
+                      ("../scripts/build_book.py", "main"), ("../camtheory/rotations.py", "no_such_function")]:
+        assert include_problems(path, obj), (path, obj)
+
+
+def test_no_formula_has_a_twin():
+    # The numeric core once kept each formula two or three times: a *_reference for the book, a
+    # blocked kernel and a single-rotation kernel. None of them may come back.
+    assert sorted(p.name for p in PACKAGE.glob("_kernels*")) == []
+    twins = [f"{p.name}: {m.group(1)}" for p in PACKAGE.glob("*.py")
+             for m in re.finditer(r"^def (\w+_reference)\(", p.read_text(), re.M)]
+    assert twins == []

@@ -887,3 +887,161 @@ def test_quaternion_rotate_normalises_and_refuses_zero():
         rot.quaternion_rotate([0.0, 0.0, 0.0, 0.0], v)
     with pytest.raises(ValueError, match=r"v must have shape \(\.\.\., 3\)"):
         rot.quaternion_rotate(q, [1.0, 2.0])
+
+
+# ---------------------------------------------------------------------------
+# the edges of the float64 range, batch and one at a time, against independent oracles
+#
+# Angles at and near 0, pi and 2 pi, half turns, gimbal lock, axes and quaternions from 1e-300 to
+# 1e300. The oracles are scipy's Rotation (given unit axes and quaternions, normalised here) and the
+# notes' formulas typed into the test. Every conversion is one formula, run on a batch and on each
+# element alone: both must agree with the oracle to EDGE_ATOL.
+
+#: Entries of rotation matrices and unit quaternions are O(1): rounding is a few 1e-16.
+EDGE_ATOL = 1e-14
+
+EDGE_ANGLES = np.array([0.0, 1e-300, 1e-12, 1e-8, 0.5, PI - 1e-12, PI, PI + 1e-12, -PI, 2 * PI - 1e-12, 2 * PI,
+                        -3.0, 100.0])
+
+
+def units(v):
+    """Unit vectors, the largest component divided out first (the test's own normalisation)."""
+    v = np.asarray(v, dtype=float)
+    u = v / np.abs(v).max(axis=-1, keepdims=True)
+    return u / np.linalg.norm(u, axis=-1, keepdims=True)
+
+
+def edge_axis_angle(rng, n=200):
+    """Axes of every size (1e-300 to 1e300) and angles including the edges, n random ones first."""
+    axis = rng.normal(size=(n + len(EDGE_ANGLES) + 4, 3))
+    theta = np.concatenate([rng.uniform(-7, 7, n), EDGE_ANGLES, [0.3, 0.3, 2.0, 2.0]])
+    axis[-4:] *= np.array([1e-300, 1e300, 1e-160, 1e160])[:, None]
+    return axis, theta
+
+
+def edge_quaternions(rng, n=200):
+    """Non-unit quaternions, half turns (q0 = 0), the identity, tiny and huge scales."""
+    q = rng.normal(size=(n, 4))
+    edges = np.array([[1, 0, 0, 0], [-1, 0, 0, 0], [0, 0, -1, 0], [0, 0.6, -0.8, 0], [0, 0, 0, -2],
+                      [1, 1e-12, 0, 0], [1e-12, 1, 0, 0], [3e-300, 1e-300, 0, 2e-300], [1e300, 2e300, 0, -1e300]])
+    return np.vstack([q, edges])
+
+
+def edge_matrices(rng, n=200):
+    """Random rotations, the identity, turns near and at pi (half turns) and tiny turns (scipy's matrices)."""
+    Rs = [Rotation.from_quat(units(rng.normal(size=(n, 4)))).as_matrix()]
+    for theta in (0.0, 1e-12, 1e-6, PI - 1e-9, PI - 1e-12, PI):
+        Rs.append(Rotation.from_rotvec(units(rng.normal(size=(3, 3))) * theta).as_matrix())
+    Rs.append([2 * np.outer([0.6, -0.8, 0], [0.6, -0.8, 0]) - np.eye(3)])  # an exact half turn
+    return np.concatenate(Rs)
+
+
+def batch_and_each(fn, *args):
+    """fn on the whole batch, and fn on each element alone (floats for angles), stacked."""
+    batch = fn(*args)
+    each = [fn(*(float(a[i]) if np.ndim(a) == 1 else a[i] for a in args)) for i in range(len(args[0]))]
+    if isinstance(batch, tuple):
+        return batch, tuple(np.array([e[k] for e in each]) for k in range(len(batch)))
+    return batch, np.array(each)
+
+
+def canonical(q):
+    """The test's canonical sign: first nonzero component positive."""
+    q = np.array(q, dtype=float)
+    for row in q.reshape(-1, 4):
+        if row[np.flatnonzero(row)[0]] < 0:
+            row *= -1
+    return q
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_axis_angle_at_the_edges_matches_scipy_and_the_half_angle_formula(seed):
+    axis, theta = edge_axis_angle(np.random.default_rng(seed))
+    w = units(axis)
+    for got in batch_and_each(rot.axis_angle_to_matrix, axis, theta):
+        np.testing.assert_allclose(got, Rotation.from_rotvec(w * theta[:, None]).as_matrix(), rtol=0, atol=EDGE_ATOL)
+    half = np.column_stack([np.cos(theta / 2), w * np.sin(theta / 2)[:, None]])  # the notes' (cos, w sin)
+    for got in batch_and_each(rot.axis_angle_to_quaternion, axis, theta):
+        np.testing.assert_allclose(got, half, rtol=0, atol=EDGE_ATOL)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_quaternions_at_the_edges_match_scipy_and_the_atan2_angle(seed):
+    q = edge_quaternions(np.random.default_rng(seed))
+    u = units(q)
+    for got in batch_and_each(rot.quaternion_to_matrix, q):
+        np.testing.assert_allclose(got, Rotation.from_quat(u, scalar_first=True).as_matrix(), rtol=0, atol=EDGE_ATOL)
+    c = canonical(u)
+    v = c[:, 1:]
+    expected_theta = 2 * np.arctan2(np.linalg.norm(v, axis=1), c[:, 0])
+    turns = np.abs(v).max(axis=1) > 0  # not the identity, whose axis is (1, 0, 0) by convention
+    expected_axis = np.tile([1.0, 0.0, 0.0], (len(q), 1))
+    expected_axis[turns] = units(v[turns])
+    for axis, theta in batch_and_each(rot.quaternion_to_axis_angle, q):
+        np.testing.assert_allclose(theta, expected_theta, rtol=0, atol=EDGE_ATOL)
+        np.testing.assert_allclose(axis, expected_axis, rtol=0, atol=EDGE_ATOL)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_matrices_at_the_edges_match_scipy_quaternions_and_angles(seed):
+    R = edge_matrices(np.random.default_rng(seed))
+    expected = canonical(Rotation.from_matrix(R).as_quat(scalar_first=True, canonical=True))
+    for got in batch_and_each(rot.matrix_to_quaternion, R):
+        np.testing.assert_allclose(got, expected, rtol=0, atol=EDGE_ATOL)
+    # Within rounding of pi the axis and its negative describe R equally well (the sign follows a q0 of
+    # size 1e-16), so the axis is judged by the matrix it gives.
+    for axis, theta in batch_and_each(rot.matrix_to_axis_angle, R):
+        np.testing.assert_allclose(theta, Rotation.from_matrix(R).magnitude(), rtol=0, atol=EDGE_ATOL)
+        np.testing.assert_allclose(Rotation.from_rotvec(axis * theta[:, None]).as_matrix(), R, rtol=0, atol=EDGE_ATOL)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_euler_angles_match_scipy_away_from_gimbal_lock(seed, no_gimbal_warning):
+    rng = np.random.default_rng(seed)
+    omega, kappa = rng.uniform(-PI, PI, (2, 200))
+    phi = rng.uniform(-PI / 2 + 1e-3, PI / 2 - 1e-3, 200)
+    angles = np.column_stack([omega, phi, kappa])
+    R = Rotation.from_euler("xyz", angles).inv().as_matrix()  # the notes' Rx Ry Rz
+    for got in batch_and_each(rot.euler_to_matrix, omega, phi, kappa):
+        np.testing.assert_allclose(got, R, rtol=0, atol=EDGE_ATOL)
+    for got in batch_and_each(rot.matrix_to_euler, R):
+        np.testing.assert_allclose(np.column_stack(got), angles, rtol=0, atol=1e-12)  # atan2 of O(1) entries
+
+
+def test_euler_angles_at_and_next_to_gimbal_lock_reproduce_the_matrix():
+    rng = np.random.default_rng(3)
+    n = 40
+    phi = np.concatenate([np.full(n // 4, PI / 2), np.full(n // 4, -PI / 2), np.full(n // 4, PI / 2 - 1e-9),
+                          np.full(n - 3 * (n // 4), -PI / 2 + 1e-11)])
+    omega, kappa = rng.uniform(-PI, PI, (2, n))
+    R = Rotation.from_euler("xyz", np.column_stack([omega, phi, kappa])).inv().as_matrix()
+    for got in batch_and_each(rot.euler_to_matrix, omega, phi, kappa):
+        np.testing.assert_allclose(got, R, rtol=0, atol=EDGE_ATOL)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GimbalLockWarning)
+        results = batch_and_each(rot.matrix_to_euler, R)
+    # At lock only omega -+ kappa is defined: the angles are judged by the matrix they give back.
+    for got in results:
+        np.testing.assert_allclose(Rotation.from_euler("xyz", np.column_stack(got)).inv().as_matrix(), R,
+                                   rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_slerp_at_the_edges_matches_the_sine_formula(seed):
+    rng = np.random.default_rng(seed)
+    q0, q1 = rng.normal(size=(2, 200, 4))
+    t = rng.uniform(-0.5, 1.5, 200)
+    # The ends, opposite hemispheres, nearly equal and nearly opposite quaternions, huge and tiny scales.
+    t[:4] = [0.0, 1.0, 0.5, 0.5]
+    q1[2] = -q0[2] + 1e-3
+    q1[3] = q0[3] * (1 + 1e-9) + 1e-7
+    q0[4], q1[4] = q0[4] * 1e-300, q1[4] * 1e300
+    a, b = units(q0), units(q1)
+    b = np.where(np.sum(a * b, axis=1, keepdims=True) < 0, -b, b)
+    Omega = 2 * np.arctan2(np.linalg.norm(a - b, axis=1), np.linalg.norm(a + b, axis=1))[:, None]
+    far = Omega[:, 0] > 1e-6
+    expected = (np.sin((1 - t[:, None]) * Omega) * a + np.sin(t[:, None] * Omega) * b) / np.sin(Omega)
+    for got in batch_and_each(rot.slerp, q0, q1, t):
+        np.testing.assert_allclose(got[far], expected[far], rtol=0, atol=EDGE_ATOL)
+        near = units((1 - t[~far, None]) * a[~far] + t[~far, None] * b[~far])  # the normalised lerp
+        np.testing.assert_allclose(got[~far], near, rtol=0, atol=EDGE_ATOL)
