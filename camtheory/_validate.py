@@ -37,6 +37,9 @@ INTRINSIC_RTOL = 1e-12
 #: the left 3x3 block (:func:`camtheory._numeric.relative_determinant`).
 RANK_RTOL = 1e-13
 
+#: The smallest normal float64.
+_TINY = float(np.finfo(float).tiny)
+
 #: Largest relative asymmetry accepted in a conic matrix (rounding noise is symmetrised away).
 SYMMETRY_RTOL = 1e-9
 
@@ -353,7 +356,7 @@ def as_intrinsic(W, name="W"):
     # tolerance is absolute; W[1, 0] is compared with the pixel scales f sx, f sy. (A tolerance
     # relative to max|W| used to let W[2, 2] = 1.5 through once f sx was 1e13.)
     row_error = float(np.abs(W[2] - [0.0, 0.0, 1.0]).max())
-    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), np.finfo(float).tiny)
+    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), _TINY)
     if row_error > INTRINSIC_RTOL or lower_error > INTRINSIC_RTOL:
         raise ValueError(
             f"{name} must be an intrinsic matrix [[f sx, skew, c0], [0, f sy, r0], [0, 0, 1]], "
@@ -379,6 +382,10 @@ def as_projection_matrix(P, name="P"):
     return as_array(P, name, (3, 4), allow_batch=False)
 
 
+#: The columns of the four 3x3 minors of a 3x4 matrix.
+_MINOR_COLUMNS = np.array([(1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2)])
+
+
 def as_camera_matrix(P, name="P"):
     """A projection matrix that is a camera: finite, shape (3, 4), a nonzero last row and rank 3.
 
@@ -402,9 +409,9 @@ def as_camera_matrix(P, name="P"):
     if last > 0:
         B[:, 3] *= left / last
     B /= np.abs(B).max(axis=1, keepdims=True)
-    minors = [np.linalg.det(B[:, cols]) for cols in ((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2))]
+    minors = np.linalg.det(np.moveaxis(B[:, _MINOR_COLUMNS], 1, 0))  # the four 3x3 minors
     # Hadamard: no minor exceeds the product of the row norms; rounding alone leaves about 1e-16 of it.
-    relative = max(abs(float(m)) for m in minors) / float(np.prod(np.linalg.norm(B, axis=1)))
+    relative = float(np.abs(minors).max()) / float(np.prod(np.sqrt(np.einsum("ij,ij->i", B, B))))
     if relative <= RANK_RTOL:
         raise ValueError(
             f"{name} must have rank 3 (a camera), got a matrix whose 3x3 minors all vanish "

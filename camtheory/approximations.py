@@ -166,13 +166,12 @@ def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s):
 def paraperspective_matrix(W, R, T, Xbar):
     """Paraperspective matrix: first-order Taylor expansion of perspective about Xbar.
 
-    Write the perspective map as ``f(X) = (A X + a) / d(X)`` with
-    ``A = [w1; w2] R``, ``a = [w1; w2] T`` and ``d(X) = r3 X + tz`` (w_i the
-    rows of W). About the reference point ``Xbar``, with
-    ``dbar = r3 Xbar + tz`` and ``pbar = (cbar, rbar) = f(Xbar)``::
+    Write the perspective map as the notes do, ``f(X) = ([w1; w2] R X +
+    [w1; w2] T) / (r3 X + tz)`` (w_i the rows of W). About the reference point
+    ``Xbar``, with ``dbar = r3 Xbar + tz`` and ``pbar = (cbar, rbar) = f(Xbar)``::
 
-        (c, r) = pbar + J (X - Xbar),   J = [I2, -pbar] [A; r3] / dbar
-                                          = (A - pbar r3) / dbar
+        (c, r) = pbar + J (X - Xbar),   J = [I2, -pbar] [[w1; w2] R; r3] / dbar
+                                          = ([w1; w2] R - pbar r3) / dbar
 
     which is the last expression of the notes' affine section. This is
     Szeliski's paraperspective (section 2.1.4): projection along the
@@ -199,11 +198,10 @@ def paraperspective_matrix(W, R, T, Xbar):
     W = as_intrinsic(W)
     R, T = as_pose(R, T)
     Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
-    A = W[:2] @ R
-    a = W[:2] @ T
+    w12 = W[:2]  # the rows w1, w2 of W
     dbar = positive_depth(float(R[2] @ Xbar + T[2]), "Xbar", "r3 Xbar + tz")
-    pbar = (A @ Xbar + a) / dbar
-    J = (A - np.outer(pbar, R[2])) / dbar
+    pbar = (w12 @ R @ Xbar + w12 @ T) / dbar
+    J = (w12 @ R - np.outer(pbar, R[2])) / dbar
     P = np.zeros((3, 4))
     P[:2, :3] = J
     P[:2, 3] = pbar - J @ Xbar

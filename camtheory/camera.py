@@ -167,8 +167,9 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
     p, lam_zc = np.empty((len(X), 2)), np.empty((len(rows) - 2, len(X)))
     with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0 is reported below, by the depth rules
         for b in blocks(len(X)):  # a block of points at a time, each read from memory once
-            H = rows[:, :3] @ X[b].T + rows[:, 3:]  # column i is lambda_i (c_i, r_i, 1) (and zc_i)
-            p[b] = (H[:2] / H[2]).T
+            H = rows[:, :3] @ X[b].T
+            H += rows[:, 3:]  # column i is lambda_i (c_i, r_i, 1) = P (x_i, y_i, z_i, 1) (then zc_i)
+            np.divide(H[:2], H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda, into the rows of p
             lam_zc[:, b] = H[2:]
     if depth is None:  # lambda = 0: the point has no image
         lam = lam_zc[0]
@@ -218,13 +219,13 @@ class ProjectionDecomposition(NamedTuple):
         return float(self.W[0, 1])
 
 
-def _rq(A):
-    """RQ decomposition ``A = K Q`` (K upper triangular, Q orthogonal) via QR of the flipped matrix.
+def _rq(B):
+    """RQ decomposition ``B = K Q`` (K upper triangular, Q orthogonal) via QR of the flipped matrix.
 
-    With J the exchange matrix, ``(J A)^T = Q0 R0`` gives
-    ``A = (J R0^T J)(J Q0^T)``, and J R0^T J is upper triangular.
+    With J the exchange matrix, ``(J B)^T = Q0 R0`` gives
+    ``B = (J R0^T J)(J Q0^T)``, and J R0^T J is upper triangular.
     """
-    Q0, R0 = np.linalg.qr(A[::-1].T)
+    Q0, R0 = np.linalg.qr(B[::-1].T)
     return R0.T[::-1, ::-1], Q0.T[::-1]
 
 
@@ -273,20 +274,20 @@ def decompose_projection_matrix(P):
     # P is defined up to scale: bring its left block to unit size (exactly, by a power of two) so
     # that neither det nor the products below overflow or underflow (P * 1e-200 is the same camera).
     P = np.ldexp(P, -exponent(amax))
-    A = P[:, :3]
-    relative = relative_determinant(A)
+    WR = P[:, :3]  # P = scale [WR WT]
+    relative = relative_determinant(WR)
     if not relative > RANK_RTOL:
         raise ValueError(
             f"P must have an invertible left 3x3 block (rank 3), got |det| = {relative:.3g} "
             "of the product of its row norms"
         )
-    sign = 1.0 if np.linalg.det(A) > 0 else -1.0
-    K, Q = _rq(sign * A)
+    sign = 1.0 if np.linalg.det(WR) > 0 else -1.0
+    K, Q = _rq(sign * WR)
     # Flip paired signs so that K has a positive diagonal; K D D Q = K Q.
     D = np.sign(np.diag(K))
     K = K * D
     Q = D[:, None] * Q
-    # det(sign A) > 0 and det K > 0, hence det Q = +1: Q is a rotation.
+    # det(sign WR) > 0 and det K > 0, hence det Q = +1: Q is a rotation.
     scale = sign * K[2, 2]
     W = K / K[2, 2]
     # The structural entries are exact by construction, not up to rounding.

@@ -180,7 +180,8 @@ def vanishing_points_scene(eye=VANISHING_EYE, target=VANISHING_TARGET, n=5, half
         the line ``vx x vy``, the vanishing line of the ground plane;
         ``"origin"``: the image of the origin (the fourth column of P).
     """
-    from camtheory.camera import Camera, join, project_homogeneous, to_pixels, vanishing_point
+    from camtheory.camera import Camera, project_homogeneous
+    from camtheory.projective import join, to_pixels, vanishing_point
     from camtheory.frames import look_at
 
     R, T = look_at(eye, target, up=(0.0, 0.0, 1.0))
