@@ -37,6 +37,9 @@ INTRINSIC_RTOL = 1e-12
 #: the left 3x3 block (:func:`camtheory._numeric.relative_determinant`).
 RANK_RTOL = 1e-13
 
+#: The smallest normal float64.
+_TINY = float(np.finfo(float).tiny)
+
 #: Largest relative asymmetry accepted in a conic matrix (rounding noise is symmetrised away).
 SYMMETRY_RTOL = 1e-9
 
@@ -239,22 +242,17 @@ def as_flag(x, name):
 def rotation_error(R):
     """Return (orthonormality error, determinant) of a batch of 3x3 matrices."""
     R = np.asarray(R, dtype=float)
-    # The nine entries as contiguous rows over the batch (one transposing copy): the Gram
-    # entries and the determinant are then a few dozen streaming 1-D operations, instead of a
-    # stacked (..., 3, 3) matmul and one LAPACK LU per matrix, both slow for 3x3 blocks.
-    e = np.moveaxis(R, (-2, -1), (0, 1)).reshape(3, 3, -1).copy()
-    err = np.zeros(e.shape[2])
-    for j in range(3):
-        for k in range(j, 3):
-            g = e[0, j] * e[0, k] + e[1, j] * e[1, k] + e[2, j] * e[2, k]
-            if j == k:
-                g -= 1.0
-            np.maximum(err, np.abs(g), out=err)
+    # e[i, j] is entry (i, j) of every matrix: a number for one matrix, a contiguous row over the
+    # batch otherwise (one transposing copy). The Gram entries and the determinant are then a few
+    # dozen streaming operations, instead of a stacked matmul and one LAPACK LU per matrix.
+    e = R if R.ndim == 2 else np.ascontiguousarray(np.moveaxis(R, (-2, -1), (0, 1)))
+    gram_minus_identity = [e[0, j] * e[0, k] + e[1, j] * e[1, k] + e[2, j] * e[2, k] - (j == k)
+                           for j in range(3) for k in range(j, 3)]
+    err = np.abs(gram_minus_identity).max(axis=0)
     det = (e[0, 0] * (e[1, 1] * e[2, 2] - e[1, 2] * e[2, 1])
            - e[0, 1] * (e[1, 0] * e[2, 2] - e[1, 2] * e[2, 0])
            + e[0, 2] * (e[1, 0] * e[2, 1] - e[1, 1] * e[2, 0]))
-    shape = R.shape[:-2]
-    return err.reshape(shape), det.reshape(shape)
+    return err, det
 
 
 def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
@@ -290,6 +288,9 @@ def as_unit_vectors(v, name, length):
     size 1e-300 or 1e300 normalise without underflow or overflow.
     """
     v = as_array(v, name, (length,))
+    n2 = np.einsum("...i,...i->...", v, v)
+    if v.size and 1e-280 < n2.min() and n2.max() < 1e280:  # the squares neither underflow nor overflow
+        return v / np.sqrt(n2)[..., None]
     big = np.abs(v).max(axis=-1, keepdims=True)
     zero = big[..., 0] == 0
     if np.any(zero):
@@ -355,7 +356,7 @@ def as_intrinsic(W, name="W"):
     # tolerance is absolute; W[1, 0] is compared with the pixel scales f sx, f sy. (A tolerance
     # relative to max|W| used to let W[2, 2] = 1.5 through once f sx was 1e13.)
     row_error = float(np.abs(W[2] - [0.0, 0.0, 1.0]).max())
-    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), np.finfo(float).tiny)
+    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), _TINY)
     if row_error > INTRINSIC_RTOL or lower_error > INTRINSIC_RTOL:
         raise ValueError(
             f"{name} must be an intrinsic matrix [[f sx, skew, c0], [0, f sy, r0], [0, 0, 1]], "
@@ -381,6 +382,10 @@ def as_projection_matrix(P, name="P"):
     return as_array(P, name, (3, 4), allow_batch=False)
 
 
+#: The columns of the four 3x3 minors of a 3x4 matrix.
+_MINOR_COLUMNS = np.array([(1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2)])
+
+
 def as_camera_matrix(P, name="P"):
     """A projection matrix that is a camera: finite, shape (3, 4), a nonzero last row and rank 3.
 
@@ -404,9 +409,9 @@ def as_camera_matrix(P, name="P"):
     if last > 0:
         B[:, 3] *= left / last
     B /= np.abs(B).max(axis=1, keepdims=True)
-    minors = [np.linalg.det(B[:, cols]) for cols in ((1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2))]
+    minors = np.linalg.det(np.moveaxis(B[:, _MINOR_COLUMNS], 1, 0))  # the four 3x3 minors
     # Hadamard: no minor exceeds the product of the row norms; rounding alone leaves about 1e-16 of it.
-    relative = max(abs(float(m)) for m in minors) / float(np.prod(np.linalg.norm(B, axis=1)))
+    relative = float(np.abs(minors).max()) / float(np.prod(np.sqrt(np.einsum("ij,ij->i", B, B))))
     if relative <= RANK_RTOL:
         raise ValueError(
             f"{name} must have rank 3 (a camera), got a matrix whose 3x3 minors all vanish "
