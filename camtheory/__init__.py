@@ -19,6 +19,9 @@ The numeric modules follow the chapters of the book:
 :mod:`camtheory.invariants`      cross ratio, pencils, Chasles' theorem
 :mod:`camtheory.conics`          conics: build, fit, test points on them
 :mod:`camtheory.homographies`    homographies applied to points and conics
+:mod:`camtheory.distortion`      lens distortion: Brown-Conrady, fisheye, inverses
+:mod:`camtheory.finite`          the finite camera; P on lines, conics, quadrics
+:mod:`camtheory.poses`           poses in SE(3), other Euler angles, exp and log
 ===============================  ===============================================
 
 Shared by them, private: ``_validate`` (input checks), ``_depth`` (the depth
@@ -30,10 +33,13 @@ from camtheory import (
     approximations,
     camera,
     conics,
+    distortion,
+    finite,
     frames,
     homographies,
     invariants,
     pinhole,
+    poses,
     projective,
     rotations,
 )
@@ -53,10 +59,13 @@ __all__ = [
     "approximations",
     "camera",
     "conics",
+    "distortion",
+    "finite",
     "frames",
     "homographies",
     "invariants",
     "pinhole",
+    "poses",
     "projective",
     "rotations",
 ]

@@ -480,8 +480,10 @@ def as_conic(C, name):
 
 def as_positive_int(value, name):
     """A positive integer (a count of pixels, texels or squares); booleans are refused."""
-    if isinstance(value, (bool, np.bool_)) or not float(value).is_integer() or int(value) < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    # Text, None, arrays and complex numbers are refused here too, not left to float() to trip over.
+    number = isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+    if not (number and math.isfinite(value) and float(value).is_integer() and value >= 1):
+        raise ValueError(f"{name} must be a positive integer, got {_describe(value)}")
     return int(value)
 
 

@@ -23,8 +23,9 @@ from hypothesis import strategies as st
 
 import camtheory
 from camtheory import affine, approximations, camera, conics, frames, homographies, invariants, pinhole, rotations
-from camtheory import projective
+from camtheory import distortion, finite, poses, projective
 from camtheory.affine import AffineCamera
+from camtheory.images import lens_calibration, pose
 from camtheory.camera import Camera
 from reference import (
     C0, ELLIPSE, F, FAN, H0, MATRIX_CAMERA, MATRIX_R, MATRIX_T, MATRIX_X, ON_ELLIPSE, P_AFFINE, Q0, ROW0, SX, SY,
@@ -32,6 +33,15 @@ from reference import (
 
 # The matrix scene (reference.py): one camera, five points, a conic, a quaternion, a homography.
 R0, T0, CAM, X0 = MATRIX_R, MATRIX_T, MATRIX_CAMERA, MATRIX_X
+# ... and for chapter 9: normalised points and pixels, two lenses, a pose, a sphere in front, six points for PnP,
+# and one rendered view of the chapter's board.
+XN0, PIX0 = 0.3 * X0[:, :2], CAM.project(X0)
+LENS0, FISHEYE0 = np.array([-0.2, 0.05, 0.001, -0.0005, 0.01]), np.array([0.05, -0.01, 0.002, -0.0003])
+G0 = poses.pose_matrix(R0, T0)
+SPHERE0 = finite.sphere_quadric(CAM.center + 6 * R0[2], 0.5)
+X6 = np.vstack([X0, [[0.2, -0.7, 0.1], [0.6, 0.4, 0.8]]])
+BOARD = lens_calibration.board_views(1)
+BOARD_IMAGE = lens_calibration.render_board_views(BOARD, noise=0.0)[0]
 
 
 def _call(fn, **kwargs):
@@ -150,10 +160,75 @@ CALLS = [
     ("conics.conic_length_scale", conics.conic_length_scale, dict(C=ELLIPSE), ["C"]),
     ("homographies.apply_homography", homographies.apply_homography, dict(H=H0, pts=ON_ELLIPSE), ["H", "pts"]),
     ("homographies.transform_conic", homographies.transform_conic, dict(H=H0, C=ELLIPSE), ["H", "C"]),
+
+] + [
+    # Chapter 9: distortion, the finite camera, poses (numeric core) and pose and calibration (camtheory.images).
+    ("distortion.distort", distortion.distort, dict(xn=XN0, coefficients=LENS0), ["xn", "coefficients"]),
+    ("distortion.distortion_jacobian", distortion.distortion_jacobian, dict(xn=XN0, coefficients=LENS0),
+     ["xn", "coefficients"]),
+    ("distortion.coefficient_jacobian", distortion.coefficient_jacobian, dict(xn=XN0), ["xn"]),
+    ("distortion.undistort", distortion.undistort, dict(xd=XN0, coefficients=LENS0, return_mask=False),
+     ["xd", "coefficients"]),
+    ("distortion.fold_radius", distortion.fold_radius, dict(coefficients=LENS0), ["coefficients"]),
+    ("distortion.fisheye_distort", distortion.fisheye_distort, dict(xn=XN0, coefficients=FISHEYE0), ["xn", "coefficients"]),
+    ("distortion.fisheye_undistort", distortion.fisheye_undistort, dict(xd=XN0, coefficients=FISHEYE0),
+     ["xd", "coefficients"]),
+    ("distortion.normalize_pixels", distortion.normalize_pixels, dict(p=PIX0, W=CAM.W), ["p", "W"]),
+    ("distortion.to_pixels", distortion.to_pixels, dict(xn=XN0, W=CAM.W), ["xn", "W"]),
+    ("distortion.project_distorted", distortion.project_distorted,
+     dict(X=X0, W=CAM.W, R=R0, T=T0, coefficients=LENS0, model="brown"), ["X", "W", "R", "T", "coefficients"]),
+    ("distortion.undistort_pixels", distortion.undistort_pixels, dict(p=PIX0, W=CAM.W, coefficients=LENS0),
+     ["p", "W", "coefficients"]),
+    ("finite.calibration_matrix", finite.calibration_matrix, dict(fsx=800.0, fsy=780.0, c0=C0, r0=ROW0, skew=2.0),
+     ["fsx", "fsy", "c0", "r0", "skew"]),
+    ("finite.finite_camera", finite.finite_camera, dict(W=CAM.W, R=R0, C=CAM.center), ["W", "R", "C"]),
+    ("finite.principal_plane", finite.principal_plane, dict(P=CAM.P), ["P"]),
+    ("finite.principal_axis", finite.principal_axis, dict(P=CAM.P), ["P"]),
+    ("finite.principal_point", finite.principal_point, dict(P=CAM.P), ["P"]),
+    ("finite.depth", finite.depth, dict(P=CAM.P, X=X0), ["P", "X"]),
+    ("finite.field_of_view", finite.field_of_view, dict(focal=800.0, size=640.0), ["focal", "size"]),
+    ("finite.focal_length_for_field_of_view", finite.focal_length_for_field_of_view, dict(fov=0.8, size=640.0),
+     ["fov", "size"]),
+    ("finite.back_project_line", finite.back_project_line, dict(P=CAM.P, l=[1.0, 2.0, -900.0]), ["P", "l"]),
+    ("finite.back_project_conic", finite.back_project_conic, dict(P=CAM.P, C=ELLIPSE), ["P", "C"]),
+    ("finite.sphere_quadric", finite.sphere_quadric, dict(center=[0.1, 0.2, 0.3], radius=0.5), ["center", "radius"]),
+    ("finite.quadric_outline", finite.quadric_outline, dict(P=CAM.P, Q=SPHERE0), ["P", "Q"]),
+    ("finite.image_of_absolute_conic", finite.image_of_absolute_conic, dict(W=CAM.W), ["W"]),
+    ("finite.intrinsics_from_absolute_conic", finite.intrinsics_from_absolute_conic,
+     dict(omega=finite.image_of_absolute_conic(CAM.W)), ["omega"]),
+    ("finite.ray_angle", finite.ray_angle, dict(W=CAM.W, p1=PIX0, p2=PIX0[::-1]), ["W", "p1", "p2"]),
+    ("poses.pose_matrix", poses.pose_matrix, dict(R=R0, T=T0), ["R", "T"]),
+    ("poses.pose_parts", poses.pose_parts, dict(G=G0), ["G"]),
+    ("poses.compose_poses", poses.compose_poses, dict(G_ab=G0, G_bc=G0), ["G_ab", "G_bc"]),
+    ("poses.invert_pose", poses.invert_pose, dict(G=G0), ["G"]),
+    ("poses.transform_points", poses.transform_points, dict(G=G0, X=X0), ["G", "X"]),
+    ("poses.camera_to_world", poses.camera_to_world, dict(R=R0, T=T0), ["R", "T"]),
+    ("poses.world_to_camera", poses.world_to_camera, dict(R_wc=R0.T, C=CAM.center), ["R_wc", "C"]),
+    ("poses.rpy_to_matrix", poses.rpy_to_matrix, dict(roll=0.1, pitch=0.2, yaw=0.3), ["roll", "pitch", "yaw"]),
+    ("poses.matrix_to_rpy", poses.matrix_to_rpy, dict(R=R0), ["R"]),
+    ("poses.zyz_to_matrix", poses.zyz_to_matrix, dict(alpha=0.1, beta=0.2, gamma=0.3), ["alpha", "beta", "gamma"]),
+    ("poses.matrix_to_zyz", poses.matrix_to_zyz, dict(R=R0), ["R"]),
+    ("poses.skew_matrix", poses.skew_matrix, dict(w=[0.1, 0.2, 0.3]), ["w"]),
+    ("poses.small_rotation", poses.small_rotation, dict(w=[0.01, 0.02, 0.03]), ["w"]),
+    ("poses.so3_exp", poses.so3_exp, dict(w=[0.1, 0.2, 0.3]), ["w"]),
+    ("poses.so3_log", poses.so3_log, dict(R=R0), ["R"]),
+    ("poses.se3_exp", poses.se3_exp, dict(xi=[1.0, 2.0, 3.0, 0.1, 0.2, 0.3]), ["xi"]),
+    ("poses.se3_log", poses.se3_log, dict(G=G0), ["G"]),
+    ("pose.pnp_linear", pose.pnp_linear, dict(X=X6, p=CAM.project(X6), W=CAM.W, coefficients=np.zeros(5)),
+     ["X", "p", "W", "coefficients"]),
+    ("pose.refine_pose", pose.refine_pose, dict(X=X6, p=CAM.project(X6), W=CAM.W, R=R0, T=T0, coefficients=None),
+     ["X", "p", "W", "R", "T"]),
+    ("pose.solve_pnp", pose.solve_pnp, dict(X=X6, p=CAM.project(X6), W=CAM.W), ["X", "p", "W"]),
+    ("lens_calibration.zhang_constraints", lens_calibration.zhang_constraints, dict(H=H0), ["H"]),
+    ("lens_calibration.board_views", lens_calibration.board_views, dict(n_views=3, square=1.0, distance=12.0, reach=0.4),
+     ["n_views", "square", "distance", "reach"]),
+    ("lens_calibration.detect_board", lens_calibration.detect_board,
+     dict(image=BOARD_IMAGE, predicted=BOARD.pixels(0), max_distance=5.0), ["image", "predicted", "max_distance"]),
 ]
 
 #: The modules of the numeric core, whose public functions the matrix must call.
-NUMERIC_CORE = (pinhole, frames, camera, projective, approximations, affine, rotations, invariants, conics, homographies)
+NUMERIC_CORE = (pinhole, frames, camera, projective, approximations, affine, rotations, invariants, conics, homographies,
+                distortion, finite, poses, pose, lens_calibration)
 
 #: Public callables of the numeric core that the matrix does not call, each with the reason.
 NOT_IN_THE_MATRIX = {
@@ -162,6 +237,16 @@ NOT_IN_THE_MATRIX = {
     "frames.BehindCameraWarning": "a warning class",
     "camera.BehindCameraWarning": "a warning class (frames' own, re-exported)",
     "rotations.GimbalLockWarning": "a warning class",
+    "pose.PoseEstimate": "a result type: built by refine_pose and solve_pnp, which the matrix calls",
+    "lens_calibration.LensCalibration": "a result type: built by calibrate_lens",
+    "lens_calibration.BoardViews": "a result type: built by board_views, which the matrix calls",
+    "BoardViews.pixels": "a method of board_views' result: project_distorted, which the matrix calls",
+    "lens_calibration.zhang_intrinsics": "takes a list of homographies: its bad input is tested in "
+                                         "test_pose_calibration.py (too few views, views that do not fix omega)",
+    "lens_calibration.calibrate_lens": "takes lists of views: its bad input is tested in test_pose_calibration.py "
+                                       "(points off the board's plane, too few views)",
+    "lens_calibration.render_board_views": "takes a BoardViews; renders ten images (seconds): the images are "
+                                           "checked in test_pose_calibration.py",
 }
 
 
@@ -217,6 +302,10 @@ BATCHED = {
     "rotations.axis_angle_to_matrix": {"theta"},
     "rotations.axis_angle_to_quaternion": {"theta"},
     "rotations.slerp": {"t"},
+    "finite.field_of_view": {"focal", "size"},
+    "finite.focal_length_for_field_of_view": {"fov", "size"},
+    "poses.rpy_to_matrix": {"roll", "pitch", "yaw"},
+    "poses.zyz_to_matrix": {"alpha", "beta", "gamma"},
     "rotations.rodrigues_rotate": {"theta"},
     "rotations.euler_interpolate": {"t"},
     "invariants.cross_ratio": {"A", "B", "C", "D"},
