@@ -24,6 +24,9 @@ module                  derivation                                 numeric modul
                         quaternion, q v q*                                                       ``check_rodrigues_derivation``,
                                                                                                  ``check_quaternion_rotation``
 :mod:`.invariants`      cross ratio, pencils, Chasles              ``camtheory.invariants`` (7)  ``check_invariants``
+:mod:`.real_cameras`    the distortion Jacobian, the back-         ``camtheory.distortion``,     ``check_distortion_jacobian``,
+                        projected plane and cone, the sign of      ``camtheory.finite`` (9)      ``check_back_projection``,
+                        the depth                                                                ``check_depth_sign``
 :mod:`.errata`          the notes' mistakes, each with a proof     (all)                         ``check_errata``
 ======================  =========================================  ============================  ==========================
 
@@ -39,10 +42,11 @@ itself; everything returned here renders with ``sympy.latex``, and
 :func:`show` displays a result under a label that says what it is.
 """
 
-from . import affine, approximations, collinearity, errata, homogeneous, invariants, pinhole, rotations
+from . import affine, approximations, collinearity, errata, homogeneous, invariants, pinhole, real_cameras, rotations
 
 __all__ = [
-    "affine", "approximations", "collinearity", "errata", "homogeneous", "invariants", "pinhole", "rotations",
+    "affine", "approximations", "collinearity", "errata", "homogeneous", "invariants", "pinhole", "real_cameras",
+    "rotations",
     "derivations", "checks", "check_all", "show",
 ]
 
@@ -65,6 +69,9 @@ _REGISTRY = {
     "rodrigues_derivation": (rotations.rodrigues_derivation, rotations.check_rodrigues_derivation),
     "quaternion_rotation": (rotations.quaternion_rotation, rotations.check_quaternion_rotation),
     "invariants": (invariants.invariants, invariants.check_invariants),
+    "distortion_jacobian": (real_cameras.distortion_jacobian, real_cameras.check_distortion_jacobian),
+    "back_projection": (real_cameras.back_projection, real_cameras.check_back_projection),
+    "depth_sign": (real_cameras.depth_sign, real_cameras.check_depth_sign),
 }
 
 
