@@ -57,7 +57,7 @@ import numpy as np
 
 from camtheory._depth import ZERO_DEPTH_RTOL, report_in_front, screen_depths
 from camtheory._numeric import blocks
-from camtheory._validate import as_array, as_flag, as_intrinsic, as_points, as_pose
+from camtheory._validate import as_array, as_flag, as_intrinsic, as_points, as_pose, as_positive_int
 
 __all__ = [
     "INVERSE_TOL",
@@ -66,6 +66,7 @@ __all__ = [
     "distortion_jacobian",
     "coefficient_jacobian",
     "undistort",
+    "undistort_fixed_point",
     "fold_radius",
     "fisheye_distort",
     "fisheye_undistort",
@@ -101,6 +102,12 @@ def _radial(r2, k1, k2, k3):
     return 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3))
 
 
+def _tangential(xx, yy, xy, p1, p2):
+    """The tangential (decentring) shift ``(2 p1 x y + p2 (r^2 + 2 x^2), p1 (r^2 + 2 y^2) + 2 p2 x y)``."""
+    r2 = xx + yy
+    return 2.0 * p1 * xy + p2 * (r2 + 2.0 * xx), p1 * (r2 + 2.0 * yy) + 2.0 * p2 * xy
+
+
 def _brown_conrady(x, y, k1, k2, p1, p2, k3, jacobian=False):
     """D(x, y) of the Brown-Conrady model, and with `jacobian` its entries ``a = dxd/dxn``, ``b``, ``d``.
 
@@ -110,8 +117,8 @@ def _brown_conrady(x, y, k1, k2, p1, p2, k3, jacobian=False):
     xx, yy, xy = x * x, y * y, x * y
     r2 = xx + yy
     radial = _radial(r2, k1, k2, k3)
-    xd = x * radial + 2.0 * p1 * xy + p2 * (r2 + 2.0 * xx)
-    yd = y * radial + p1 * (r2 + 2.0 * yy) + 2.0 * p2 * xy
+    tx, ty = _tangential(xx, yy, xy, p1, p2)
+    xd, yd = x * radial + tx, y * radial + ty
     if not jacobian:
         return xd, yd
     slope = 2.0 * (k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2))  # d radial / d (r^2), times 2
@@ -297,6 +304,45 @@ def undistort(xd, coefficients, return_mask=False):
         :data:`MAX_ITERATIONS` steps on the sheet around the centre.
     """
     return _inverse("brown", as_points(xd, "xd", dim=2), coefficients, return_mask, "xd")
+
+
+def undistort_fixed_point(xd, coefficients, iterations=5):
+    """The fixed-point inverse that ``cv2.undistortPoints`` runs: ``xn <- (xd - tangential(xn)) / radial(xn)``.
+
+    Each step solves ``xd = xn radial + tangential`` for the xn outside the
+    factors, with the factors taken at the previous xn (starting at xd). It
+    converges linearly, at a rate of about ``|1 - 1 / radial|`` (slower
+    where the distortion is larger, towards the image's corners), and
+    OpenCV's default criteria stop it after 5 steps. :func:`undistort`
+    (Newton's method) is the inverse of this module; this one is here to be
+    compared with it.
+
+    Parameters
+    ----------
+    xd : array_like, shape (N, 2) or (2,)
+        Distorted normalised coordinates.
+    coefficients : array_like, shape (5,)
+        ``(k1, k2, p1, p2, k3)``.
+    iterations : int
+        Number of steps (OpenCV's default: 5).
+
+    Returns
+    -------
+    xn : ndarray, shape (N, 2)
+        Not checked: after a few steps ``distort(xn)`` differs from xd by
+        the error of the iteration, which this function does not bound.
+    """
+    xd = as_points(xd, "xd", dim=2)
+    k1, k2, p1, p2, k3 = _brown_coefficients(coefficients)
+    iterations = as_positive_int(iterations, "iterations")
+    u, v = xd[:, 0], xd[:, 1]
+    x, y = u.copy(), v.copy()
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(iterations):
+            tx, ty = _tangential(x * x, y * y, x * y, p1, p2)
+            radial = _radial(x * x + y * y, k1, k2, k3)
+            x, y = (u - tx) / radial, (v - ty) / radial
+    return np.column_stack([x, y])
 
 
 def _first_positive_root(poly):

@@ -169,6 +169,8 @@ CALLS = [
     ("distortion.coefficient_jacobian", distortion.coefficient_jacobian, dict(xn=XN0), ["xn"]),
     ("distortion.undistort", distortion.undistort, dict(xd=XN0, coefficients=LENS0, return_mask=False),
      ["xd", "coefficients"]),
+    ("distortion.undistort_fixed_point", distortion.undistort_fixed_point,
+     dict(xd=XN0, coefficients=LENS0, iterations=5), ["xd", "coefficients", "iterations"]),
     ("distortion.fold_radius", distortion.fold_radius, dict(coefficients=LENS0), ["coefficients"]),
     ("distortion.fisheye_distort", distortion.fisheye_distort, dict(xn=XN0, coefficients=FISHEYE0), ["xn", "coefficients"]),
     ("distortion.fisheye_undistort", distortion.fisheye_undistort, dict(xd=XN0, coefficients=FISHEYE0),

@@ -154,6 +154,18 @@ def test_undistort_is_at_least_as_accurate_as_cv2_at_its_default_criteria(rng):
     assert np.abs(tight - ours).max() < 1e-11
 
 
+def test_the_fixed_point_inverse_is_what_cv2_undistortPoints_runs_by_default(rng):
+    # Five steps of xn <- (xd - tangential(xn)) / radial(xn): OpenCV's default criteria, to rounding.
+    xn = rng.uniform(-0.45, 0.45, (2000, 2))
+    p = D.to_pixels(D.distort(xn, BARREL), W)
+    ours = D.undistort_fixed_point(D.normalize_pixels(p, W), BARREL)
+    theirs = cv2.undistortPoints(p.reshape(-1, 1, 2), W, BARREL).reshape(-1, 2)
+    assert np.abs(ours - theirs).max() < 1e-14
+    # It converges linearly: each step gains about a digit here, Newton's method doubles the digits.
+    errors = [np.abs(D.undistort_fixed_point(D.distort(xn, BARREL), BARREL, n) - xn).max() for n in (2, 4, 8)]
+    assert errors[0] > 10 * errors[1] > 100 * errors[2] > 0
+
+
 @pytest.mark.parametrize("W_", [W, W_SKEW], ids=["no skew", "skew"])
 def test_undistort_pixels_returns_the_pixels_of_the_ideal_camera(rng, W_):
     X = scene(rng)

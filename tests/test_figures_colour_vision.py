@@ -52,7 +52,7 @@ MACHADO_2009 = {
                               [-0.011820, 0.042940, 0.968881]]),
 }
 
-CHAPTERS = ["pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "images"]
+CHAPTERS = ["pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "images", "real_cameras"]
 #: Figures that are pictures rendered by pyvista (their colours are the palette's, tested on its own).
 RENDERED = {"image_planes_figure", "four_frames_figure", "projection_rays_figure", "axis_angle_figure"}
 

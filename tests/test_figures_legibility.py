@@ -39,7 +39,7 @@ MAX_PANELS = 4
 #: pyvista renderings among the figures: their labels are 3-D text in the picture.
 RENDERED = {"image_planes_figure", "four_frames_figure", "projection_rays_figure", "axis_angle_figure"}
 
-CHAPTERS = ["pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "images"]
+CHAPTERS = ["pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "images", "real_cameras"]
 
 
 def display_scale(fig, column_px=COLUMN_PX):
