@@ -55,10 +55,10 @@ def student_rows(grader):
 # ---------------------------------------------------------------------------------------------
 
 
-def test_seven_exercises_with_at_least_thirty_graded_tasks():
+def test_nine_exercises_with_at_least_thirty_graded_tasks():
     exercises = load_exercises()
     assert sorted(exercises) == sorted(NAMES)
-    assert [n.split("_")[0] for n in NAMES] == [f"ch{i}" for i in range(1, 8)]
+    assert [n.split("_")[0] for n in NAMES] == [f"ch{i}" for i in range(1, 10)]
     assert sum(len(ex.tasks) for ex in exercises.values()) >= 30
     for ex in exercises.values():
         assert ex.tasks, ex.name
