@@ -1,4 +1,4 @@
-"""Random inputs for the hidden tests: rotations, cameras, point clouds.
+"""Random inputs for the hidden tests: rotations, cameras, point clouds (and one comparison they share).
 
 Written with numpy alone and independently of the reference modules, so a
 bug in a reference cannot also shape the inputs it is tested on. Units
@@ -123,3 +123,30 @@ def simple_rotations():
 def simple_intrinsic(f=1.0, sx=1.0, sy=1.0, c0=0.0, r0=0.0):
     """W with small integer entries (f = 1 and unit pixels by default)."""
     return intrinsic(f, sx, sy, c0, r0)
+
+
+# ---------------------------------------------------------------------------------------------
+# Comparisons shared by the hidden tests
+# ---------------------------------------------------------------------------------------------
+
+
+def compare_up_to_scale(rtol, atol):
+    """Comparator of the hidden tests for a matrix or vector defined up to a nonzero scale (sign included)."""
+    from camtheory.grading.spec import compare_values
+
+    def compare(expected, got, case):
+        try:
+            g = np.asarray(got, dtype=float)
+        except (TypeError, ValueError):
+            return "the result should be numbers"
+        e = np.asarray(expected, dtype=float)
+        if g.shape != e.shape:
+            return f"the result has shape {g.shape}, expected shape {e.shape}"
+        if not np.all(np.isfinite(g)) or not np.any(g):
+            return "the result should be finite and not all zero"
+        e, g = e / np.linalg.norm(e), g / np.linalg.norm(g)
+        g = g if np.sum(e * g) >= 0 else -g
+        reason = compare_values(e, g, rtol, atol, where="the result scaled to unit size")
+        return None if reason is None else reason + " (both compared at unit size and the same sign)"
+
+    return compare

@@ -9,8 +9,8 @@ import numpy as np
 
 from camtheory.projective import hartley_normalization, homogeneous
 from camtheory.rotations import axis_angle_to_matrix
-from .cases import QUARTER_X, intrinsic, random_intrinsics, random_pose
-from camtheory.grading.spec import Case, Group, Misconception, Section, Task, close, compare_values
+from .cases import QUARTER_X, compare_up_to_scale, intrinsic, random_intrinsics, random_pose
+from camtheory.grading.spec import Case, Group, Misconception, Section, Task, close
 
 EXERCISE = "ch8_images"
 TITLE = "Images: homographies and what one plane fixes"
@@ -34,27 +34,6 @@ def _pose_camera(rng):
 def _plane_H(W, R, T, scale=1.0):
     """The homography of the plane z = 0 of the object frame: W (r1 r2 T), times `scale`."""
     return scale * W @ np.column_stack([R[:, 0], R[:, 1], T])
-
-
-def compare_up_to_scale(rtol, atol):
-    """Comparator for a matrix or vector defined up to a nonzero scale (sign included)."""
-
-    def compare(expected, got, case):
-        try:
-            g = np.asarray(got, dtype=float)
-        except (TypeError, ValueError):
-            return "the result should be numbers"
-        e = np.asarray(expected, dtype=float)
-        if g.shape != e.shape:
-            return f"the result has shape {g.shape}, expected shape {e.shape}"
-        if not np.all(np.isfinite(g)) or not np.any(g):
-            return "the result should be finite and not all zero"
-        e, g = e / np.linalg.norm(e), g / np.linalg.norm(g)
-        g = g if np.sum(e * g) >= 0 else -g
-        reason = compare_values(e, g, rtol, atol, where="the result scaled to unit size")
-        return None if reason is None else reason + " (both compared at unit size and the same sign)"
-
-    return compare
 
 
 # ---------------------------------------------------------------------------------------------

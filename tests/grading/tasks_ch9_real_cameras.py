@@ -3,8 +3,8 @@
 import numpy as np
 
 from camtheory import distortion, finite, poses
-from .cases import intrinsic, points_in_front, random_intrinsics, random_pose
-from camtheory.grading.spec import Case, Group, Misconception, Section, Task, close, compare_values
+from .cases import compare_up_to_scale, intrinsic, points_in_front, random_intrinsics, random_pose
+from camtheory.grading.spec import Case, Group, Misconception, Section, Task, close
 
 EXERCISE = "ch9_real_cameras"
 TITLE = "Real cameras: distortion, poses, depth"
@@ -416,22 +416,6 @@ def _back_project_line(P, l):
     return finite.back_project_line(P, l)[0]
 
 
-def compare_plane(expected, got, case):
-    try:
-        g = np.asarray(got, dtype=float)
-    except (TypeError, ValueError):
-        return "the result should be four numbers (the plane)"
-    e = np.asarray(expected, dtype=float)
-    if g.shape != e.shape:
-        return f"the result has shape {g.shape}, expected shape {e.shape} (a plane (n, d) of 3-D space)"
-    if not np.all(np.isfinite(g)) or not np.any(g):
-        return "the result should be finite and not all zero"
-    e, g = e / np.linalg.norm(e), g / np.linalg.norm(g)
-    g = g if g @ e >= 0 else -g
-    reason = compare_values(e, g, 1e-7, 1e-9, where="the plane scaled to unit size")
-    return None if reason is None else reason + " (planes are compared at unit size and the same sign)"
-
-
 def line_cases(rng):
     for _ in range(3):
         W, R, T = _camera(rng)
@@ -538,7 +522,7 @@ TASKS = [
     ]),
     Task("back_project_line", _back_project_line, [
         Group("random cameras and lines", 1, line_cases, line_simple),
-    ], compare=compare_plane, examples=line_examples, misconceptions=[
+    ], compare=compare_up_to_scale(rtol=1e-7, atol=1e-9), examples=line_examples, misconceptions=[
         Misconception("the left block only", "Your plane has three entries, the normal P[:, :3]^T l: the plane "
                       "of 3-D space is P^T l, four entries (n, d) with n . X + d = 0.", BACK, line_left_block_only),
         Misconception("the pseudo-inverse", "You applied P^+ to the line: P^+ maps an image point to a point of "
