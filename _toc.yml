@@ -20,6 +20,12 @@ parts:
       - file: book/08_images
         sections:
           - file: book/08_images_in_data
+      - file: book/09_finite_camera
+        sections:
+          - file: book/09_finite_camera_poses
+      - file: book/10_lenses
+        sections:
+          - file: book/10_lenses_calibration
   - caption: Practice
     chapters:
       - file: book/exercises

@@ -10,7 +10,7 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-PAGES = sorted((ROOT / "book").glob("0*.md"))
+PAGES = sorted((ROOT / "book").glob("[0-9][0-9]_*.md"))
 #: The longest a page may be, in words (code included): chapter 6 was 7,700 words on one page.
 MAX_WORDS = 5000
 
@@ -33,8 +33,8 @@ def exercises(text):
     return found, solved
 
 
-def test_there_are_eight_chapters():
-    assert sorted(chapters()) == [f"0{i}" for i in range(1, 9)]
+def test_there_are_ten_chapters():
+    assert sorted(chapters()) == [f"{i:02d}" for i in range(1, 11)]
 
 
 def test_each_chapter_says_what_it_teaches_and_sums_up():

@@ -28,6 +28,7 @@ __all__ = [
     "undistortion_error_figure",
     "back_projection_figure",
     "pose_chain_figure",
+    "lens_views_figure",
     "distortion_animation",
 ]
 
@@ -304,6 +305,50 @@ def pose_chain_figure():
             setter([])
         ax.set_title("a camera on a robot: poses compose right to left", fontsize=11)
         _unclipped(ax)
+    return fig
+
+
+# ----------------------------------------------------------------------------------------- calibration
+
+
+def lens_views_figure(experiment=None, which=(0, 3)):
+    """Two of the rendered views of chapter 10's calibration, with the corners found in them.
+
+    Circles: the detected corners; plus signs: the corners reprojected by the calibrated camera and lens
+    (:func:`camtheory.distortion.project_distorted` with the estimated W, coefficients and pose of the view).
+    The board's edges bend: the lens is a barrel lens.
+
+    Parameters
+    ----------
+    experiment : LensExperiment, optional
+        :func:`camtheory.images.lens_experiment`; run when not given.
+    which : (int, int)
+        The views shown.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels.
+    """
+    from camtheory.images import lens_experiment
+
+    exp = lens_experiment() if experiment is None else experiment
+    cal = exp.calibration
+    with style():
+        fig, axes = new_figure(1, 2, width=FIG_WIDTH, height=2.9)
+        for ax, i in zip(axes, which):
+            image = exp.images[i]
+            rows, cols = image.shape
+            ax.imshow(image, cmap="gray", vmin=0, vmax=1, extent=(-0.5, cols - 0.5, rows - 0.5, -0.5))
+            back = distortion.project_distorted(exp.X[i], cal.W, cal.R[i], cal.T[i], cal.coefficients)
+            ax.plot(exp.p[i][:, 0], exp.p[i][:, 1], "o", ms=6, mfc="none", mec=COLORS["weak"], mew=1.3,
+                    ls="none", label="detected")
+            ax.plot(back[:, 0], back[:, 1], "+", ms=6, color=COLORS["camera"], mew=1.3, ls="none",
+                    label="reprojected")
+            image_axes(ax, cols, rows)
+            ax.grid(False)
+            ax.set_title(f"view {i + 1} of {len(exp.images)}", fontsize=11)
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=10)
     return fig
 
 

@@ -75,9 +75,11 @@ from camtheory.images.render import (
 from camtheory.images.lens_calibration import (
     BoardViews,
     LensCalibration,
+    LensExperiment,
     board_views,
     calibrate_lens,
     detect_board,
+    lens_experiment,
     render_board_views,
     zhang_constraints,
     zhang_intrinsics,

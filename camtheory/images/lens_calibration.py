@@ -47,6 +47,8 @@ __all__ = [
     "board_views",
     "render_board_views",
     "detect_board",
+    "LensExperiment",
+    "lens_experiment",
 ]
 
 
@@ -375,3 +377,43 @@ def detect_board(image, predicted, max_distance=None):
     detected = detect_corners(image)
     index, p = match_pixels(detected, predicted, max_distance)
     return index, p
+
+
+class LensExperiment(NamedTuple):
+    """Result of :func:`lens_experiment`: chapter 10's calibration of a distorting lens from rendered views.
+
+    Attributes
+    ----------
+    views : BoardViews
+        The truth: the board, the camera, its lens and the poses.
+    images : list of ndarray
+        The rendered views, blurred and noisy.
+    X, p : list of ndarray
+        Per view, the board corners found and their detected pixels.
+    calibration : LensCalibration
+        :func:`calibrate_lens` on them.
+    """
+
+    views: BoardViews
+    images: list
+    X: list
+    p: list
+    calibration: LensCalibration
+
+
+def lens_experiment(n_views=10, seed=0):
+    """Render `n_views` views of the board through the chapter's lens, detect the corners and calibrate.
+
+    Returns
+    -------
+    LensExperiment
+    """
+    views = board_views(n_views, seed=seed)
+    images = render_board_views(views, seed=seed)
+    X, p = [], []
+    for i, image in enumerate(images):
+        index, found = detect_board(image, views.pixels(i))
+        X.append(views.X[index])
+        p.append(found)
+    return LensExperiment(views, images, X, p, calibrate_lens(X, p))
+
