@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    .venv/bin/python -m benchmarks            # projection, rotations, imports, grading (several minutes)
+    .venv/bin/python -m benchmarks            # projection, lenses, rotations, imports, grading (several minutes)
     .venv/bin/python -m benchmarks --book     # and the book builds (several minutes more)
     .venv/bin/python -m benchmarks --profile  # and a profile of every camtheory call that misses its target
 
@@ -29,7 +29,7 @@ from benchmarks._timing import machine_info  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results.md"
 
-PARTS = ("projection", "rotations", "imports", "grading")
+PARTS = ("projection", "lenses", "rotations", "imports", "grading")
 
 
 def parse_args(argv=None):
@@ -109,6 +109,11 @@ def collect(args):
             rows += projection.run_models(n, args.repeat)[0]
         _say(f"projection: per call on {projection.FEW_POINTS} points ...")
         rows += projection.run_per_call(args.repeat)[0]
+    if "lenses" in parts:
+        from benchmarks import lenses
+
+        _say(f"lenses: undistort and distort {args.points:,} points, a 10-view calibration, best of {args.repeat} ...")
+        rows += lenses.run(args.points, args.repeat)[0]
     if "rotations" in parts:
         from benchmarks import rotations
 

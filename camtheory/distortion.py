@@ -60,6 +60,8 @@ from camtheory._numeric import blocks
 from camtheory._validate import as_array, as_flag, as_intrinsic, as_points, as_pose, as_positive_int
 
 __all__ = [
+    "EXAMPLE_W",
+    "EXAMPLE_LENS",
     "INVERSE_TOL",
     "MAX_ITERATIONS",
     "distort",
@@ -75,6 +77,12 @@ __all__ = [
     "project_distorted",
     "undistort_pixels",
 ]
+
+#: The camera and the lens of chapter 10's examples: a 560 x 420 sensor with its principal point near the
+#: centre, and strong barrel distortion with a little decentring, in OpenCV's order (k1, k2, p1, p2, k3).
+EXAMPLE_W = np.array([[520.0, 0.0, 282.0], [0.0, 515.0, 207.5], [0.0, 0.0, 1.0]])
+EXAMPLE_LENS = np.array([-0.25, 0.08, 0.0012, -0.0008, -0.01])
+EXAMPLE_W.flags.writeable = EXAMPLE_LENS.flags.writeable = False
 
 #: The inverse of D is accepted when ``|D(xn) - xd| <= INVERSE_TOL (1 + |xd|)`` in each coordinate.
 INVERSE_TOL = 1e-14

@@ -249,6 +249,9 @@ NOT_IN_THE_MATRIX = {
                                        "(points off the board's plane, too few views)",
     "lens_calibration.render_board_views": "takes a BoardViews; renders ten images (seconds): the images are "
                                            "checked in test_pose_calibration.py",
+    "lens_calibration.LensExperiment": "a result type: built by lens_experiment",
+    "lens_calibration.lens_experiment": "takes counts only (n_views, seed); renders and calibrates ten views (seconds): "
+                                        "drawn by figures.real_cameras.lens_views_figure, whose test runs it",
 }
 
 

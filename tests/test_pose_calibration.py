@@ -110,7 +110,7 @@ def test_calibrate_lens_matches_cv2_calibrateCamera(calibration_data):
     rms, Kcv, dist, rvecs, tvecs = cv2.calibrateCamera(X_views, p_views, images[0].shape[::-1], None, None)
     a = np.array([ours.W[0, 0], ours.W[1, 1], ours.W[0, 2], ours.W[1, 2], *ours.coefficients])
     b = np.array([Kcv[0, 0], Kcv[1, 1], Kcv[0, 2], Kcv[1, 2], *dist.ravel()])
-    assert np.all(np.abs(a - b) <= 1e-6 * np.abs(b)), np.abs(a - b) / np.abs(b)
+    assert np.all(np.abs(a - b) <= 1e-8 * np.abs(b)), np.abs(a - b) / np.abs(b)
     assert ours.rms == pytest.approx(rms, rel=1e-9)
     for i in range(len(X_views)):
         assert np.allclose(ours.R[i], cv2.Rodrigues(rvecs[i])[0], atol=1e-7)

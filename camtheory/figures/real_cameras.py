@@ -14,7 +14,7 @@ Drawing only: every point comes from :mod:`camtheory.distortion`,
 
 import numpy as np
 
-from camtheory import distortion, finite, poses, projective
+from camtheory import distortion, poses, projective
 from camtheory.conics import ellipse_points
 
 from ._style import COLORS, FIG_WIDTH, image_axes, label, new_animation, new_figure, style
@@ -32,11 +32,10 @@ __all__ = [
     "distortion_animation",
 ]
 
-#: The sensor of the chapter, ``(cols, rows)``, and its camera (principal point near the centre).
+#: The sensor of the chapter, ``(cols, rows)``, its camera and its lens (:mod:`camtheory.distortion`'s examples).
 SENSOR = (560, 420)
-CAMERA_W = finite.calibration_matrix(520.0, 515.0, 282.0, 207.5)
-#: The lens of the chapter's figures: strong barrel distortion with a little decentring (OpenCV's order).
-EXAMPLE_LENS = np.array([-0.25, 0.08, 0.0012, -0.0008, -0.01])
+CAMERA_W = distortion.EXAMPLE_W
+EXAMPLE_LENS = distortion.EXAMPLE_LENS
 
 
 def grid_lines(n=9, samples=80, W=CAMERA_W, sensor=SENSOR):

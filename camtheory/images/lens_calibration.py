@@ -31,7 +31,7 @@ from typing import NamedTuple
 import numpy as np
 
 from camtheory._validate import as_intrinsic, as_points, as_positive_int, as_scalar
-from camtheory.distortion import project_distorted, undistort_pixels
+from camtheory.distortion import EXAMPLE_LENS, EXAMPLE_W, project_distorted, undistort_pixels
 from camtheory.finite import intrinsics_from_absolute_conic
 from camtheory.frames import look_at
 from camtheory.images import _refine
@@ -263,12 +263,8 @@ class BoardViews(NamedTuple):
         return project_distorted(self.X, self.W, self.R[i], self.T[i], self.coefficients)
 
 
-#: The chapter's camera: ``(f sx, f sy, c0, r0)`` for the 560 x 420 sensor, and its lens (barrel distortion).
-CAMERA = (520.0, 515.0, 282.0, 207.5)
-LENS = (-0.25, 0.08, 0.0012, -0.0008, -0.01)
-
-
-def board_views(n_views=10, *, n_a=9, n_b=7, square=1.0, W=None, coefficients=LENS, distance=12.0, reach=0.4, seed=0):
+def board_views(n_views=10, *, n_a=9, n_b=7, square=1.0, W=None, coefficients=EXAMPLE_LENS, distance=12.0, reach=0.4,
+                seed=0):
     """A board seen by one camera from `n_views` directions (tilted up to about 40 degrees), filling much of the image.
 
     Parameters
@@ -280,9 +276,9 @@ def board_views(n_views=10, *, n_a=9, n_b=7, square=1.0, W=None, coefficients=LE
     square : float
         Side of a square.
     W : array_like, shape (3, 3), optional
-        Intrinsic matrix; by default :data:`CAMERA`'s.
+        Intrinsic matrix; by default :data:`camtheory.distortion.EXAMPLE_W`.
     coefficients : array_like, shape (5,)
-        The lens's Brown-Conrady coefficients.
+        The lens's Brown-Conrady coefficients (:data:`camtheory.distortion.EXAMPLE_LENS`).
     distance : float
         Distance of the camera from the board's centre.
     reach : float
@@ -301,7 +297,7 @@ def board_views(n_views=10, *, n_a=9, n_b=7, square=1.0, W=None, coefficients=LE
     square = as_scalar(square, "square", positive=True)
     distance = as_scalar(distance, "distance", positive=True)
     reach = as_scalar(reach, "reach")
-    W = as_intrinsic(np.array([[CAMERA[0], 0, CAMERA[2]], [0, CAMERA[1], CAMERA[3]], [0, 0, 1]]) if W is None else W)
+    W = as_intrinsic(EXAMPLE_W if W is None else W)
     k = np.asarray(coefficients, dtype=float)
     board = Face.make(checkerboard(n_a, n_b, 16), np.zeros(3), [1.0, 0, 0], [0, 1.0, 0], (n_a * square, n_b * square))
     g = np.stack(np.meshgrid(np.arange(1, n_a) * square, np.arange(1, n_b) * square), axis=-1).reshape(-1, 2)

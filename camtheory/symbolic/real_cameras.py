@@ -194,9 +194,10 @@ def depth_sign():
     Returns
     -------
     dict of str to sympy objects
-        ``"w"``: Eq(w, k zc); ``"det_M"``: Eq(det M, k^3 f^2 sx sy det R);
-        ``"m3"``: Eq(|m3|, |k| |r3|); ``"depth"``: Eq(depth, zc) once
-        ``det R = 1`` and ``|r3| = 1``.
+        ``"w"``: ``Eq(w, k zc)``; ``"zc"``: the depth ``r3 X + tz``;
+        ``"det_M"``: ``Eq(det M, k^3 f^2 sx sy)``; ``"m3"``: ``Eq(|m3|^2, k^2)``;
+        ``"depth"``: ``Eq(sign(det M) w / |m3|, zc)`` (``det R = 1`` and
+        ``|r3| = 1`` hold exactly for Cayley's rotation).
     """
     k = _K
     a, b, c_ = sp.symbols("a b c", real=True)
@@ -222,7 +223,7 @@ def depth_sign():
 
 @lru_cache(maxsize=None)
 def check_depth_sign():
-    """Prove :func:`depth_sign`: w = k zc, det M = k^3 f^2 sx sy, |m3|^2 = k^2, and the depth is zc for every k."""
+    """Prove :func:`depth_sign`: ``w = k zc``, ``det M = k^3 f^2 sx sy``, ``|m3|^2 = k^2``, and the depth is zc for every k."""
     out = depth_sign()
     k, zc = _K, out["zc"].rhs
     assert_equal(out["w"].rhs, k * zc, "w = k zc: the last entry of P (X, 1) is the depth times the scale")

@@ -66,6 +66,8 @@ class BookClaim:
 P1, P2, P3, P4 = "book/01_pinhole.md", "book/02_frames.md", "book/03_projection_matrix.md", "book/04_approximations.md"
 P3G = "book/03_projection_matrix_geometry.md"
 P5, P6, P7, P8 = "book/05_affine.md", "book/06_rotations.md", "book/07_invariants.md", "book/08_images.md"
+P9, P9P = "book/09_finite_camera.md", "book/09_finite_camera_poses.md"
+P10, P10C = "book/10_lenses.md", "book/10_lenses_calibration.md"
 
 BOOK_CLAIMS = (
     # --- chapter 1 -------------------------------------------------------------------------------------------
@@ -161,6 +163,42 @@ BOOK_CLAIMS = (
               "checked", T + "test_the_dlt_needs_six_points_and_three_of_its_equations_are_two"),
     BookClaim("chasles", P7, "walking $P$ around the curve changes the four lines but never their cross ratio",
               "quantifier", "checked", S + "invariants.check_chasles"),
+    # --- chapter 9 -------------------------------------------------------------------------------------------
+    BookClaim("finite-camera-count", P9, "Eleven numbers ($P$ up to scale) are exactly five interior parameters, "
+              "three angles and the three coordinates of $C$.", "count", "checked",
+              "tests/test_finite.py::test_finite_camera_is_W_R_T_with_T_minus_R_C"),
+    BookClaim("principal-axis-forward", P9, "$\\det(M)\\,\\mathbf m_3$ points forward for every multiple of $P$",
+              "sign", "checked", "tests/test_finite.py::test_principal_axis_points_forward_whatever_the_sign_of_P"),
+    BookClaim("depth-any-scale", P9, "so the depth is $z_c$ whatever $k$, and its sign says whether the point is in "
+              "front", "sign", "checked", S + "real_cameras.check_depth_sign"),
+    BookClaim("cone-vertex", P9, "The cone's vertex is the centre", "identity", "checked",
+              S + "real_cameras.check_back_projection"),
+    BookClaim("iac-no-real-point", P9, "it has no real point", "quantifier", "checked",
+              "tests/test_finite.py::test_the_image_of_the_absolute_conic_depends_on_W_alone_and_gives_W_back"),
+    BookClaim("pose-inverse-both-parts", P9P, "and both parts change: inverting the rotation alone gives a "
+              "different, wrong pose", "statement", "checked",
+              "tests/test_poses.py::test_the_inverse_pose_inverts_rotation_and_translation"),
+    BookClaim("rpy-transpose", P9P, "the book's matrix with angles $(\\omega, \\phi, \\kappa)$ is the transpose of "
+              "the roll-pitch-yaw matrix with roll $\\omega$, pitch $\\phi$ and yaw $\\kappa$", "identity", "checked",
+              "tests/test_poses.py::test_roll_pitch_yaw_is_scipys_ZYX_and_the_books_R_transposed"),
+    BookClaim("small-rotation-order", P9P, "It is not quite a rotation ($R^T R = I - [\\boldsymbol\\theta]_\\times^2$, "
+              "off by $\\theta^2$)", "count", "checked", "tests/test_poses.py::test_a_small_rotation_is_first_order"),
+    # --- chapter 10 ------------------------------------------------------------------------------------------
+    BookClaim("barrel-sign", P10, "with $k_1 < 0$ it is less than one away from the centre and points move "
+              "inwards", "sign", "checked",
+              "tests/test_distortion.py::test_the_sign_of_k1_barrel_pulls_in_and_pincushion_pushes_out"),
+    BookClaim("jacobian-symmetric", P10, "Its Jacobian is symmetric", "quantifier", "checked",
+              S + "real_cameras.check_distortion_jacobian"),
+    BookClaim("fold-radius", P10, "grows until $r^2 = -1/(3 k_1)$ and then shrinks", "count", "checked",
+              S + "real_cameras.check_distortion_jacobian"),
+    BookClaim("fixed-point-is-opencv", P10, "The fixed-point answer is what `cv2.undistortPoints` returns at its "
+              "default criteria, to rounding", "statement", "checked",
+              "tests/test_distortion.py::test_the_fixed_point_inverse_is_what_cv2_undistortPoints_runs_by_default"),
+    BookClaim("calibration-matches-opencv", P10C, "the two agree to better than $10^{-8}$ relative in every interior "
+              "parameter and coefficient", "count", "checked",
+              "tests/test_pose_calibration.py::test_calibrate_lens_matches_cv2_calibrateCamera"),
+    BookClaim("pnp-matches-opencv", P10C, "finds the same pose to $10^{-8}$", "count", "checked",
+              "tests/test_pose_calibration.py::test_solve_pnp_finds_cv2_solvePnPs_pose"),
 )
 
 
