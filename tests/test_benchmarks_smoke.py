@@ -457,3 +457,19 @@ def test_cli_row_compares_whole_processes():
     rows, times = imports.run_cli(runs=1)
     assert rows[0].subject == "camtheory --help" and rows[0].target is imports.VS_IMPORT_CAMTHEORY
     assert rows[0].speedup == pytest.approx(times['python -c "import camtheory"'] / times["camtheory --help"])
+
+
+# -- lenses (issue 26) ---------------------------------------------------------------------------------------
+
+
+def test_lens_rows_small_measure_both_sides_and_state_the_accuracy():
+    from benchmarks import lenses
+
+    (undistort,) = lenses.undistort_rows(2000, repeat=1)
+    assert undistort.reference.startswith("cv2.undistortPoints") and undistort.target is lenses.WITHIN_2X
+    assert undistort.subject_s > 0 and undistort.reference_s > 0
+    assert "at least as accurate: met" in undistort.note  # Newton's residual beats five fixed-point steps
+    (distort,) = lenses.distort_rows(2000, repeat=1)
+    assert distort.reference.startswith("cv2.projectPoints") and distort.target is lenses.WITHIN_2X
+    (calibration,) = lenses.calibration_rows(n_views=4, repeat=1)
+    assert calibration.target is None and "(target 1e-06: met)" in calibration.note
