@@ -78,9 +78,10 @@ __all__ = [
     "undistort_pixels",
 ]
 
-#: The camera and the lens of chapter 10's examples: a 560 x 420 sensor with its principal point near the
-#: centre, and strong barrel distortion with a little decentring, in OpenCV's order (k1, k2, p1, p2, k3).
+#: The camera of chapter 10's examples: a 560 x 420 sensor with its principal point near the centre.
 EXAMPLE_W = np.array([[520.0, 0.0, 282.0], [0.0, 515.0, 207.5], [0.0, 0.0, 1.0]])
+#: The lens of chapter 10's examples: strong barrel distortion with a little decentring, in OpenCV's order
+#: (k1, k2, p1, p2, k3).
 EXAMPLE_LENS = np.array([-0.25, 0.08, 0.0012, -0.0008, -0.01])
 EXAMPLE_W.flags.writeable = EXAMPLE_LENS.flags.writeable = False
 
