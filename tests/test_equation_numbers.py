@@ -59,7 +59,7 @@ def test_every_numbered_equation_of_the_notes_is_labelled_once_in_the_book():
 def test_chapters_name_no_equation_by_the_notes_number():
     # "eq. 17" or "equation 13 of the notes" in a chapter would be a second numbering; {eq}`eq-17` shows the book's.
     pattern = re.compile(r"\b(eqs?\.|equations?)\s+\d+\b", re.IGNORECASE)
-    found = [(p.name, m.group(0)) for p in sorted((ROOT / "book").glob("0*.md"))
+    found = [(p.name, m.group(0)) for p in sorted((ROOT / "book").glob("[0-9][0-9]_*.md"))
              for m in pattern.finditer(p.read_text(encoding="utf-8"))]
     assert found == []
 
