@@ -9,6 +9,7 @@ Drawing only: every point comes from :mod:`camtheory.distortion`,
 * :func:`back_projection_figure` -- an image line back-projected to the plane ``P^T l``, an image conic to
   the cone ``P^T C P``;
 * :func:`pose_chain_figure` -- world, body and camera frames, and the composed pose;
+* :func:`lens_views_figure` -- two rendered views of chapter 10's calibration, corners detected and reprojected;
 * :func:`distortion_animation` -- k1 from barrel to pincushion, the grid bending.
 """
 

@@ -169,7 +169,8 @@ def zhang_intrinsics(homographies):
     return intrinsics_from_absolute_conic(omega)
 
 
-def _unpack(params, n_views):
+def _unpack(params):
+    """``(W, k, R, T)`` of a state of the refinement (W without skew, OpenCV's model)."""
     fsx, fsy, c0, r0 = params["interior"]
     W = np.array([[fsx, 0.0, c0], [0.0, fsy, r0], [0.0, 0.0, 1.0]])
     return W, params["k"], params["R"], params["T"]
@@ -208,7 +209,7 @@ def calibrate_lens(X_views, p_views, W=None):
     offsets = np.cumsum([0] + [2 * len(X) for X, _ in views])
 
     def evaluate(state):
-        W, k, Rs, Ts = _unpack(state, n_views)
+        W, k, Rs, Ts = _unpack(state)
         r = np.empty(offsets[-1])
         J = np.zeros((offsets[-1], 9 + 6 * n_views))
         for i, (X, p) in enumerate(views):
@@ -227,7 +228,7 @@ def calibrate_lens(X_views, p_views, W=None):
 
     scale = np.concatenate([state["interior"], np.ones(5), np.tile(np.ones(6), n_views)])
     state, cost, steps = _refine.levenberg_marquardt(evaluate, update, state, scale)
-    W, k, Rs, Ts = _unpack(state, n_views)
+    W, k, Rs, Ts = _unpack(state)
     return LensCalibration(W, k.copy(), Rs, Ts, float(np.sqrt(cost / (offsets[-1] / 2))), steps)
 
 

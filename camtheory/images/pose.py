@@ -109,7 +109,8 @@ def pnp_linear(X, p, W, coefficients=None):
     if S[2] > SUBSPACE_RTOL * S[0]:
         if len(X) < 6:
             raise ValueError(f"X and p must hold at least 6 correspondences for points not on one plane, got {len(X)}")
-        R, s = _nearest_rotation((P := dlt_projection_matrix(X, xn))[:, :3])
+        P = dlt_projection_matrix(X, xn)  # s [R T], s > 0 (the points in front)
+        R, s = _nearest_rotation(P[:, :3])
         return R, P[:, 3] / s
     # On one plane: its own frame B = (e1, e2, e1 x e2) at the centroid o; X = o + B (a, b, 0).
     B = Vt.T * np.array([1.0, 1.0, np.sign(np.linalg.det(Vt))])
