@@ -306,6 +306,9 @@ def broadcast_shapes(shapes, what="shapes"):
     `what` says which shapes broadcast, e.g. ``"leading shapes"`` when the
     trailing axes hold matrices or vectors.
     """
+    first, *others = shapes.values()
+    if all(shape == first for shape in others):  # the common case, one rotation or batches alike
+        return tuple(first)
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:

@@ -298,7 +298,7 @@ def decompose_projection_matrix(P):
 
 
 class Model(NamedTuple):
-    """One projection model of :class:`Camera`: an entry of :data:`MODELS`.
+    """One projection model of :class:`Camera`: an entry of :data:`MODEL_TABLE`.
 
     Attributes
     ----------

@@ -122,6 +122,8 @@ def _matrix(rows, shape):
 
 def _canonical(q):
     """Flip each quaternion so that its first nonzero component is positive (q0 >= 0)."""
+    if (q[..., 0] > 0).all():  # the common case: q0 decides
+        return q + 0.0
     first = np.argmax(q != 0, axis=-1)
     lead = np.take_along_axis(q, first[..., None], axis=-1)
     # "+ 0.0" turns -0.0 into +0.0 so the output is deterministic.
