@@ -263,6 +263,10 @@ def verify_models(scene, fns):
     return worst
 
 
+#: The size from which the every-model figures are held to the targets.
+MODEL_TARGET_POINTS = 1_000_000
+
+
 def run_models(n=1_000_000, repeat=7, seed=0):
     """Time every model (default references) on `n` points; return (rows, raw)."""
     import warnings
@@ -274,13 +278,15 @@ def run_models(n=1_000_000, repeat=7, seed=0):
         verify_models(scene, fns)
         times = best_of(fns, repeat)
     section = f"project {n:,} points, every model (default references)"
+    # The targets of issue 24 are stated at 1,000,000 points; smaller sizes are measured only.
+    vs_opencv, vs_copy = (report.VS_OPENCV, report.VS_COPY) if n >= MODEL_TARGET_POINTS else (None, None)
     rows = []
     for name, t in times.items():
         if not name.startswith("Camera.project"):
             continue
-        rows.append(report.Row(section, name, t, "cv2.projectPoints", times["cv2.projectPoints"], report.VS_OPENCV,
+        rows.append(report.Row(section, name, t, "cv2.projectPoints", times["cv2.projectPoints"], vs_opencv,
                                extra={"fn": fns[name]}))
-        rows.append(report.Row(section, name, t, "X.copy()", times["X.copy()"], report.VS_COPY, extra={"fn": fns[name]}))
+        rows.append(report.Row(section, name, t, "X.copy()", times["X.copy()"], vs_copy, extra={"fn": fns[name]}))
     return rows, times
 
 

@@ -44,7 +44,7 @@ def parse_args(argv=None):
                    help="rotations per batch, repeatable; 1 means one rotation without a batch axis "
                         "(default 1, 10,000, 100,000 and 1,000,000)")
     p.add_argument("--model-points", type=int, action="append", default=None,
-                   help="points for the every-model figures, repeatable (default 1,000,000)")
+                   help="points for the every-model figures, repeatable (default 100,000 and 1,000,000; the targets apply from 1,000,000)")
     p.add_argument("--repeat", type=int, default=7, help="rounds of best-of timing (default 7)")
     p.add_argument("--import-runs", type=int, default=9, help="fresh processes per import figure (default 9)")
     p.add_argument("--profile", action="store_true", help="profile the camtheory calls that miss their target")
@@ -56,7 +56,7 @@ def parse_args(argv=None):
     p.add_argument("--no-write", action="store_true", help="print the table only")
     args = p.parse_args(argv)
     args.batch = args.batch or [1, 10_000, 100_000, 1_000_000]
-    args.model_points = args.model_points or [1_000_000]
+    args.model_points = args.model_points or [100_000, 1_000_000]
     for name in ("points", "batch", "model_points", "repeat", "import_runs"):
         values = getattr(args, name)
         for value in values if isinstance(values, list) else [values]:

@@ -27,16 +27,8 @@ the notes.
 
 import numpy as np
 
-from camtheory._validate import (
-    as_affine_projection_matrix,
-    as_array,
-    as_intrinsic,
-    as_points,
-    as_pose,
-    as_scalar,
-    check_result,
-    positive_depth,
-)
+from camtheory._validate import as_array, as_intrinsic, as_points, as_pose, as_scalar, check_result, positive_depth
+from camtheory.affine import AffineCamera
 
 __all__ = [
     "weak_perspective_matrix",
@@ -212,6 +204,10 @@ def paraperspective_matrix(W, R, T, Xbar):
 def project_affine_matrix(P, X):
     """Apply a non-perspective 3x4 matrix to points: ``(c, r) = (P[:2] (X, 1)) / p34``.
 
+    That is the affine camera ``(c, r) = M X + v`` of chapter 5 with
+    ``M = P[:2, :3] / p34`` and ``v = P[:2, 3] / p34``
+    (:meth:`camtheory.affine.AffineCamera.from_P`), which projects the points.
+
     Parameters
     ----------
     P : array_like, shape (3, 4)
@@ -226,10 +222,7 @@ def project_affine_matrix(P, X):
     p : ndarray, shape (N, 2)
         Pixel coordinates ``(c, r)``.
     """
-    P = as_affine_projection_matrix(P)
-    X = as_points(X, "X")
-    # p34 is the same for every point, so one scalar division suffices.
-    return check_result((X @ P[:2, :3].T + P[:2, 3]) / P[2, 3], "X", "the projection")
+    return AffineCamera.from_P(P).project(X)
 
 
 def relative_depth_spread(camera, X):

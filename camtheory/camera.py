@@ -19,14 +19,6 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from camtheory.affine import AffineCamera, affine_matrix
-from camtheory.approximations import (
-    orthographic_matrix,
-    paraperspective_matrix,
-    scaled_orthographic_matrix,
-    weak_perspective_matrix,
-)
-from camtheory.frames import object_to_camera
 from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths, tolerance
 from camtheory._numeric import blocks, centroid, exponent, in_range, relative_determinant
 from camtheory._validate import (
@@ -42,6 +34,14 @@ from camtheory._validate import (
     check_result,
     positive_depth,
 )
+from camtheory.affine import AffineCamera, affine_matrix
+from camtheory.approximations import (
+    orthographic_matrix,
+    paraperspective_matrix,
+    scaled_orthographic_matrix,
+    weak_perspective_matrix,
+)
+from camtheory.frames import object_to_camera
 
 # The projective geometry of P had its home here before camtheory.projective; its names still import.
 from camtheory.projective import (  # noqa: F401

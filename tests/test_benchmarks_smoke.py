@@ -413,8 +413,14 @@ def test_every_model_run_small():
     assert len(rows) == 2 * len(MODELS)
     assert {r.subject for r in rows} == {f"Camera.project {m}" for m in MODELS}
     for row in rows:
-        assert row.target in (report.VS_OPENCV, report.VS_COPY)
+        assert row.target is None  # the targets apply from 1,000,000 points
         assert row.speedup == pytest.approx(raw[row.reference] / raw[row.subject])
+
+
+def test_every_model_targets_apply_from_a_million_points(monkeypatch):
+    monkeypatch.setattr(projection, "MODEL_TARGET_POINTS", 300)
+    rows, _ = projection.run_models(n=300, repeat=1)
+    assert {r.target for r in rows} == {report.VS_OPENCV, report.VS_COPY}
 
 
 def test_every_model_verify_catches_a_wrong_model(scene):
