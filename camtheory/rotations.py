@@ -316,9 +316,11 @@ def axis_angle_to_matrix(axis, theta):
     wx, wy, wz = _parts(w)
     c, s = np.cos(theta), np.sin(theta)
     k = 2 * np.sin(theta / 2) ** 2  # 1 - cos(theta)
-    return _matrix([[c + wx * wx * k, wx * wy * k - wz * s, wy * s + wx * wz * k],
-                    [wz * s + wx * wy * k, c + wy * wy * k, -wx * s + wy * wz * k],
-                    [-wy * s + wx * wz * k, wx * s + wy * wz * k, c + wz * wz * k]], shape)
+    kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
+    sx, sy, sz = s * wx, s * wy, s * wz  # sin(theta) w
+    return _matrix([[c + kx * wx, kx * wy - sz, kx * wz + sy],
+                    [kx * wy + sz, c + ky * wy, ky * wz - sx],
+                    [kx * wz - sy, ky * wz + sx, c + kz * wz]], shape)
 
 
 def matrix_to_axis_angle(R):
@@ -437,8 +439,11 @@ def axis_angle_to_quaternion(axis, theta):
     w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
-    half = np.broadcast_to(theta, shape)[..., None] / 2
-    return np.concatenate([np.cos(half), w * np.sin(half)], axis=-1)
+    half = theta / 2
+    q = np.empty(shape + (4,))
+    q[..., 0] = np.cos(half)
+    q[..., 1:] = w * np.sin(half)[..., None]
+    return q
 
 
 def quaternion_to_axis_angle(q):
