@@ -85,9 +85,8 @@ def screen_depths(zc, tol, return_mask, name="X"):
     ValueError
         If any depth is zero to within `tol`.
     """
-    # Common case, every point clearly in front of a single bound: one reduction and no
-    # full-size temporaries. (A NaN compares False and takes the full path.)
-    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not return_mask:
+    in_front = in_front_of(zc, tol, return_mask)
+    if in_front is None:
         return None
     n_zero = int(np.count_nonzero(np.abs(zc) <= tol))
     if n_zero:
@@ -95,7 +94,19 @@ def screen_depths(zc, tol, return_mask, name="X"):
             f"{name} must not lie on the camera plane zc = 0 (the image is at infinity), got {n_zero} of "
             f"{zc.size} point(s) on it (|zc| <= {ZERO_DEPTH_RTOL:g} times the point's own scale)"
         )
-    return zc > 0
+    return in_front
+
+
+def in_front_of(zc, tol, return_mask):
+    """``zc > tol``, the points in front; None when `return_mask` is False and every depth clears a single bound.
+
+    The common case, every point clearly in front of one bound, costs one
+    reduction and no full-size temporary. (A NaN compares False and takes the
+    full path.)
+    """
+    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not return_mask:
+        return None
+    return zc > tol
 
 
 def report_in_front(in_front, return_mask):

@@ -172,7 +172,7 @@ def as_array(a, name, tail, allow_batch=True):
     return check_finite(arr, name)
 
 
-def as_points(X, name="X", dim=3, allow_empty=False):
+def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
     """Return points as a finite (N, dim) float array.
 
     A single point of shape ``(dim,)`` is accepted and returned as ``(1, dim)``.
@@ -190,10 +190,14 @@ def as_points(X, name="X", dim=3, allow_empty=False):
         is almost always a caller's mistake upstream. True for the few
         callers to which an empty set is a legitimate answer (no corners
         detected in an image).
+    finite : bool
+        If False, NaN and infinity are let through, for a caller that finds
+        them on its way (a projection's bound ``max |X|`` is NaN or infinite
+        exactly then) and calls :func:`check_finite` for the same error.
     """
     if type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2 and X.shape[1] == dim and len(X):
         # The common case, a float64 array of points: nothing to convert.
-        return check_finite(X, name)
+        return check_finite(X, name) if finite else X
     arr = as_float_array(X, name)
     if arr.ndim == 1 and arr.shape == (dim,):
         arr = arr[None, :]
@@ -201,7 +205,7 @@ def as_points(X, name="X", dim=3, allow_empty=False):
         raise ValueError(f"{name} must have shape (N, {dim}) or ({dim},), got shape {arr.shape}")
     if not allow_empty and len(arr) == 0:
         raise ValueError(f"{name} must hold at least one point, shape (N, {dim}) with N >= 1, got shape {arr.shape}")
-    return check_finite(arr, name)
+    return check_finite(arr, name) if finite else arr
 
 
 def as_scalar(x, name, nonzero=False, positive=False):

@@ -15,11 +15,12 @@ geometry of P (points at infinity, vanishing points, lines, the centre and
 the rays) is :mod:`camtheory.projective`.
 """
 
+import math
 from typing import Callable, NamedTuple
 
 import numpy as np
 
-from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths, tolerance
+from camtheory._depth import BehindCameraWarning, in_front_of, report_in_front, screen_depths, tolerance
 from camtheory._numeric import blocks, centroid, exponent, in_range, relative_determinant
 from camtheory._validate import (
     RANK_RTOL,
@@ -31,6 +32,7 @@ from camtheory._validate import (
     as_pose,
     as_projection_matrix,
     as_scalar,
+    check_finite,
     check_result,
     positive_depth,
 )
@@ -160,10 +162,12 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
         If some point is not in front and `return_mask` is False.
     """
     P = as_camera_matrix(P)
-    X = as_points(X)
+    X = as_points(X, finite=False)  # (NaN or infinity in X makes its bound xmax below NaN or infinite)
     return_mask = as_flag(return_mask, "return_mask")
     rows = P if depth is None else np.vstack([P, as_array(depth, "depth", (4,), allow_batch=False)])
     rows, X, xmax = in_range(rows, X)  # scaled by powers of two: the same pixels, and no product overflows
+    if not math.isfinite(xmax):
+        check_finite(X, "X")
     p, lam_zc = np.empty((len(X), 2)), np.empty((len(rows) - 2, len(X)))
     with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0 is reported below, by the depth rules
         for b in blocks(len(X)):  # a block of points at a time, each read from memory once
@@ -176,7 +180,7 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
         in_front = screen_depths(lam, tolerance(lam, X, rows[2], xmax), return_mask)
     else:  # one lambda for all: every point has an image, in front of the camera or not
         zc = lam_zc[1]
-        in_front = zc > tolerance(zc, X, rows[3], xmax)
+        in_front = in_front_of(zc, tolerance(zc, X, rows[3], xmax), return_mask)
     p = check_result(p, "X", "the projection")
     in_front = report_in_front(in_front, return_mask)
     return (p, in_front) if return_mask else p
