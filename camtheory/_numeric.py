@@ -54,7 +54,7 @@ def in_range(P, X):
 
 
 def centroid(X):
-    """Mean of the points X (N, 3), in one streaming pass.
+    """Mean of the points X (N, 3), in one streaming pass; NaN or infinity in X gives a NaN or infinite mean.
 
     ``X.mean(axis=0)`` runs numpy's inner loop over the three coordinates of
     each point, about twenty times slower than a pass over contiguous memory;
@@ -65,9 +65,11 @@ def centroid(X):
     total = np.add.reduce(X[m:], axis=0)
     if m:
         total += np.add.reduce(X[:m].reshape(-1, 768), axis=0).reshape(256, 3).sum(axis=0)
-    if not np.isfinite(total).all():  # finite points whose sum overflowed: the mean of X scaled down (exactly)
-        e = exponent(max(float(X.max()), -float(X.min())))
-        return np.ldexp(centroid(np.ldexp(X, -e)), e)
+    if not np.isfinite(total).all():
+        xmax = max(float(X.max()), -float(X.min()))
+        if np.isfinite(xmax):  # finite points whose sum overflowed: the mean of X scaled down (exactly)
+            e = exponent(xmax)
+            return np.ldexp(centroid(np.ldexp(X, -e)), e)
     return total / n
 
 

@@ -168,18 +168,16 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
     rows, X, xmax = in_range(rows, X)  # scaled by powers of two: the same pixels, and no product overflows
     if not math.isfinite(xmax):
         check_finite(X, "X")
-    p, lam_zc = np.empty((len(X), 2)), np.empty((len(rows) - 2, len(X)))
+    p, zc = np.empty((len(X), 2)), np.empty(len(X))
     with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0 is reported below, by the depth rules
         for b in blocks(len(X)):  # a block of points at a time, each read from memory once
             H = rows[:, :3] @ X[b].T
             H += rows[:, 3:]  # column i is lambda_i (c_i, r_i, 1) = P (x_i, y_i, z_i, 1) (then zc_i)
             np.divide(H[:2], H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda, into the rows of p
-            lam_zc[:, b] = H[2:]
+            zc[b] = H[-1]  # the depth: lambda itself, or the row `depth`
     if depth is None:  # lambda = 0: the point has no image
-        lam = lam_zc[0]
-        in_front = screen_depths(lam, tolerance(lam, X, rows[2], xmax), return_mask)
+        in_front = screen_depths(zc, tolerance(zc, X, rows[2], xmax), return_mask)
     else:  # one lambda for all: every point has an image, in front of the camera or not
-        zc = lam_zc[1]
         in_front = in_front_of(zc, tolerance(zc, X, rows[3], xmax), return_mask)
     p = check_result(p, "X", "the projection")
     in_front = report_in_front(in_front, return_mask)
@@ -538,10 +536,19 @@ class Camera:
             raise ValueError(f"X or a reference must be given for model {model!r}, which needs a reference "
                              f"({', '.join(names)} or the points X); got neither")
         else:
-            k, value = len(names) - 1, centroid(as_points(X, "X"))
+            k, value = len(names) - 1, self._centroid(X)
         for name in reversed(names[:k]):
             value = _FOLLOWS[name](self, value)
         return value
+
+    @staticmethod
+    def _centroid(X):
+        """The centroid of the points X, the default reference; NaN or infinity in X is found in it."""
+        X = as_points(X, "X", finite=False)
+        Xbar = centroid(X)
+        if not np.isfinite(Xbar).all():
+            check_finite(X, "X")
+        return Xbar
 
     def projection_matrix(self, model="perspective", X=None, *, zbar=None, s=None, Xbar=None):
         """The 3x4 projection matrix of a model.
