@@ -101,10 +101,11 @@ def _broadcast(**shapes):
 def _parts(a, k=1):
     """`a` with its last k axes first: ``a[i]`` (``a[i, j]``) is that component of every vector (matrix).
 
-    For one vector or matrix the components are numbers, for a batch arrays
-    over it, so that a formula written with them serves both.
+    For one vector or matrix the components are numbers, for a batch
+    contiguous arrays over it (one transposing copy: the formula's passes then
+    stream), so that a formula written with them serves both.
     """
-    return a if a.ndim == k else np.moveaxis(a, tuple(range(-k, 0)), tuple(range(k)))
+    return a if a.ndim == k else np.ascontiguousarray(np.moveaxis(a, tuple(range(-k, 0)), tuple(range(k))))
 
 
 def _matrix(rows, shape):
@@ -308,14 +309,16 @@ def axis_angle_to_matrix(axis, theta):
     -----
     ``1 - cos(theta)`` is computed as ``2 sin^2(theta / 2)``, its equal: for
     ``theta = 1e-8`` the difference ``1 - cos(theta)`` is 0 in float64, and
-    the off-diagonal entries of order ``theta^2`` would be lost.
+    the off-diagonal entries of order ``theta^2`` would be lost. ``sin(theta)``
+    and ``cos(theta)`` follow from the same half angle.
     """
     w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
     wx, wy, wz = _parts(w)
-    c, s = np.cos(theta), np.sin(theta)
-    k = 2 * np.sin(theta / 2) ** 2  # 1 - cos(theta)
+    s2, c2 = np.sin(theta / 2), np.cos(theta / 2)  # the half angle: two sines and cosines instead of three
+    k = 2 * s2 * s2  # 1 - cos(theta)
+    c, s = 1 - k, 2 * s2 * c2  # cos(theta), sin(theta)
     kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
     sx, sy, sz = s * wx, s * wy, s * wz  # sin(theta) w
     return _matrix([[c + kx * wx, kx * wy - sz, kx * wz + sy],
