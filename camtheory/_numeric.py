@@ -14,8 +14,8 @@ import numpy as np
 LARGE = 2.0**500
 
 #: Points per block of a projection: a block of X (24 bytes a point) and the rows computed
-#: from it stay in the processor's cache from the product to the division, where whole-array
-#: numpy would send every intermediate result to memory and back.
+#: from it (up to 32 bytes a point) stay in the processor's cache from the product to the
+#: division, where whole-array numpy would send every intermediate result to memory and back.
 BLOCK = 32768
 
 

@@ -138,6 +138,10 @@ def check_result(arr, name, what):
     what : str
         What was computed, e.g. ``"the projection"``.
     """
+    if type(arr) is np.ndarray and arr.dtype == np.float64 and arr.size > 4096:
+        with np.errstate(over="ignore", invalid="ignore"):  # (inf - inf in the sum: the exact test below)
+            if math.isfinite(arr.sum()):  # a NaN or an infinity makes the sum non-finite: one pass, no temporary
+                return arr
     if not np.isfinite(arr).all():
         raise ValueError(
             f"{name} must be small enough for {what} to fit in float64, got a result that "
