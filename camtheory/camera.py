@@ -120,7 +120,7 @@ def exterior_matrix(R, T):
 
 
 def project_homogeneous(P, X, return_mask=False, *, depth=None):
-    """Project points with a 3x4 matrix: ``lambda (c, r, 1) = P (x, y, z, 1)`` (eq. 9).
+    """Project points with a 3x4 matrix: eq. 9, ``lambda (c, r, 1) = P (x, y, z, 1)``.
 
     Parameters
     ----------
@@ -162,23 +162,26 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
         If some point is not in front and `return_mask` is False.
     """
     P = as_camera_matrix(P)
-    X = as_points(X, finite=False)  # (NaN or infinity in X makes its bound xmax below NaN or infinite)
+    X = as_points(X, finite=False)  # NaN or infinity in X shows in its bound below
     return_mask = as_flag(return_mask, "return_mask")
-    rows = P if depth is None else np.vstack([P, as_array(depth, "depth", (4,), allow_batch=False)])
-    rows, X, xmax = in_range(rows, X)  # scaled by powers of two: the same pixels, and no product overflows
+    if depth is not None:  # the depth row goes under P, into the same product
+        depth = as_array(depth, "depth", (4,), allow_batch=False)
+    rows = P if depth is None else np.vstack([P, depth])
+    rows, X, xmax = in_range(rows, X)  # powers of two: the same pixels, no overflow
     if not math.isfinite(xmax):
         check_finite(X, "X")
     p, zc = np.empty((len(X), 2)), np.empty(len(X))
-    with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0 is reported below, by the depth rules
-        for b in blocks(len(X)):  # a block of points at a time, each read from memory once
+    with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0: reported below
+        for b in blocks(len(X)):  # a block of points at a time, read once from memory
             H = rows[:, :3] @ X[b].T
-            H += rows[:, 3:]  # column i is lambda_i (c_i, r_i, 1) = P (x_i, y_i, z_i, 1) (then zc_i)
-            np.divide(H[:2], H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda, into the rows of p
+            H += rows[:, 3:]  # column i: lambda_i (c_i, r_i, 1) = P (X_i, 1)
+            np.divide(H[:2], H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda
             zc[b] = H[-1]  # the depth: lambda itself, or the row `depth`
+    tol = tolerance(zc, X, rows[-1], xmax)  # of zc = rows[-1] (X, 1)
     if depth is None:  # lambda = 0: the point has no image
-        in_front = screen_depths(zc, tolerance(zc, X, rows[2], xmax), return_mask)
-    else:  # one lambda for all: every point has an image, in front of the camera or not
-        in_front = in_front_of(zc, tolerance(zc, X, rows[3], xmax), return_mask)
+        in_front = screen_depths(zc, tol, return_mask)
+    else:  # one lambda for all: every point has an image, in front or not
+        in_front = in_front_of(zc, tol, return_mask)
     p = check_result(p, "X", "the projection")
     in_front = report_in_front(in_front, return_mask)
     return (p, in_front) if return_mask else p

@@ -196,7 +196,7 @@ def rotation_z(kappa):
 
 
 def euler_to_matrix(omega, phi, kappa):
-    """Rotation matrix from the notes' Euler angles: ``R = Rx(omega) Ry(phi) Rz(kappa)``.
+    """Rotation ``R = Rx(omega) Ry(phi) Rz(kappa)`` of the notes' Euler angles.
 
     Parameters
     ----------
@@ -316,7 +316,7 @@ def axis_angle_to_matrix(axis, theta):
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
     wx, wy, wz = _parts(w)
-    s2, c2 = np.sin(theta / 2), np.cos(theta / 2)  # the half angle: two sines and cosines instead of three
+    s2, c2 = np.sin(theta / 2), np.cos(theta / 2)  # the half angle
     k = 2 * s2 * s2  # 1 - cos(theta)
     c, s = 1 - k, 2 * s2 * c2  # cos(theta), sin(theta)
     kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
@@ -359,7 +359,7 @@ def matrix_to_axis_angle(R):
 
 
 def quaternion_to_matrix(q):
-    """Rotation matrix of a quaternion ``q = (q0, q1, q2, q3)`` (scalar first, active).
+    """Rotation matrix of a quaternion ``q = (q0, q1, q2, q3)``, scalar first.
 
     Parameters
     ----------
@@ -374,10 +374,11 @@ def quaternion_to_matrix(q):
     """
     q = as_unit_vectors(q, "q", 4)
     q0, q1, q2, q3 = _parts(q)
-    return _matrix([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-                    [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
-                    [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]],
-                   q.shape[:-1])
+    return _matrix([
+        [q0**2 + q1**2 - q2**2 - q3**2, 2 * (q1*q2 - q0*q3), 2 * (q1*q3 + q0*q2)],
+        [2 * (q2*q1 + q0*q3), q0**2 - q1**2 + q2**2 - q3**2, 2 * (q2*q3 - q0*q1)],
+        [2 * (q3*q1 - q0*q2), 2 * (q3*q2 + q0*q1), q0**2 - q1**2 - q2**2 + q3**2],
+    ], q.shape[:-1])
 
 
 def matrix_to_quaternion(R):
@@ -552,7 +553,8 @@ def slerp(q0, q1, t):
     t = _angle(t, "t")
     _broadcast(q0=q0.shape[:-1], q1=q1.shape[:-1], t=t.shape)
     t = t[..., None]
-    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)  # the short way round
+    # The short way round: -q1 is the same rotation as q1.
+    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)
     Omega = 2.0 * np.arctan2(norm(q0 - q1), norm(q0 + q1))[..., None]
     near = Omega < _SLERP_NLERP_ANGLE
     sin_Omega = np.where(near, 1.0, np.sin(Omega))
