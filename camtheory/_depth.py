@@ -42,18 +42,23 @@ class BehindCameraWarning(UserWarning):
 BehindCameraWarning.__module__ = "camtheory.frames"  # where readers meet it (chapter 2, the API page)
 
 
-def tolerance(d, X, row, xmax):
-    """The zero-depth tolerance of the depths ``d = row (X, 1)`` of the points X (N, 3), ``max |X| = xmax``.
+def screen_linear_depths(d, X, row, xmax, return_mask, zero_has_image=False):
+    """The depth rules for depths of the linear form ``d = row (X, 1)`` of the points X (N, 3), ``max |X| = xmax``.
 
-    ``ZERO_DEPTH_RTOL`` times the size of the terms summed into each point's
-    d, ``|row[:3]| . |X| + |row[3]|``. Returns the bound of the whole batch
-    (a float, with xmax for every coordinate) when no ``|d|`` falls under it,
-    since then no point can fall under its own; otherwise each point's own.
+    A depth counts as zero within ``ZERO_DEPTH_RTOL`` times the size of the
+    terms summed into it, ``|row[:3]| . |X| + |row[3]|``. That point's own
+    tolerance is computed only when some ``|d|`` falls under the bound of the
+    whole batch (xmax for every coordinate): otherwise no point can fall under
+    its own. A zero depth raises (the point has no image) unless
+    `zero_has_image` (a linear model divides by a constant, not by d), and then
+    counts as not in front. Returns what :func:`screen_depths` returns.
     """
-    bound = ZERO_DEPTH_RTOL * (float(np.abs(row[:3]).sum()) * xmax + abs(float(row[3])))
-    if float(d.min()) > bound or not np.any(np.abs(d) <= bound):
-        return bound
-    return ZERO_DEPTH_RTOL * (np.abs(X) @ np.abs(row[:3]) + abs(float(row[3])))
+    tol = ZERO_DEPTH_RTOL * (float(np.abs(row[:3]).sum()) * xmax + abs(float(row[3])))
+    if float(d.min()) > tol and not return_mask:  # the common case: one reduction
+        return None
+    if np.any(np.abs(d) <= tol):
+        tol = ZERO_DEPTH_RTOL * (np.abs(X) @ np.abs(row[:3]) + abs(float(row[3])))
+    return d > tol if zero_has_image else screen_depths(d, tol, return_mask)
 
 
 def screen_depths(zc, tol, return_mask, name="X"):
@@ -85,8 +90,9 @@ def screen_depths(zc, tol, return_mask, name="X"):
     ValueError
         If any depth is zero to within `tol`.
     """
-    in_front = in_front_of(zc, tol, return_mask)
-    if in_front is None:
+    # Common case, every point clearly in front of a single bound: one reduction and no
+    # full-size temporary. (A NaN compares False and takes the full path.)
+    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not return_mask:
         return None
     n_zero = int(np.count_nonzero(np.abs(zc) <= tol))
     if n_zero:
@@ -94,18 +100,6 @@ def screen_depths(zc, tol, return_mask, name="X"):
             f"{name} must not lie on the camera plane zc = 0 (the image is at infinity), got {n_zero} of "
             f"{zc.size} point(s) on it (|zc| <= {ZERO_DEPTH_RTOL:g} times the point's own scale)"
         )
-    return in_front
-
-
-def in_front_of(zc, tol, return_mask):
-    """``zc > tol``, the points in front; None when `return_mask` is False and every depth clears a single bound.
-
-    The common case, every point clearly in front of one bound, costs one
-    reduction and no full-size temporary. (A NaN compares False and takes the
-    full path.)
-    """
-    if np.ndim(tol) == 0 and zc.size and float(zc.min()) > tol and not return_mask:
-        return None
     return zc > tol
 
 

@@ -7,6 +7,8 @@ inputs to unit size before products could overflow or underflow, and undo the
 scaling afterwards where a result has a size of its own.
 """
 
+import math
+
 import numpy as np
 
 #: Inputs beyond this magnitude are rescaled (by a power of two, which is exact)
@@ -38,10 +40,17 @@ def in_range(P, X):
 
     ``P (X, 1)`` is homogeneous: dividing P by k and X together with the last
     column of P by m gives ``P (X, 1) / (k m)``, the same point of the image.
-    Returns ``(P, X, xmax)`` with ``xmax = max |X|`` after the scaling; P and
-    X come back unchanged (not copied) when their products are safe.
+    Returns ``(P, X, xmax)`` with xmax a bound of ``max |X|`` after the scaling
+    (NaN or infinite when X is not finite); P and X come back unchanged (not
+    copied) when their products are safe.
     """
-    xmax = max(float(X.max()), -float(X.min()))
+    with np.errstate(over="ignore", invalid="ignore"):
+        squares = X.ravel() @ X.ravel()  # one pass over X; NaN or infinite when X is
+    if 1e-290 < squares < 1e290:
+        # The largest square is one term of the sum; (1 + 1e-12) covers the sum's rounding.
+        xmax = math.sqrt(squares) * (1 + 1e-12)
+    else:  # the squares underflow or overflow (or X is not finite): the exact bound
+        xmax = max(float(X.max()), -float(X.min()))
     pmax = float(np.abs(P).max())
     if 1.0 / LARGE <= pmax <= LARGE and xmax * pmax <= LARGE:
         return P, X, xmax

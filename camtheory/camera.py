@@ -20,7 +20,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from camtheory._depth import BehindCameraWarning, in_front_of, report_in_front, screen_depths, tolerance
+from camtheory._depth import BehindCameraWarning, report_in_front, screen_linear_depths
 from camtheory._numeric import blocks, centroid, exponent, in_range, relative_determinant
 from camtheory._validate import (
     RANK_RTOL,
@@ -175,13 +175,10 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
         for b in blocks(len(X)):  # a block of points at a time, read once from memory
             H = rows[:, :3] @ X[b].T
             H += rows[:, 3:]  # column i: lambda_i (c_i, r_i, 1) = P (X_i, 1)
-            np.divide(H[:2], H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda
+            np.multiply(H[:2], 1 / H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda
             zc[b] = H[-1]  # the depth: lambda itself, or the row `depth`
-    tol = tolerance(zc, X, rows[-1], xmax)  # of zc = rows[-1] (X, 1)
-    if depth is None:  # lambda = 0: the point has no image
-        in_front = screen_depths(zc, tol, return_mask)
-    else:  # one lambda for all: every point has an image, in front or not
-        in_front = in_front_of(zc, tol, return_mask)
+    # lambda = 0: the point has no image; with one lambda for all, every point has one.
+    in_front = screen_linear_depths(zc, X, rows[-1], xmax, return_mask, zero_has_image=depth is not None)
     p = check_result(p, "X", "the projection")
     in_front = report_in_front(in_front, return_mask)
     return (p, in_front) if return_mask else p

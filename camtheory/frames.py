@@ -32,7 +32,7 @@ empty result that hides a mistake upstream.
 import numpy as np
 
 from camtheory import _depth
-from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths, tolerance
+from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths, screen_linear_depths
 from camtheory._numeric import LARGE, exponent
 from camtheory._validate import as_array, as_flag, as_interior, as_points, as_pose, as_scalar, check_result
 
@@ -239,7 +239,7 @@ def collinearity(X, f, sx, sy, c0, r0, R, T, return_mask=False):
     x, y, z = X[:, 0], X[:, 1], X[:, 2]
 
     den = r31 * x + r32 * y + r33 * z + tz
-    in_front = screen_depths(den, tolerance(den, X, np.append(R[2], tz), float(np.abs(X).max())), return_mask)
+    in_front = screen_linear_depths(den, X, np.append(R[2], tz), float(np.abs(X).max()), return_mask)
 
     c = sx * f * ((r11 * x + r12 * y + r13 * z + tx) / den) + c0
     r = sy * f * ((r21 * x + r22 * y + r23 * z + ty) / den) + r0
