@@ -171,14 +171,15 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
     if not math.isfinite(xmax):
         check_finite(X, "X")
     p, zc = np.empty((len(X), 2)), np.empty(len(X))
-    with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0: reported below
+    with np.errstate(all="ignore"):  # lambda = 0, an overflow: reported below
         for b in blocks(len(X)):  # a block of points at a time, read once from memory
             H = rows[:, :3] @ X[b].T
             H += rows[:, 3:]  # column i: lambda_i (c_i, r_i, 1) = P (X_i, 1)
-            np.multiply(H[:2], 1 / H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda
+            np.multiply(H[:2], 1 / H[2], out=p[b].T)  # (c, r): divided by lambda
             zc[b] = H[-1]  # the depth: lambda itself, or the row `depth`
-    # lambda = 0: the point has no image; with one lambda for all, every point has one.
-    in_front = screen_linear_depths(zc, X, rows[-1], xmax, return_mask, zero_has_image=depth is not None)
+    # lambda = 0: no image; with one lambda for all (`depth`), every point has one.
+    one_lambda = depth is not None
+    in_front = screen_linear_depths(zc, X, rows[-1], xmax, return_mask, one_lambda)
     p = check_result(p, "X", "the projection")
     in_front = report_in_front(in_front, return_mask)
     return (p, in_front) if return_mask else p
