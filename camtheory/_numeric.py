@@ -7,6 +7,8 @@ inputs to unit size before products could overflow or underflow, and undo the
 scaling afterwards where a result has a size of its own.
 """
 
+import math
+
 import numpy as np
 
 #: Inputs beyond this magnitude are rescaled (by a power of two, which is exact)
@@ -14,8 +16,8 @@ import numpy as np
 LARGE = 2.0**500
 
 #: Points per block of a projection: a block of X (24 bytes a point) and the rows computed
-#: from it stay in the processor's cache from the product to the division, where whole-array
-#: numpy would send every intermediate result to memory and back.
+#: from it (up to 32 bytes a point) stay in the processor's cache from the product to the
+#: division, where whole-array numpy would send every intermediate result to memory and back.
 BLOCK = 32768
 
 
@@ -38,10 +40,17 @@ def in_range(P, X):
 
     ``P (X, 1)`` is homogeneous: dividing P by k and X together with the last
     column of P by m gives ``P (X, 1) / (k m)``, the same point of the image.
-    Returns ``(P, X, xmax)`` with ``xmax = max |X|`` after the scaling; P and
-    X come back unchanged (not copied) when their products are safe.
+    Returns ``(P, X, xmax)`` with xmax a bound of ``max |X|`` after the scaling
+    (NaN or infinite when X is not finite); P and X come back unchanged (not
+    copied) when their products are safe.
     """
-    xmax = max(float(X.max()), -float(X.min()))
+    with np.errstate(over="ignore", invalid="ignore"):
+        squares = X.ravel() @ X.ravel()  # one pass over X; NaN or infinite when X is
+    if 1e-290 < squares < 1e290:
+        # The largest square is one term of the sum; (1 + 1e-12) covers the sum's rounding.
+        xmax = math.sqrt(squares) * (1 + 1e-12)
+    else:  # the squares underflow or overflow (or X is not finite): the exact bound
+        xmax = max(float(X.max()), -float(X.min()))
     pmax = float(np.abs(P).max())
     if 1.0 / LARGE <= pmax <= LARGE and xmax * pmax <= LARGE:
         return P, X, xmax
@@ -54,7 +63,7 @@ def in_range(P, X):
 
 
 def centroid(X):
-    """Mean of the points X (N, 3), in one streaming pass.
+    """Mean of the points X (N, 3), in one streaming pass; NaN or infinity in X gives a NaN or infinite mean.
 
     ``X.mean(axis=0)`` runs numpy's inner loop over the three coordinates of
     each point, about twenty times slower than a pass over contiguous memory;
@@ -65,9 +74,11 @@ def centroid(X):
     total = np.add.reduce(X[m:], axis=0)
     if m:
         total += np.add.reduce(X[:m].reshape(-1, 768), axis=0).reshape(256, 3).sum(axis=0)
-    if not np.isfinite(total).all():  # finite points whose sum overflowed: the mean of X scaled down (exactly)
-        e = exponent(max(float(X.max()), -float(X.min())))
-        return np.ldexp(centroid(np.ldexp(X, -e)), e)
+    if not np.isfinite(total).all():
+        xmax = max(float(X.max()), -float(X.min()))
+        if np.isfinite(xmax):  # finite points whose sum overflowed: the mean of X scaled down (exactly)
+            e = exponent(xmax)
+            return np.ldexp(centroid(np.ldexp(X, -e)), e)
     return total / n
 
 

@@ -138,6 +138,10 @@ def check_result(arr, name, what):
     what : str
         What was computed, e.g. ``"the projection"``.
     """
+    if type(arr) is np.ndarray and arr.dtype == np.float64 and arr.size > 4096:
+        with np.errstate(over="ignore", invalid="ignore"):  # (inf - inf in the sum: the exact test below)
+            if math.isfinite(arr.sum()):  # a NaN or an infinity makes the sum non-finite: one pass, no temporary
+                return arr
     if not np.isfinite(arr).all():
         raise ValueError(
             f"{name} must be small enough for {what} to fit in float64, got a result that "
@@ -172,7 +176,7 @@ def as_array(a, name, tail, allow_batch=True):
     return check_finite(arr, name)
 
 
-def as_points(X, name="X", dim=3, allow_empty=False):
+def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
     """Return points as a finite (N, dim) float array.
 
     A single point of shape ``(dim,)`` is accepted and returned as ``(1, dim)``.
@@ -190,10 +194,14 @@ def as_points(X, name="X", dim=3, allow_empty=False):
         is almost always a caller's mistake upstream. True for the few
         callers to which an empty set is a legitimate answer (no corners
         detected in an image).
+    finite : bool
+        If False, NaN and infinity are let through, for a caller that finds
+        them on its way (a projection's bound ``max |X|`` is NaN or infinite
+        exactly then) and calls :func:`check_finite` for the same error.
     """
     if type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2 and X.shape[1] == dim and len(X):
         # The common case, a float64 array of points: nothing to convert.
-        return check_finite(X, name)
+        return check_finite(X, name) if finite else X
     arr = as_float_array(X, name)
     if arr.ndim == 1 and arr.shape == (dim,):
         arr = arr[None, :]
@@ -201,7 +209,7 @@ def as_points(X, name="X", dim=3, allow_empty=False):
         raise ValueError(f"{name} must have shape (N, {dim}) or ({dim},), got shape {arr.shape}")
     if not allow_empty and len(arr) == 0:
         raise ValueError(f"{name} must hold at least one point, shape (N, {dim}) with N >= 1, got shape {arr.shape}")
-    return check_finite(arr, name)
+    return check_finite(arr, name) if finite else arr
 
 
 def as_scalar(x, name, nonzero=False, positive=False):
@@ -306,6 +314,9 @@ def broadcast_shapes(shapes, what="shapes"):
     `what` says which shapes broadcast, e.g. ``"leading shapes"`` when the
     trailing axes hold matrices or vectors.
     """
+    first, *others = shapes.values()
+    if all(shape == first for shape in others):  # the common case, one rotation or batches alike
+        return tuple(first)
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:

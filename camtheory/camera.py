@@ -15,19 +15,12 @@ geometry of P (points at infinity, vanishing points, lines, the centre and
 the rays) is :mod:`camtheory.projective`.
 """
 
+import math
 from typing import Callable, NamedTuple
 
 import numpy as np
 
-from camtheory.affine import AffineCamera, affine_matrix
-from camtheory.approximations import (
-    orthographic_matrix,
-    paraperspective_matrix,
-    scaled_orthographic_matrix,
-    weak_perspective_matrix,
-)
-from camtheory.frames import object_to_camera
-from camtheory._depth import BehindCameraWarning, report_in_front, screen_depths, tolerance
+from camtheory._depth import BehindCameraWarning, report_in_front, screen_linear_depths
 from camtheory._numeric import blocks, centroid, exponent, in_range, relative_determinant
 from camtheory._validate import (
     RANK_RTOL,
@@ -39,9 +32,18 @@ from camtheory._validate import (
     as_pose,
     as_projection_matrix,
     as_scalar,
+    check_finite,
     check_result,
     positive_depth,
 )
+from camtheory.affine import AffineCamera, affine_matrix
+from camtheory.approximations import (
+    orthographic_matrix,
+    paraperspective_matrix,
+    scaled_orthographic_matrix,
+    weak_perspective_matrix,
+)
+from camtheory.frames import object_to_camera
 
 # The projective geometry of P had its home here before camtheory.projective; its names still import.
 from camtheory.projective import (  # noqa: F401
@@ -118,7 +120,7 @@ def exterior_matrix(R, T):
 
 
 def project_homogeneous(P, X, return_mask=False, *, depth=None):
-    """Project points with a 3x4 matrix: ``lambda (c, r, 1) = P (x, y, z, 1)`` (eq. 9).
+    """Project points with a 3x4 matrix: eq. 9, ``lambda (c, r, 1) = P (x, y, z, 1)``.
 
     Parameters
     ----------
@@ -160,23 +162,24 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
         If some point is not in front and `return_mask` is False.
     """
     P = as_camera_matrix(P)
-    X = as_points(X)
+    X = as_points(X, finite=False)  # NaN or infinity in X shows in its bound below
     return_mask = as_flag(return_mask, "return_mask")
-    rows = P if depth is None else np.vstack([P, as_array(depth, "depth", (4,), allow_batch=False)])
-    rows, X, xmax = in_range(rows, X)  # scaled by powers of two: the same pixels, and no product overflows
-    p, lam_zc = np.empty((len(X), 2)), np.empty((len(rows) - 2, len(X)))
-    with np.errstate(divide="ignore", invalid="ignore"):  # lambda = 0 is reported below, by the depth rules
-        for b in blocks(len(X)):  # a block of points at a time, each read from memory once
+    if depth is not None:  # the depth row goes under P, into the same product
+        depth = as_array(depth, "depth", (4,), allow_batch=False)
+    rows = P if depth is None else np.vstack([P, depth])
+    rows, X, xmax = in_range(rows, X)  # powers of two: the same pixels, no overflow
+    if not math.isfinite(xmax):
+        check_finite(X, "X")
+    p, zc = np.empty((len(X), 2)), np.empty(len(X))
+    with np.errstate(all="ignore"):  # lambda = 0, an overflow: reported below
+        for b in blocks(len(X)):  # a block of points at a time, read once from memory
             H = rows[:, :3] @ X[b].T
-            H += rows[:, 3:]  # column i is lambda_i (c_i, r_i, 1) = P (x_i, y_i, z_i, 1) (then zc_i)
-            np.divide(H[:2], H[2], out=p[b].T)  # (c, r) = (lambda c, lambda r) / lambda, into the rows of p
-            lam_zc[:, b] = H[2:]
-    if depth is None:  # lambda = 0: the point has no image
-        lam = lam_zc[0]
-        in_front = screen_depths(lam, tolerance(lam, X, rows[2], xmax), return_mask)
-    else:  # one lambda for all: every point has an image, in front of the camera or not
-        zc = lam_zc[1]
-        in_front = zc > tolerance(zc, X, rows[3], xmax)
+            H += rows[:, 3:]  # column i: lambda_i (c_i, r_i, 1) = P (X_i, 1)
+            np.multiply(H[:2], 1 / H[2], out=p[b].T)  # (c, r): divided by lambda
+            zc[b] = H[-1]  # the depth: lambda itself, or the row `depth`
+    # lambda = 0: no image; with one lambda for all (`depth`), every point has one.
+    one_lambda = depth is not None
+    in_front = screen_linear_depths(zc, X, rows[-1], xmax, return_mask, one_lambda)
     p = check_result(p, "X", "the projection")
     in_front = report_in_front(in_front, return_mask)
     return (p, in_front) if return_mask else p
@@ -298,7 +301,7 @@ def decompose_projection_matrix(P):
 
 
 class Model(NamedTuple):
-    """One projection model of :class:`Camera`: an entry of :data:`MODELS`.
+    """One projection model of :class:`Camera`: an entry of :data:`MODEL_TABLE`.
 
     Attributes
     ----------
@@ -534,10 +537,19 @@ class Camera:
             raise ValueError(f"X or a reference must be given for model {model!r}, which needs a reference "
                              f"({', '.join(names)} or the points X); got neither")
         else:
-            k, value = len(names) - 1, centroid(as_points(X, "X"))
+            k, value = len(names) - 1, self._centroid(X)
         for name in reversed(names[:k]):
             value = _FOLLOWS[name](self, value)
         return value
+
+    @staticmethod
+    def _centroid(X):
+        """The centroid of the points X, the default reference; NaN or infinity in X is found in it."""
+        X = as_points(X, "X", finite=False)
+        Xbar = centroid(X)
+        if not np.isfinite(Xbar).all():
+            check_finite(X, "X")
+        return Xbar
 
     def projection_matrix(self, model="perspective", X=None, *, zbar=None, s=None, Xbar=None):
         """The 3x4 projection matrix of a model.

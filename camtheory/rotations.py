@@ -101,10 +101,11 @@ def _broadcast(**shapes):
 def _parts(a, k=1):
     """`a` with its last k axes first: ``a[i]`` (``a[i, j]``) is that component of every vector (matrix).
 
-    For one vector or matrix the components are numbers, for a batch arrays
-    over it, so that a formula written with them serves both.
+    For one vector or matrix the components are numbers, for a batch
+    contiguous arrays over it (one transposing copy: the formula's passes then
+    stream), so that a formula written with them serves both.
     """
-    return a if a.ndim == k else np.moveaxis(a, tuple(range(-k, 0)), tuple(range(k)))
+    return a if a.ndim == k else np.ascontiguousarray(np.moveaxis(a, tuple(range(-k, 0)), tuple(range(k))))
 
 
 def _matrix(rows, shape):
@@ -122,6 +123,8 @@ def _matrix(rows, shape):
 
 def _canonical(q):
     """Flip each quaternion so that its first nonzero component is positive (q0 >= 0)."""
+    if (q[..., 0] > 0).all():  # the common case: q0 decides
+        return q + 0.0
     first = np.argmax(q != 0, axis=-1)
     lead = np.take_along_axis(q, first[..., None], axis=-1)
     # "+ 0.0" turns -0.0 into +0.0 so the output is deterministic.
@@ -193,7 +196,7 @@ def rotation_z(kappa):
 
 
 def euler_to_matrix(omega, phi, kappa):
-    """Rotation matrix from the notes' Euler angles: ``R = Rx(omega) Ry(phi) Rz(kappa)``.
+    """Rotation ``R = Rx(omega) Ry(phi) Rz(kappa)`` of the notes' Euler angles.
 
     Parameters
     ----------
@@ -307,17 +310,21 @@ def axis_angle_to_matrix(axis, theta):
     -----
     ``1 - cos(theta)`` is computed as ``2 sin^2(theta / 2)``, its equal: for
     ``theta = 1e-8`` the difference ``1 - cos(theta)`` is 0 in float64, and
-    the off-diagonal entries of order ``theta^2`` would be lost.
+    the off-diagonal entries of order ``theta^2`` would be lost. ``sin(theta)``
+    and ``cos(theta)`` follow from the same half angle.
     """
     w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
     wx, wy, wz = _parts(w)
-    c, s = np.cos(theta), np.sin(theta)
-    k = 2 * np.sin(theta / 2) ** 2  # 1 - cos(theta)
-    return _matrix([[c + wx * wx * k, wx * wy * k - wz * s, wy * s + wx * wz * k],
-                    [wz * s + wx * wy * k, c + wy * wy * k, -wx * s + wy * wz * k],
-                    [-wy * s + wx * wz * k, wx * s + wy * wz * k, c + wz * wz * k]], shape)
+    s2, c2 = np.sin(theta / 2), np.cos(theta / 2)  # the half angle
+    k = 2 * s2 * s2  # 1 - cos(theta)
+    c, s = 1 - k, 2 * s2 * c2  # cos(theta), sin(theta)
+    kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
+    sx, sy, sz = s * wx, s * wy, s * wz  # sin(theta) w
+    return _matrix([[c + kx * wx, kx * wy - sz, kx * wz + sy],
+                    [kx * wy + sz, c + ky * wy, ky * wz - sx],
+                    [kx * wz - sy, ky * wz + sx, c + kz * wz]], shape)
 
 
 def matrix_to_axis_angle(R):
@@ -353,7 +360,7 @@ def matrix_to_axis_angle(R):
 
 
 def quaternion_to_matrix(q):
-    """Rotation matrix of a quaternion ``q = (q0, q1, q2, q3)`` (scalar first, active).
+    """Rotation matrix of a quaternion ``q = (q0, q1, q2, q3)``, scalar first.
 
     Parameters
     ----------
@@ -368,10 +375,11 @@ def quaternion_to_matrix(q):
     """
     q = as_unit_vectors(q, "q", 4)
     q0, q1, q2, q3 = _parts(q)
-    return _matrix([[q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q1 * q3 + q0 * q2)],
-                    [2 * (q2 * q1 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1)],
-                    [2 * (q3 * q1 - q0 * q2), 2 * (q3 * q2 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3]],
-                   q.shape[:-1])
+    return _matrix([
+        [q0**2 + q1**2 - q2**2 - q3**2, 2 * (q1*q2 - q0*q3), 2 * (q1*q3 + q0*q2)],
+        [2 * (q2*q1 + q0*q3), q0**2 - q1**2 + q2**2 - q3**2, 2 * (q2*q3 - q0*q1)],
+        [2 * (q3*q1 - q0*q2), 2 * (q3*q2 + q0*q1), q0**2 - q1**2 - q2**2 + q3**2],
+    ], q.shape[:-1])
 
 
 def matrix_to_quaternion(R):
@@ -436,8 +444,11 @@ def axis_angle_to_quaternion(axis, theta):
     w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
-    half = np.broadcast_to(theta, shape)[..., None] / 2
-    return np.concatenate([np.cos(half), w * np.sin(half)], axis=-1)
+    half = theta / 2
+    q = np.empty(shape + (4,))
+    q[..., 0] = np.cos(half)
+    q[..., 1:] = w * np.sin(half)[..., None]
+    return q
 
 
 def quaternion_to_axis_angle(q):
@@ -543,7 +554,8 @@ def slerp(q0, q1, t):
     t = _angle(t, "t")
     _broadcast(q0=q0.shape[:-1], q1=q1.shape[:-1], t=t.shape)
     t = t[..., None]
-    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)  # the short way round
+    # The short way round: -q1 is the same rotation as q1.
+    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)
     Omega = 2.0 * np.arctan2(norm(q0 - q1), norm(q0 + q1))[..., None]
     near = Omega < _SLERP_NLERP_ANGLE
     sin_Omega = np.where(near, 1.0, np.sin(Omega))
