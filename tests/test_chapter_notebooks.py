@@ -24,7 +24,8 @@ def ext():
 def test_every_chapter_is_found(ext):
     assert [p.stem for p in ext.chapters(ROOT / "book")] == [
         "01_pinhole", "02_frames", "03_projection_matrix", "03_projection_matrix_geometry", "04_approximations", "05_affine", "06_rotations",
-        "06_rotations_axis_angle", "06_rotations_motion", "07_invariants", "08_images", "08_images_in_data"]
+        "06_rotations_axis_angle", "06_rotations_motion", "07_invariants", "08_images", "08_images_in_data",
+        "09_finite_camera", "09_finite_camera_poses", "10_lenses", "10_lenses_calibration"]
 
 
 def test_each_notebook_holds_the_chapter_code_and_says_how_to_run_it(ext, tmp_path):

@@ -41,8 +41,8 @@ MIN_PRINTS = 12
 #: A fingerprint shared by more submissions than this is boilerplate, not evidence.
 COMMON = 50
 #: camtheory's modules whose functions a submission is compared with (the numeric core and its shared layer).
-CORE_MODULES = ("pinhole", "frames", "camera", "approximations", "affine", "rotations", "invariants", "conics",
-                "homographies", "_validate", "_numeric", "_depth", "_projective")
+CORE_MODULES = ("pinhole", "frames", "camera", "projective", "approximations", "affine", "rotations", "invariants",
+                "conics", "homographies", "distortion", "finite", "poses", "_validate", "_numeric", "_depth")
 
 
 def _notebook_functions(nb):
