@@ -2,7 +2,7 @@
 
 Usage (from the repository root)::
 
-    .venv/bin/python -m benchmarks            # projection, rotations, imports, grading (several minutes)
+    .venv/bin/python -m benchmarks            # projection, lenses, rotations, imports, grading (several minutes)
     .venv/bin/python -m benchmarks --book     # and the book builds (several minutes more)
     .venv/bin/python -m benchmarks --profile  # and a profile of every camtheory call that misses its target
 
@@ -29,7 +29,7 @@ from benchmarks._timing import machine_info  # noqa: E402
 REPO = Path(__file__).resolve().parents[1]
 RESULTS = REPO / "benchmarks" / "results.md"
 
-PARTS = ("projection", "rotations", "imports", "grading")
+PARTS = ("projection", "lenses", "rotations", "imports", "grading")
 
 
 def parse_args(argv=None):
@@ -44,7 +44,7 @@ def parse_args(argv=None):
                    help="rotations per batch, repeatable; 1 means one rotation without a batch axis "
                         "(default 1, 10,000, 100,000 and 1,000,000)")
     p.add_argument("--model-points", type=int, action="append", default=None,
-                   help="points for the every-model figures, repeatable (default 100,000 and 1,000,000)")
+                   help="points for the every-model figures, repeatable (default 100,000 and 1,000,000; the targets apply from 1,000,000)")
     p.add_argument("--repeat", type=int, default=7, help="rounds of best-of timing (default 7)")
     p.add_argument("--import-runs", type=int, default=9, help="fresh processes per import figure (default 9)")
     p.add_argument("--profile", action="store_true", help="profile the camtheory calls that miss their target")
@@ -109,6 +109,11 @@ def collect(args):
             rows += projection.run_models(n, args.repeat)[0]
         _say(f"projection: per call on {projection.FEW_POINTS} points ...")
         rows += projection.run_per_call(args.repeat)[0]
+    if "lenses" in parts:
+        from benchmarks import lenses
+
+        _say(f"lenses: undistort and distort {args.points:,} points, a 10-view calibration, best of {args.repeat} ...")
+        rows += lenses.run(args.points, args.repeat)[0]
     if "rotations" in parts:
         from benchmarks import rotations
 

@@ -22,8 +22,6 @@ import numbers
 
 import numpy as np
 
-from camtheory._numeric import unit_size
-
 #: Tolerance used to decide whether a matrix is a rotation (orthonormal, det +1).
 ROTATION_ATOL = 1e-6
 
@@ -31,6 +29,16 @@ ROTATION_ATOL = 1e-6
 #: (0, 0, 1), relative to max(|f sx|, |f sy|) for W[1, 0]; also the tolerance of the
 #: structural zeros in the last row of a non-perspective projection matrix, relative to p34.
 INTRINSIC_RTOL = 1e-12
+
+#: Relative size at or below which a matrix counts as rank deficient: a determinant over the
+#: product of the row norms of its matrix (1 for orthogonal rows, 0 for dependent ones, about
+#: 1e-16 from rounding alone). :func:`as_camera_matrix` applies it to the largest 3x3 minor of P
+#: after scaling its rows and last column to unit size; the decomposition of P and its centre, to
+#: the left 3x3 block (:func:`camtheory._numeric.relative_determinant`).
+RANK_RTOL = 1e-13
+
+#: The smallest normal float64.
+_TINY = float(np.finfo(float).tiny)
 
 #: Largest relative asymmetry accepted in a conic matrix (rounding noise is symmetrised away).
 SYMMETRY_RTOL = 1e-9
@@ -130,6 +138,10 @@ def check_result(arr, name, what):
     what : str
         What was computed, e.g. ``"the projection"``.
     """
+    if type(arr) is np.ndarray and arr.dtype == np.float64 and arr.size > 4096:
+        with np.errstate(over="ignore", invalid="ignore"):  # (inf - inf in the sum: the exact test below)
+            if math.isfinite(arr.sum()):  # a NaN or an infinity makes the sum non-finite: one pass, no temporary
+                return arr
     if not np.isfinite(arr).all():
         raise ValueError(
             f"{name} must be small enough for {what} to fit in float64, got a result that "
@@ -183,9 +195,9 @@ def as_points(X, name="X", dim=3, allow_empty=False, finite=True):
         callers to which an empty set is a legitimate answer (no corners
         detected in an image).
     finite : bool
-        If False, NaN and infinity are let through: for a caller that checks
-        finiteness itself on the way (with :func:`check_finite`, for the same
-        error), such as the blocked projection.
+        If False, NaN and infinity are let through, for a caller that finds
+        them on its way (a projection's bound ``max |X|`` is NaN or infinite
+        exactly then) and calls :func:`check_finite` for the same error.
     """
     if type(X) is np.ndarray and X.dtype == np.float64 and X.ndim == 2 and X.shape[1] == dim and len(X):
         # The common case, a float64 array of points: nothing to convert.
@@ -238,22 +250,17 @@ def as_flag(x, name):
 def rotation_error(R):
     """Return (orthonormality error, determinant) of a batch of 3x3 matrices."""
     R = np.asarray(R, dtype=float)
-    # The nine entries as contiguous rows over the batch (one transposing copy): the Gram
-    # entries and the determinant are then a few dozen streaming 1-D operations, instead of a
-    # stacked (..., 3, 3) matmul and one LAPACK LU per matrix, both slow for 3x3 blocks.
-    e = np.moveaxis(R, (-2, -1), (0, 1)).reshape(3, 3, -1).copy()
-    err = np.zeros(e.shape[2])
-    for j in range(3):
-        for k in range(j, 3):
-            g = e[0, j] * e[0, k] + e[1, j] * e[1, k] + e[2, j] * e[2, k]
-            if j == k:
-                g -= 1.0
-            np.maximum(err, np.abs(g), out=err)
+    # e[i, j] is entry (i, j) of every matrix: a number for one matrix, a contiguous row over the
+    # batch otherwise (one transposing copy). The Gram entries and the determinant are then a few
+    # dozen streaming operations, instead of a stacked matmul and one LAPACK LU per matrix.
+    e = R if R.ndim == 2 else np.ascontiguousarray(np.moveaxis(R, (-2, -1), (0, 1)))
+    gram_minus_identity = [e[0, j] * e[0, k] + e[1, j] * e[1, k] + e[2, j] * e[2, k] - (j == k)
+                           for j in range(3) for k in range(j, 3)]
+    err = np.abs(gram_minus_identity).max(axis=0)
     det = (e[0, 0] * (e[1, 1] * e[2, 2] - e[1, 2] * e[2, 1])
            - e[0, 1] * (e[1, 0] * e[2, 2] - e[1, 2] * e[2, 0])
            + e[0, 2] * (e[1, 0] * e[2, 1] - e[1, 1] * e[2, 0]))
-    shape = R.shape[:-2]
-    return err.reshape(shape), det.reshape(shape)
+    return err, det
 
 
 def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
@@ -264,9 +271,6 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     The matrix is not silently orthogonalised.
     """
     R = as_array(R, name, (3, 3), allow_batch=allow_batch)
-    if R.shape == (3, 3):
-        _check_one_rotation(R.tolist(), name, atol)
-        return R
     # Entries of a rotation are at most 1 in size; larger ones are refused before R^T R, which
     # would overflow (to inf, or to NaN, which compares False with any tolerance).
     big = float(np.abs(R).max(initial=0.0))
@@ -285,56 +289,23 @@ def as_rotation(R, name="R", atol=ROTATION_ATOL, allow_batch=True):
     return R
 
 
-def rotation_rows(R, name="R", atol=ROTATION_ATOL):
-    """One rotation matrix as nested lists of floats (rows), checked as :func:`as_rotation` checks it.
+def as_unit_vectors(v, name, length):
+    """`v`, shape (..., length), finite and nonzero, scaled to unit length; ValueError naming `name` for a zero vector.
 
-    A float64 array or nested lists of floats go straight to plain-float checks
-    (a camera is made in microseconds); anything else through :func:`as_rotation`.
+    Each vector is divided by its largest component first, so that axes of
+    size 1e-300 or 1e300 normalise without underflow or overflow.
     """
-    rows = None
-    if type(R) is np.ndarray and R.shape == (3, 3) and R.dtype == np.float64:
-        rows = R.tolist()
-    elif type(R) is list and len(R) == 3 and all(type(r) is list and len(r) == 3 for r in R):
-        if all(type(x) is float for r in R for x in r):
-            rows = [list(r) for r in R]
-    if rows is None or not all(math.isfinite(x) for r in rows for x in r):
-        return as_rotation(R, name, atol, allow_batch=False).tolist()
-    _check_one_rotation(rows, name, atol)
-    return rows
-
-
-def vector_floats(v, name, n):
-    """A finite vector of `n` entries as a list of floats (float64 arrays and lists of floats directly)."""
-    if type(v) is np.ndarray and v.shape == (n,) and v.dtype == np.float64:
-        out = v.tolist()
-    elif type(v) is list and len(v) == n and all(type(x) is float for x in v):
-        out = list(v)
-    else:
-        return as_array(v, name, (n,), allow_batch=False).tolist()
-    if not all(math.isfinite(x) for x in out):
-        check_finite(np.asarray(out), name)
-    return out
-
-
-def _check_one_rotation(r, name, atol):
-    """:func:`as_rotation` for one finite matrix given as nested lists: plain floats, no numpy calls."""
-    big = max(abs(x) for row in r for x in row)
-    if big > 2.0:
-        raise ValueError(
-            f"{name} must be orthonormal (R^T R = I to within {atol:g}), got an entry of size {big:.3g} (> 1)"
-        )
-    err = 0.0
-    for j in range(3):
-        for k in range(j, 3):
-            g = r[0][j] * r[0][k] + r[1][j] * r[1][k] + r[2][j] * r[2][k] - (j == k)
-            err = max(err, abs(g))
-    if not err <= atol:
-        raise ValueError(f"{name} must be orthonormal (R^T R = I to within {atol:g}), got a deviation of {err:.3g}")
-    det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
-           - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
-           + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
-    if det < 0:
-        raise ValueError(f"{name} must have determinant +1 (a rotation), got determinant {det:.6g} (a reflection)")
+    v = as_array(v, name, (length,))
+    n2 = np.einsum("...i,...i->...", v, v)
+    if v.size and 1e-280 < n2.min() and n2.max() < 1e280:  # the squares neither underflow nor overflow
+        return v / np.sqrt(n2)[..., None]
+    big = np.abs(v).max(axis=-1, keepdims=True)
+    zero = big[..., 0] == 0
+    if np.any(zero):
+        where = "" if v.ndim == 1 else f" ({int(np.count_nonzero(zero))} of {zero.size} in the batch)"
+        raise ValueError(f"{name} must be a nonzero vector of length {length}, got the zero vector{where}")
+    u = v / big
+    return u / np.sqrt(np.einsum("...i,...i->...", u, u))[..., None]
 
 
 def broadcast_shapes(shapes, what="shapes"):
@@ -343,6 +314,9 @@ def broadcast_shapes(shapes, what="shapes"):
     `what` says which shapes broadcast, e.g. ``"leading shapes"`` when the
     trailing axes hold matrices or vectors.
     """
+    first, *others = shapes.values()
+    if all(shape == first for shape in others):  # the common case, one rotation or batches alike
+        return tuple(first)
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:
@@ -365,18 +339,25 @@ def as_pose(R, T):
     return as_rotation(R, "R", allow_batch=False), as_translation(T)
 
 
-def focal_products(f, sx, sy):
-    """``f sx`` and ``f sy`` (the diagonal of W), refused when they overflow or underflow to 0."""
-    products = []
+def as_interior(f, sx, sy, c0, r0):
+    """The interior parameters of eq. 7, ``(f, sx, sy, c0, r0)`` as floats.
+
+    f, sx and sy must be nonzero (``det W = f^2 sx sy``), and the diagonal
+    ``f sx``, ``f sy`` of W finite and nonzero in float64 (``f = sx = 1e200``
+    would overflow, ``1e-200`` underflow to a singular W).
+    """
+    f, sx, sy = (as_scalar(value, name) for value, name in ((f, "f"), (sx, "sx"), (sy, "sy")))
+    for name, value in (("f", f), ("sx", sx), ("sy", sy)):
+        if value == 0:
+            raise ValueError(f"{name} must be nonzero: det W = f^2 sx sy would be 0, got {name} = 0")
+    c0, r0 = as_scalar(c0, "c0"), as_scalar(r0, "r0")
     for name, value in (("sx", sx), ("sy", sy)):
-        prod = f * value
-        if not math.isfinite(prod) or prod == 0:
+        if not math.isfinite(f * value) or f * value == 0:
             raise ValueError(
                 f"f and {name} must have a product f {name} (an entry of W) that is finite and nonzero in "
-                f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {prod:g}"
+                f"float64, got f = {f:g}, {name} = {value:g}, f {name} = {f * value:g}"
             )
-        products.append(prod)
-    return products
+    return f, sx, sy, c0, r0
 
 
 def as_intrinsic(W, name="W"):
@@ -386,7 +367,7 @@ def as_intrinsic(W, name="W"):
     # tolerance is absolute; W[1, 0] is compared with the pixel scales f sx, f sy. (A tolerance
     # relative to max|W| used to let W[2, 2] = 1.5 through once f sx was 1e13.)
     row_error = float(np.abs(W[2] - [0.0, 0.0, 1.0]).max())
-    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), np.finfo(float).tiny)
+    lower_error = abs(float(W[1, 0])) / max(abs(float(W[0, 0])), abs(float(W[1, 1])), _TINY)
     if row_error > INTRINSIC_RTOL or lower_error > INTRINSIC_RTOL:
         raise ValueError(
             f"{name} must be an intrinsic matrix [[f sx, skew, c0], [0, f sy, r0], [0, 0, 1]], "
@@ -410,6 +391,44 @@ def positive_depth(value, name, quantity=None):
 def as_projection_matrix(P, name="P"):
     """A 3x4 projection matrix: a finite array of shape (3, 4)."""
     return as_array(P, name, (3, 4), allow_batch=False)
+
+
+#: The columns of the four 3x3 minors of a 3x4 matrix.
+_MINOR_COLUMNS = np.array([(1, 2, 3), (0, 2, 3), (0, 1, 3), (0, 1, 2)])
+
+
+def as_camera_matrix(P, name="P"):
+    """A projection matrix that is a camera: finite, shape (3, 4), a nonzero last row and rank 3.
+
+    A rank-2 P sends all of space onto one image line, a rank-1 P onto one
+    pixel; a zero last row gives every point the depth 0. P has rank 3
+    exactly when one of its four 3x3 minors is nonzero.
+    """
+    P = as_projection_matrix(P, name)
+    if not P[2].any():
+        raise ValueError(f"{name} must have a nonzero last row (it gives the depth lambda of every point), "
+                         f"got {P[2].tolist()}")
+    rows = np.abs(P).max(axis=1)
+    if not rows.all():
+        raise ValueError(f"{name} must have rank 3 (a camera), got a zero row {int(np.argmin(rows))}")
+    # The rank does not change when rows (pixel units) or the last column (the unit of X) are
+    # scaled: equilibrate both, so that a large translation does not pass for a small minor.
+    B = P / rows[:, None]
+    left, last = float(np.abs(B[:, :3]).max()), float(np.abs(B[:, 3]).max())
+    if left == 0:
+        raise ValueError(f"{name} must have rank 3 (a camera), got a zero left 3x3 block (rank 1)")
+    if last > 0:
+        B[:, 3] *= left / last
+    B /= np.abs(B).max(axis=1, keepdims=True)
+    minors = np.linalg.det(np.moveaxis(B[:, _MINOR_COLUMNS], 1, 0))  # the four 3x3 minors
+    # Hadamard: no minor exceeds the product of the row norms; rounding alone leaves about 1e-16 of it.
+    relative = float(np.abs(minors).max()) / float(np.prod(np.sqrt(np.einsum("ij,ij->i", B, B))))
+    if relative <= RANK_RTOL:
+        raise ValueError(
+            f"{name} must have rank 3 (a camera), got a matrix whose 3x3 minors all vanish "
+            f"(largest {relative:.3g} of the Hadamard bound, after scaling its rows and last column)"
+        )
+    return P
 
 
 def as_affine_projection_matrix(P, name="P"):
@@ -467,18 +486,15 @@ def as_conic(C, name):
     return 0.5 * (C + C.T)
 
 
-def as_unit_conic(C, name):
-    """A validated conic scaled to unit size: every conic test is independent of the scale of C."""
-    return unit_size(as_conic(C, name), axis=None)
-
-
 # ----------------------------------------------------------------- images (camtheory.images)
 
 
 def as_positive_int(value, name):
     """A positive integer (a count of pixels, texels or squares); booleans are refused."""
-    if isinstance(value, (bool, np.bool_)) or not float(value).is_integer() or int(value) < 1:
-        raise ValueError(f"{name} must be a positive integer, got {value!r}")
+    # Text, None, arrays and complex numbers are refused here too, not left to float() to trip over.
+    number = isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+    if not (number and math.isfinite(value) and float(value).is_integer() and value >= 1):
+        raise ValueError(f"{name} must be a positive integer, got {_describe(value)}")
     return int(value)
 
 

@@ -27,16 +27,8 @@ the notes.
 
 import numpy as np
 
-from camtheory._validate import (
-    as_affine_projection_matrix,
-    as_array,
-    as_intrinsic,
-    as_points,
-    as_pose,
-    as_scalar,
-    check_result,
-    positive_depth,
-)
+from camtheory._validate import as_array, as_intrinsic, as_points, as_pose, as_scalar, check_result, positive_depth
+from camtheory.affine import AffineCamera
 
 __all__ = [
     "weak_perspective_matrix",
@@ -166,13 +158,12 @@ def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s):
 def paraperspective_matrix(W, R, T, Xbar):
     """Paraperspective matrix: first-order Taylor expansion of perspective about Xbar.
 
-    Write the perspective map as ``f(X) = (A X + a) / d(X)`` with
-    ``A = [w1; w2] R``, ``a = [w1; w2] T`` and ``d(X) = r3 X + tz`` (w_i the
-    rows of W). About the reference point ``Xbar``, with
-    ``dbar = r3 Xbar + tz`` and ``pbar = (cbar, rbar) = f(Xbar)``::
+    Write the perspective map as the notes do, ``f(X) = ([w1; w2] R X +
+    [w1; w2] T) / (r3 X + tz)`` (w_i the rows of W). About the reference point
+    ``Xbar``, with ``dbar = r3 Xbar + tz`` and ``pbar = (cbar, rbar) = f(Xbar)``::
 
-        (c, r) = pbar + J (X - Xbar),   J = [I2, -pbar] [A; r3] / dbar
-                                          = (A - pbar r3) / dbar
+        (c, r) = pbar + J (X - Xbar),   J = [I2, -pbar] [[w1; w2] R; r3] / dbar
+                                          = ([w1; w2] R - pbar r3) / dbar
 
     which is the last expression of the notes' affine section. This is
     Szeliski's paraperspective (section 2.1.4): projection along the
@@ -199,11 +190,10 @@ def paraperspective_matrix(W, R, T, Xbar):
     W = as_intrinsic(W)
     R, T = as_pose(R, T)
     Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
-    A = W[:2] @ R
-    a = W[:2] @ T
+    w12 = W[:2]  # the rows w1, w2 of W
     dbar = positive_depth(float(R[2] @ Xbar + T[2]), "Xbar", "r3 Xbar + tz")
-    pbar = (A @ Xbar + a) / dbar
-    J = (A - np.outer(pbar, R[2])) / dbar
+    pbar = (w12 @ R @ Xbar + w12 @ T) / dbar
+    J = (w12 @ R - np.outer(pbar, R[2])) / dbar
     P = np.zeros((3, 4))
     P[:2, :3] = J
     P[:2, 3] = pbar - J @ Xbar
@@ -213,6 +203,10 @@ def paraperspective_matrix(W, R, T, Xbar):
 
 def project_affine_matrix(P, X):
     """Apply a non-perspective 3x4 matrix to points: ``(c, r) = (P[:2] (X, 1)) / p34``.
+
+    That is the affine camera ``(c, r) = M X + v`` of chapter 5 with
+    ``M = P[:2, :3] / p34`` and ``v = P[:2, 3] / p34``
+    (:meth:`camtheory.affine.AffineCamera.from_P`), which projects the points.
 
     Parameters
     ----------
@@ -228,10 +222,7 @@ def project_affine_matrix(P, X):
     p : ndarray, shape (N, 2)
         Pixel coordinates ``(c, r)``.
     """
-    P = as_affine_projection_matrix(P)
-    X = as_points(X, "X")
-    # p34 is the same for every point, so one scalar division suffices.
-    return check_result((X @ P[:2, :3].T + P[:2, 3]) / P[2, 3], "X", "the projection")
+    return AffineCamera.from_P(P).project(X)
 
 
 def relative_depth_spread(camera, X):

@@ -45,7 +45,9 @@ def test_new_figure_is_opaque_white_and_png_has_white_corner():
     assert fig.get_facecolor() == (1.0, 1.0, 1.0, 1.0)
     assert fig.get_dpi() == _style.DPI
     img = mpimg.imread(io.BytesIO(_style.png_bytes(fig)))
-    assert img.shape[1] == round(_style.FIG_WIDTH * _style.DPI)
+    assert img.shape[1] == round(_style.FIG_WIDTH * _style.PNG_DPI) == 2 * _style.COLUMN_PX  # twice the display width
+    png, meta = _style.png_display(fig)
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and meta == {"width": _style.COLUMN_PX}
     # RGBA corner pixel: white and fully opaque (dark-mode safe).
     assert np.allclose(img[0, 0], [1, 1, 1, 1])
 
@@ -138,3 +140,17 @@ def test_label_faces_the_viewer(scene):
     # Flat text facing a viewer on the -z side: all points in the plane z = 3.
     assert np.allclose(pts[:, 2], 3.0)
     pl.close()
+
+
+def test_scene_labels_draw_subscripts_and_theta(scene):
+    import pyvista as pv
+
+    plain, sub = scene._symbol_text("zc"), scene._symbol_text("z_c")
+    # The c of "z_c" is smaller and lower than the z: its glyphs reach below the baseline, where "zc" has none.
+    assert sub.bounds[2] < plain.bounds[2] - 0.1 and (sub.bounds[1] - sub.bounds[0]) < (plain.bounds[1] - plain.bounds[0])
+    # "z_c = f" keeps "= f" on the baseline, after the subscript.
+    eq = scene._symbol_text("z_c = f")
+    assert eq.bounds[1] > sub.bounds[1] + 0.5
+    theta = scene._symbol_text("theta")  # one glyph, not five letters
+    assert theta.n_points > 0 and (theta.bounds[1] - theta.bounds[0]) < 0.5 * (
+        pv.Text3D("theta", depth=0.0).bounds[1] - pv.Text3D("theta", depth=0.0).bounds[0])

@@ -24,6 +24,9 @@ module                  derivation                                 numeric modul
                         quaternion, q v q*                                                       ``check_rodrigues_derivation``,
                                                                                                  ``check_quaternion_rotation``
 :mod:`.invariants`      cross ratio, pencils, Chasles              ``camtheory.invariants`` (7)  ``check_invariants``
+:mod:`.real_cameras`    the distortion Jacobian, the back-         ``camtheory.distortion``,     ``check_distortion_jacobian``,
+                        projected plane and cone, the sign of      ``camtheory.finite`` (9)      ``check_back_projection``,
+                        the depth                                                                ``check_depth_sign``
 :mod:`.errata`          the notes' mistakes, each with a proof     (all)                         ``check_errata``
 ======================  =========================================  ============================  ==========================
 
@@ -39,10 +42,11 @@ itself; everything returned here renders with ``sympy.latex``, and
 :func:`show` displays a result under a label that says what it is.
 """
 
-from . import affine, approximations, collinearity, errata, homogeneous, invariants, pinhole, rotations
+from . import affine, approximations, collinearity, errata, homogeneous, invariants, pinhole, real_cameras, rotations
 
 __all__ = [
-    "affine", "approximations", "collinearity", "errata", "homogeneous", "invariants", "pinhole", "rotations",
+    "affine", "approximations", "collinearity", "errata", "homogeneous", "invariants", "pinhole", "real_cameras",
+    "rotations",
     "derivations", "checks", "check_all", "show",
 ]
 
@@ -65,6 +69,9 @@ _REGISTRY = {
     "rodrigues_derivation": (rotations.rodrigues_derivation, rotations.check_rodrigues_derivation),
     "quaternion_rotation": (rotations.quaternion_rotation, rotations.check_quaternion_rotation),
     "invariants": (invariants.invariants, invariants.check_invariants),
+    "distortion_jacobian": (real_cameras.distortion_jacobian, real_cameras.check_distortion_jacobian),
+    "back_projection": (real_cameras.back_projection, real_cameras.check_back_projection),
+    "depth_sign": (real_cameras.depth_sign, real_cameras.check_depth_sign),
 }
 
 
@@ -132,4 +139,19 @@ def show(label, expr, order=None):
         raise ValueError(f"label must be a non-empty str, got {label!r}")
     tex = expr if isinstance(expr, str) else sp.latex(expr, order=order)
     safe = label.replace("\\", "").replace("{", "(").replace("}", ")").replace("_", " ").replace("$", "")
-    display(Math(rf"\text{{{safe}:}}\quad {tex}"))
+    display(Math(labelled_tex(safe, tex)))
+
+
+#: Above this many characters of label and (roughly) visible formula, :func:`show` puts the label on a line of its
+#: own above the formula, so that the display fits the book's 688-pixel column.
+ONE_LINE_CHARS = 70
+
+
+def labelled_tex(label, tex):
+    """The TeX of a labelled display: ``label: tex`` on one line, or the label above the formula when they are long."""
+    import re
+
+    visible = re.sub(r"\\[a-zA-Z]+|[{}^_&]|\\\\", "", tex)  # commands, braces and alignment take no width
+    if len(label) + len(visible) <= ONE_LINE_CHARS:
+        return rf"\text{{{label}:}}\quad {tex}"
+    return rf"\begin{{gathered}}\text{{{label}:}}\\ {tex}\end{{gathered}}"
