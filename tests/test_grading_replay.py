@@ -143,7 +143,7 @@ def test_the_row_marks_which_cases_are_hidden(course, tmp_path):
     grader = Grader(course)
     ex = grader.exercises["ch6_rotations"]
     for plan in grader.plans(ex):
-        examples = {grader_module._call_key(c) for c in plan.task.examples()}
+        examples = {grader_module._call_key(grader_module._wire_call(c)) for c in plan.task.examples()}
         shared = [pc for g in plan.groups for pc in g.ladder + (g.fixed or ())]
-        assert all(pc.hidden == (grader_module._call_key(pc.case) not in examples) for pc in shared)
+        assert all(pc.hidden == (grader_module._call_key(pc.wire_call) not in examples) for pc in shared)
     assert sum(not pc.hidden for plan in grader.plans(ex) for g in plan.groups for pc in g.ladder) >= 5

@@ -62,6 +62,11 @@ def _rows(report):
     return rows
 
 
+def _reviews(report):
+    """The report's reviews by student (what the similarity of this run's class says of each)."""
+    return {Path(r["submission"]).parent.name: r.get("review", []) for r in read_report(report)["submissions"]}
+
+
 def _graded(row):
     """A row without its review (the similarity report's, made anew by every run)."""
     return {k: v for k, v in row.items() if k != "review"}
@@ -134,7 +139,7 @@ def test_resume_grades_the_late_the_changed_and_everything_the_new_hidden_tests_
     after = _rows(report)
     # Kept as graded; only the review is the run's own (issue 23): alice's code is now dave's too.
     assert _graded(after["alice"]) == _graded(before["alice"]) and after["carol"] == before["carol"]
-    assert any("similar to dave" in note for note in after["alice"]["review"])
+    assert any("similar to dave" in note for note in _reviews(report)["alice"])
     assert after["dave"]["score"] == FULL6 and after["bob"]["score"] < FULL6
     hidden = _hidden_tests_with_more_points(tmp_path)
     main(["grade", str(subs), "--report", str(report), "--resume", "--tests", str(hidden), "--course", str(ROOT),

@@ -638,3 +638,36 @@ def test_show_labels_and_refuses_an_empty_label(monkeypatch):
 def test_parameter_count_labels_its_two_ranks_apart():
     pc = affine.parameter_count()
     assert sp.latex(pc["rank"].lhs) != sp.latex(pc["rank_equal"].lhs)
+
+
+@pytest.mark.parametrize("model", ["perspective", "weak_perspective", "scaled_orthographic", "orthographic"])
+def test_the_jacobian_the_book_shows_is_the_columns_of_the_full_one(model):
+    shown, kept = homogeneous.hierarchy_jacobian_shown(model)
+    full, _, params = homogeneous.hierarchy_jacobian(model)
+    R = rotations.euler_matrix()
+    back = {sp.Symbol(f"r_{i + 1}{j + 1}"): R[i, j] for i in range(3) for j in range(3)}
+    columns = [params.index(p) for p in kept]
+    assert len(kept) == len(params) - 3
+    assert sp.simplify(shown.xreplace(back) - full[:, columns]).is_zero_matrix
+
+
+def test_the_shown_jacobians_carry_the_named_null_directions():
+    J, kept = homogeneous.hierarchy_jacobian_shown("perspective")
+    f, sx, sy = kept[:3]  # the module's own symbols (with their assumptions)
+    d = sp.Matrix([f, -sx, -sy, 0, 0, 0, 0, 0])  # f up, sx and sy down: W unchanged
+    assert [str(p) for p in kept] == ["f", "s_x", "s_y", "c_0", "r_0", "t_x", "t_y", "t_z"]
+    assert sp.simplify(J * d).is_zero_matrix
+    J, kept = homogeneous.hierarchy_jacobian_shown("weak_perspective")
+    zbar = kept[-1]
+    assert sp.simplify(J * sp.Matrix([0, 0, 0, f * sx, 0, -zbar, 0, 0])).is_zero_matrix  # c0 against tx
+    assert sp.simplify(J * sp.Matrix([0, 0, 0, 0, f * sy, 0, -zbar, 0])).is_zero_matrix  # r0 against ty
+    P, _ = homogeneous._hierarchy_matrices()["weak_perspective"]
+    scale = J * sp.Matrix([f, 0, 0, 0, 0, 0, 0, zbar])  # f and zbar together rescale P
+    R = rotations.euler_matrix()
+    back = {sp.Symbol(f"r_{i + 1}{j + 1}"): R[i, j] for i in range(3) for j in range(3)}
+    assert sp.simplify(scale.xreplace(back) - sp.Matrix(P).reshape(12, 1)).is_zero_matrix
+
+
+def test_the_shown_jacobian_refuses_a_model_not_written_in_the_entries_of_R():
+    with pytest.raises(ValueError, match="paraperspective"):
+        homogeneous.hierarchy_jacobian_shown("paraperspective")

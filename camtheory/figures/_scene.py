@@ -222,6 +222,8 @@ def _glyphs(text):
         bar.translate(((rb[0] + rb[1]) / 2 - (bb[0] + bb[1]) / 2, (rb[2] + rb[3]) / 2 - (bb[2] + bb[3]) / 2, 0.0),
                       inplace=True)
         return ring.merge(bar)
+    if text in GREEK:
+        return _greek_glyph(text)
     if not text.strip():
         return None
     x1 = pv.Text3D("X", depth=0.0).bounds
@@ -236,15 +238,35 @@ def _glyphs(text):
     return run.translate((-(b[0] + advance), -baseline, 0.0), inplace=False).extract_surface()
 
 
+#: Greek letters a label may name (VTK's vector font has none), drawn from matplotlib's outline of the letter.
+GREEK = {"omega": "\u03c9"}
+
+
+def _greek_glyph(name):
+    """The filled outline of one Greek letter (a single closed curve), scaled to VTK's letters: pen at x = 0,
+    baseline at y = 0. The outline comes from matplotlib's own font, the one the 2-D figures use."""
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextPath
+
+    font = FontProperties(family="DejaVu Sans")
+    (outline,) = TextPath((0, 0), GREEK[name], size=1.0, prop=font).to_polygons()  # one ring: no holes
+    cap = TextPath((0, 0), "X", size=1.0, prop=font).get_extents()
+    vtk_cap = pv.Text3D("X", depth=0.0).bounds
+    k = (vtk_cap[3] - vtk_cap[2]) / cap.height
+    ring = np.asarray(outline[:-1], dtype=float) * k  # the last point repeats the first
+    points = np.column_stack([ring[:, 0] - ring[:, 0].min(), ring[:, 1], np.zeros(len(ring))])
+    return pv.PolyData(points, faces=np.r_[len(ring), np.arange(len(ring))]).triangulate()
+
+
 def _symbol_text(text):
-    """The mesh of a label: plain runs side by side, ``_c`` (or ``_{...}``) lowered and smaller, ``theta`` as θ."""
+    """The mesh of a label: plain runs side by side, ``_c`` (or ``_{...}``) lowered and smaller, ``theta`` as θ, ``omega`` as ω."""
     import re
 
     cap = pv.Text3D("X", depth=0.0).bounds
     cap_h = cap[3] - cap[2]
     space = 0.35 * cap_h
     gap = 0.08 * cap_h
-    parts = [p for p in re.split(r"(_\{[^}]*\}|_[A-Za-z0-9+-]|theta)", text) if p]
+    parts = [p for p in re.split(r"(_\{[^}]*\}|_[A-Za-z0-9+-]|theta|omega)", text) if p]
     meshes, x = [], 0.0
     for part in parts:
         sub = part.startswith("_")

@@ -378,7 +378,7 @@ def axis_angle_scene(axis=(0.3, 0.2, 1.0), theta=np.radians(120.0), v=(1.0, 0.0,
                      radius=0.35 * r, label_height=0.045 * L)
     # Axis.
     _scene.add_arrow(pl, (0, 0, 0), 1.15 * L * w, "black", radius=0.8 * r)
-    _scene.add_label(pl, "axis w", 1.15 * L * w, 0.07 * L, offset=0.12 * L * _scene.screen_right(pl) + 0.02 * L * w)
+    _scene.add_label(pl, "axis omega", 1.15 * L * w, 0.07 * L, offset=0.12 * L * _scene.screen_right(pl) + 0.02 * L * w)
     # The cone swept by v in a full turn, and the circle of its tip.
     full = _sweep(w, v, np.linspace(0.0, 2 * np.pi, 73))
     cone = pv.PolyData(np.vstack([np.zeros(3), full]),

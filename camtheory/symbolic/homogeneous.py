@@ -173,7 +173,7 @@ def check_homogeneous():
 # --- points at infinity, lines, the centre, rays and the hierarchy of cameras ---------
 
 __all__ += ["projective_geometry", "check_projective_geometry", "camera_hierarchy", "check_camera_hierarchy",
-            "hierarchy_jacobian", "null_directions",
+            "hierarchy_jacobian", "hierarchy_jacobian_shown", "null_directions",
             "HIERARCHY"]
 
 
@@ -366,6 +366,36 @@ def hierarchy_jacobian(model):
     P, params = _hierarchy_matrices()[model]
     vecP = sp.Matrix(P).reshape(12, 1)
     return vecP.jacobian(list(params)), vecP, tuple(params)
+
+
+def hierarchy_jacobian_shown(model):
+    """The Jacobian a reader can read: vec(P) against the interior parameters and the translation.
+
+    The entries of R are written as symbols ``r_ij`` (R does not depend on these
+    parameters, so the derivatives are exact), and the three angle columns are
+    left out: they carry the rotation's own three degrees of freedom and none
+    of the named null directions.
+
+    Returns
+    -------
+    J : sympy.Matrix, shape (12, m)
+        Column j is the derivative of vec(P), row by row, along ``params[j]``.
+    params : tuple of sympy.Symbol
+        The model's parameters other than omega, phi, kappa, in its order.
+    """
+    from .rotations import euler_matrix, kappa, omega, phi
+
+    P, params = _hierarchy_matrices()[model]
+    R = euler_matrix()
+    P = sp.Matrix(P)
+    for i in range(3):
+        for j in range(3):
+            P = P.subs(R[i, j], sp.Symbol(f"r_{i + 1}{j + 1}"))
+    if P.free_symbols & {omega, phi, kappa}:
+        raise ValueError(f"model {model!r}: its P is not a function of the entries of R alone; "
+                         f"expected a model whose P is W [R T]-like, got angles left in {sorted(map(str, P.free_symbols))}")
+    kept = tuple(p for p in params if p not in (omega, phi, kappa))
+    return P.reshape(12, 1).jacobian(list(kept)), kept
 
 
 def _dof(P, params):
