@@ -263,3 +263,30 @@ def test_tqdm_is_pinned_for_the_progress_bar():
     pins = (ROOT / "requirements.txt").read_text()
     assert any(line.startswith("tqdm==") for line in pins.splitlines())
     assert "tqdm" in json.dumps((ROOT / "pyproject.toml").read_text())
+
+
+def test_a_task_fingerprint_changes_with_any_bit_of_an_expected_answer():
+    """numpy's repr rounds to 8 digits and elides large arrays: a fingerprint built on it kept stale rows."""
+    import dataclasses
+
+    import numpy as np
+
+    from camtheory.grading.fingerprint import _stable, task_fingerprint
+    from camtheory.grading.grader import Grader
+
+    grader = Grader(Course.find(ROOT))
+    prepared = grader.prepare(grader.exercises["ch6_rotations"])
+    p = next(p for p in prepared if any(isinstance(pc.expected.value, np.ndarray) for pc in p.cases))
+    k, pc = next((k, pc) for k, pc in enumerate(p.cases) if isinstance(pc.expected.value, np.ndarray))
+    nudged = pc.expected.value.copy()
+    nudged.flat[0] = np.nextafter(nudged.flat[0], np.inf)
+    cases = list(p.cases)
+    cases[k] = dataclasses.replace(pc, expected=dataclasses.replace(pc.expected, value=nudged))
+    assert task_fingerprint(dataclasses.replace(p, cases=tuple(cases))) != task_fingerprint(p)
+    assert task_fingerprint(p) == task_fingerprint(grader.prepare(grader.exercises["ch6_rotations"])[prepared.index(p)])
+    big = np.linspace(0.0, 1.0, 5000)
+    middle = big.copy()
+    middle[2500] += 1e-12  # where numpy's repr shows "..."
+    assert _stable(big) != _stable(middle) and _stable(big) == _stable(big.copy())
+    assert _stable("x" * 100_000) != _stable("x" * 100_001)  # no shortening of long strings either
+    assert _stable([0.0] * 20_000) != _stable([0.0] * 20_001)

@@ -29,7 +29,6 @@ import sys
 from importlib import metadata
 from pathlib import Path
 
-from camtheory.grading import _child
 
 _ENGINE = None
 
@@ -41,11 +40,37 @@ def digest(obj):
 
 
 def _stable(value):
-    """A value of a prepared case as text that is the same in every run (the wire format, or its repr)."""
-    try:
-        return json.dumps(_child.encode(value), sort_keys=True)
-    except Exception:  # not encodable (a sympy expression of an expected answer): its repr is deterministic
-        return repr(value)
+    """A value of a prepared case as text that is the same in every run and changes with any bit of it.
+
+    Not the wire format (it shortens long strings and lists, which a digest must not) nor numpy's repr (it rounds
+    to 8 digits and elides large arrays): arrays by dtype, shape and the hash of their bytes, floats by their
+    round-trip repr, sympy objects by ``srepr``, containers item by item.
+    """
+    return json.dumps(_canonical(value), sort_keys=True)
+
+
+def _canonical(value):
+    import numpy as np
+
+    if value is None or isinstance(value, (bool, int, str)):
+        return [type(value).__name__, value if not isinstance(value, int) or isinstance(value, bool) else str(value)]
+    if isinstance(value, (float, complex)):
+        return [type(value).__name__, repr(value)]
+    if isinstance(value, (np.ndarray, np.generic)):
+        a = np.asarray(value)
+        if a.dtype.hasobject:
+            return ["object-array", list(a.shape), [_canonical(x) for x in a.ravel().tolist()]]
+        return ["ndarray" if isinstance(value, np.ndarray) else "np-scalar", a.dtype.str, list(a.shape),
+                hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest()]
+    if isinstance(value, (tuple, list)):
+        return [type(value).__name__, [_canonical(x) for x in value]]
+    if isinstance(value, dict):
+        return ["dict", sorted([repr(k), _canonical(v)] for k, v in value.items())]
+    if type(value).__module__.startswith("sympy"):
+        import sympy as sp
+
+        return ["sympy", sp.srepr(value)]
+    return [type(value).__qualname__, repr(value)]
 
 
 def _code(fn, seen=None):
@@ -123,8 +148,7 @@ def task_fingerprint(prepared):
             "group": pc.group, "scored": pc.scored, "args": _stable(tuple(pc.case.args)),
             "kwargs": _stable(dict(pc.case.kwargs)), "evaluate": _stable(pc.case.evaluate), "note": pc.case.note,
             "expected": [_stable(exp.value), exp.error, exp.warned],
-            "mutants": [[_stable(m.value), m.error, m.warned] for m in pc.mutants],
-        })
+        })  # the misconceptions' answers follow from their code (made_by) and the cases: not computed here
     return digest({
         "function": task.function,
         "groups": [[g.name, g.points, _code(g.cases), _code(g.simple)] for g in task.groups],

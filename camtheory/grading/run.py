@@ -188,7 +188,15 @@ class GradeRun:
         items = grader.items(paths, args.exercise, roots)
         digests = [_digest(p) for p in paths]
         fingerprints = fingerprint.Fingerprinter(grader)
-        prints = [fingerprints.row(item, d) for item, d in zip(items, digests)]
+        prints = [None] * len(paths)
+
+        def fingerprint_of(i):
+            # Computed when first needed: before grading for --resume and --task, else as each row comes back,
+            # while the children run (an exercise's task digests are computed once, by its first row).
+            if prints[i] is None:
+                prints[i] = fingerprints.row(items[i], digests[i])
+            return prints[i]
+
         if roster is not None:
             for note in gradebook.check_students(roster, [item["student"] for item in items]):
                 self._say(note)
@@ -198,13 +206,13 @@ class GradeRun:
         full, partial, old_rows = [], [], {}
         for i, (p, d) in enumerate(zip(paths, digests)):
             old = previous.get((clean_text(str(p)), d)) if d is not None else None
-            fp = prints[i]
             if only is None:
-                if args.resume and old is not None and fingerprint.matches(old.get("fingerprint"), fp):
+                if args.resume and old is not None and fingerprint.matches(old.get("fingerprint"), fingerprint_of(i)):
                     rows[i] = old
                 else:
                     full.append(i)
                 continue
+            fp = fingerprint_of(i)
             regraded = [t for t in fp["tasks"] if t in only.only_tasks]
             kept = [t for t in fp["tasks"] if t not in only.only_tasks]
             if old is not None and old.get("status") == "graded" and \
@@ -228,7 +236,7 @@ class GradeRun:
                         row.digest = digests[i]
                         if merge:
                             row = _merge(row, old_rows[i])
-                        row.fingerprint = Decided(**prints[i])
+                        row.fingerprint = Decided(**fingerprint_of(i))
                         rows[i] = row
                         jf.write(json.dumps({"row": row.to_dict()}, allow_nan=False) + "\n")
                         jf.flush()
