@@ -654,3 +654,35 @@ def test_html_feedback_brings_its_own_colours():
     assert (max(fg, bg) + 0.05) / (min(fg, bg) + 0.05) >= 4.5
     for tag in re.findall(r"<(?:pre|code)\b[^>]*>", page):
         assert "color:inherit" in tag, tag
+
+
+def test_references_prepared_in_parallel_threads_keep_their_own_warnings(capfd):
+    """--jobs 2 prepares cases in two threads; warnings.catch_warnings is process-wide, so it must not interleave."""
+    import threading
+    import time
+    import warnings
+
+    from camtheory.grading.spec import Case, expected_for
+
+    def warns(x):
+        time.sleep(0.0002)  # the other thread runs now, inside its own catch_warnings
+        warnings.warn("behind the camera", UserWarning)
+        return x
+
+    def quiet(x):
+        time.sleep(0.0002)
+        return x
+
+    results = {"warns": [], "quiet": []}
+
+    def work(fn, key):
+        for i in range(100):
+            results[key].append(expected_for(fn, Case(args=(i,))).warned)
+
+    threads = [threading.Thread(target=work, args=(fn, key)) for fn, key in [(warns, "warns"), (quiet, "quiet")] * 2]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert results["warns"] == [True] * 200 and results["quiet"] == [False] * 200
+    assert "behind the camera" not in capfd.readouterr().err  # none escaped to the instructor's terminal

@@ -41,6 +41,7 @@ import importlib.util
 import inspect
 import sys
 import textwrap
+import threading
 import warnings
 import zlib
 from dataclasses import dataclass, field
@@ -307,6 +308,10 @@ class Exercise:
 # ---------------------------------------------------------------------------------------------
 
 
+#: One reference (or mutant) call at a time records its warnings.
+_WARNINGS = threading.Lock()
+
+
 def expected_for(fn, case, *, reference=True):
     """Run `fn` (a reference or a mutant) on `case` and record its answer, its ValueError, or its warning.
 
@@ -315,7 +320,9 @@ def expected_for(fn, case, *, reference=True):
     errors (a mutant need not handle every input).
     """
     args, kwargs = case.reference_call()
-    with warnings.catch_warnings(record=True) as caught:
+    # catch_warnings swaps the process's warning filters: two threads of `--jobs 2` preparing cases at once
+    # would lose each other's warnings (a wrong `warned`, and the reference's warning on the terminal).
+    with _WARNINGS, warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             value = fn(*args, **kwargs)
