@@ -19,6 +19,7 @@ import contextlib
 import io
 import json
 import os
+import platform
 import time
 from pathlib import Path
 
@@ -126,6 +127,14 @@ def hostile_notebooks(folder, sandbox):
         nbs["kill_the_grader"] = base + ["import os, signal\nos.kill(os.getppid(), signal.SIGKILL)"]
     if sandbox.get("seccomp"):
         nbs["fork"] = base + ["import os\npid = os.fork()"]
+        # Other ways to a second process than os.fork: posix_spawn, and the raw system calls themselves.
+        nbs["spawn"] = base + ["import os\nos.posix_spawn('/bin/sh', ['sh', '-c', 'sleep 30'], {})"]
+        if platform.machine() == "x86_64":  # the system call numbers: clone 56, vfork 58, clone3 435
+            nbs["raw_clone"] = base + ["import ctypes\nlibc = ctypes.CDLL(None, use_errno=True)\n"
+                                       "for nr, args in ((56, (17, 0, 0, 0, 0)), (435, (0, 0)), (58, ())):\n"
+                                       "    if libc.syscall(nr, *args) != -1:\n"
+                                       "        raise SystemExit(f'system call {nr} created a process')\n"
+                                       "raise PermissionError('clone, clone3 and vfork all refused')"]
         # The README promises no network: fetching answers (or sending the hidden cases out) needs a socket.
         nbs["network"] = base + ["import socket\ns = socket.create_connection(('127.0.0.1', 9))"]
         nbs["network_udp"] = base + ["import socket\nsocket.socket(socket.AF_INET, socket.SOCK_DGRAM)"
@@ -347,9 +356,12 @@ def test_signals_and_forks_are_blocked(graded):
     # The run got here, so the grader survived; the attempt shows in the row.
     assert "PermissionError" in _errors(rows["kill_the_grader"])
     _others_pass(rows["kill_the_grader"])
-    if "fork" in rows:
-        assert "PermissionError" in _errors(rows["fork"])
-        _others_pass(rows["fork"])
+    for name in ("fork", "spawn", "raw_clone"):
+        if name in rows:
+            assert "PermissionError" in _errors(rows[name]), (name, _errors(rows[name]))
+            _others_pass(rows[name])
+    if "raw_clone" in rows:
+        assert "all refused" in _errors(rows["raw_clone"])
 
 
 def test_refusing_every_input_earns_no_input_check_points(graded):
