@@ -20,8 +20,9 @@ DOWNLOAD_LINE = ("{{download}}`Download this page as a notebook <_notebooks/{ste
                  "every package it imports.")
 #: The first cell of every chapter notebook.
 RUN_CELL = ("*This notebook is a chapter of the camtheory book, converted from its source page. To run it, put it "
-            "in the `exercises` folder of a clone of the project, start JupyterLab there with `make lab` (which "
-            "installs the pinned environment first), open it and Run All. Cross-references such as "
+            "in the `exercises` folder of a clone of the project, run `make lab` at the top of the clone (it "
+            "installs the pinned environment first and opens JupyterLab on that folder), open it and Run All. "
+            "Cross-references such as "
             "{eq}`eq-1` are the book's own markup: the built book shows them as links.*")
 
 
