@@ -194,8 +194,11 @@ def instructor(work, readme):
     env = env_for(work)
     release = run(lines[0], cwd=clone, env=env, shell=True)
     rel = clone / "student-release"
-    expect(sorted(p.suffix for p in rel.iterdir()) == [".ipynb"] * 7 + [".md", ".txt", ".whl"],
-           "the release is the seven notebooks, a README, requirements.txt and the checker's wheel")
+    notebooks = sorted(p.name for p in (clone / "exercises").glob("ch*.ipynb"))
+    expect(sorted(p.suffix for p in rel.iterdir()) == [".ipynb"] * len(notebooks) + [".md", ".txt", ".whl"]
+           and sorted(p.name for p in rel.glob("*.ipynb")) == notebooks and len(notebooks) >= 9,
+           f"the release is the {len(notebooks)} notebooks of exercises/, a README, requirements.txt and the "
+           f"checker's wheel")
     expect("warning: the course names no book_url" in release.stderr,
            "the release warns that the course names no book address")
 
