@@ -640,12 +640,17 @@ def test_parameter_count_labels_its_two_ranks_apart():
     assert sp.latex(pc["rank"].lhs) != sp.latex(pc["rank_equal"].lhs)
 
 
+def _entries_of_R():
+    """The symbols r_ij of the shown Jacobians -> the entries of the book's R = R_x R_y R_z."""
+    R = rotations.euler_matrix()
+    return {sp.Symbol(f"r_{i + 1}{j + 1}"): R[i, j] for i in range(3) for j in range(3)}
+
+
 @pytest.mark.parametrize("model", ["perspective", "weak_perspective", "scaled_orthographic", "orthographic"])
 def test_the_jacobian_the_book_shows_is_the_columns_of_the_full_one(model):
     shown, kept = homogeneous.hierarchy_jacobian_shown(model)
     full, _, params = homogeneous.hierarchy_jacobian(model)
-    R = rotations.euler_matrix()
-    back = {sp.Symbol(f"r_{i + 1}{j + 1}"): R[i, j] for i in range(3) for j in range(3)}
+    back = _entries_of_R()
     columns = [params.index(p) for p in kept]
     assert len(kept) == len(params) - 3
     assert sp.simplify(shown.xreplace(back) - full[:, columns]).is_zero_matrix
@@ -663,8 +668,7 @@ def test_the_shown_jacobians_carry_the_named_null_directions():
     assert sp.simplify(J * sp.Matrix([0, 0, 0, 0, f * sy, 0, -zbar, 0])).is_zero_matrix  # r0 against ty
     P, _ = homogeneous._hierarchy_matrices()["weak_perspective"]
     scale = J * sp.Matrix([f, 0, 0, 0, 0, 0, 0, zbar])  # f and zbar together rescale P
-    R = rotations.euler_matrix()
-    back = {sp.Symbol(f"r_{i + 1}{j + 1}"): R[i, j] for i in range(3) for j in range(3)}
+    back = _entries_of_R()
     assert sp.simplify(scale.xreplace(back) - sp.Matrix(P).reshape(12, 1)).is_zero_matrix
 
 

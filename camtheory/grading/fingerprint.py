@@ -52,8 +52,10 @@ def _stable(value):
 def _canonical(value):
     import numpy as np
 
-    if value is None or isinstance(value, (bool, int, str)):
-        return [type(value).__name__, value if not isinstance(value, int) or isinstance(value, bool) else str(value)]
+    if value is None or isinstance(value, (bool, str)):
+        return [type(value).__name__, value]
+    if isinstance(value, int):
+        return ["int", str(value)]  # any size: JSON numbers are doubles
     if isinstance(value, (float, complex)):
         return [type(value).__name__, repr(value)]
     if isinstance(value, (np.ndarray, np.generic)):
