@@ -36,7 +36,7 @@ __all__ = ["affine_matrix", "AffineCamera"]
 FIT_RCOND = 1e-10
 
 
-def affine_matrix(W, R, T, Xbar):
+def affine_matrix(W, R, T, Xbar, *, check=True):
     """Affine camera matrix of the notes (eq. 17), for centroid-relative points.
 
     The object frame is moved to the reference point Xbar (the centroid), so
@@ -63,15 +63,20 @@ def affine_matrix(W, R, T, Xbar):
     Xbar : array_like, shape (3,)
         Reference point (centroid) in the object frame; it must lie in front
         of the camera.
+    check : bool
+        Validate the arguments (the default). False is for a caller that
+        has already validated them (:class:`~camtheory.camera.Camera`):
+        they are then used as given, float arrays of the shapes above.
 
     Returns
     -------
     P_affine : ndarray, shape (3, 4)
         Last row ``(0, 0, 0, zbar_c)``.
     """
-    W = as_intrinsic(W)
-    R, T = as_pose(R, T)
-    Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
+    if check:
+        W = as_intrinsic(W)
+        R, T = as_pose(R, T)
+        Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
     xbar_c, ybar_c, zbar_c = R @ Xbar + T
     positive_depth(float(zbar_c), "Xbar", "zbar_c = r3 Xbar + tz")
     P = np.zeros((3, 4))

@@ -40,7 +40,7 @@ __all__ = [
 ]
 
 
-def weak_perspective_matrix(W, R, T, zbar):
+def weak_perspective_matrix(W, R, T, zbar, *, check=True):
     """Weak perspective projection matrix (eq. 13).
 
     Every depth ``zc`` in eq. 10 is replaced by the constant ``zbar``::
@@ -62,15 +62,20 @@ def weak_perspective_matrix(W, R, T, zbar):
     zbar : float
         Reference depth, positive; usually the depth of the object's
         centroid, ``r3 Xbar + tz`` (eq. 11 evaluated at the centroid).
+    check : bool
+        Validate the arguments (the default). False is for a caller that
+        has already validated them (:class:`~camtheory.camera.Camera`):
+        they are then used as given, float arrays of the shapes above.
 
     Returns
     -------
     P_weak : ndarray, shape (3, 4)
         Last row ``(0, 0, 0, zbar)``.
     """
-    W = as_intrinsic(W)
-    R, T = as_pose(R, T)
-    zbar = positive_depth(as_scalar(zbar, "zbar"), "zbar")
+    if check:
+        W = as_intrinsic(W)
+        R, T = as_pose(R, T)
+        zbar = positive_depth(as_scalar(zbar, "zbar"), "zbar")
     P = np.zeros((3, 4))
     P[:2, :3] = W[:2, :2] @ R[:2]
     P[:2, 3] = W[:2, :2] @ T[:2] + W[:2, 2] * zbar
@@ -78,7 +83,7 @@ def weak_perspective_matrix(W, R, T, zbar):
     return check_result(P, "W, T and zbar", "P_weak")
 
 
-def orthographic_matrix(sx, sy, c0, r0, R, T):
+def orthographic_matrix(sx, sy, c0, r0, R, T, *, check=True):
     """Orthographic projection matrix (eq. 15).
 
     Rays parallel to the optical axis: ``u = xc`` and ``v = yc``, then eq. 4::
@@ -99,16 +104,20 @@ def orthographic_matrix(sx, sy, c0, r0, R, T):
         Rotation matrix.
     T : array_like, shape (3,)
         Translation ``(tx, ty, tz)``.
+    check : bool
+        Validate the arguments (the default). False is for a caller that
+        has already validated them (:class:`~camtheory.camera.Camera`):
+        they are then used as given, float arrays of the shapes above.
 
     Returns
     -------
     P_orth : ndarray, shape (3, 4)
         Last row ``(0, 0, 0, 1)``.
     """
-    return scaled_orthographic_matrix(sx, sy, c0, r0, R, T, 1.0)
+    return scaled_orthographic_matrix(sx, sy, c0, r0, R, T, 1.0, check=check)
 
 
-def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s):
+def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s, *, check=True):
     """Scaled orthographic projection matrix: orthographic scaled by ``s``.
 
     ::
@@ -134,18 +143,23 @@ def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s):
         Translation ``(tx, ty, tz)``.
     s : float
         Nonzero scale, e.g. ``f / zbar``.
+    check : bool
+        Validate the arguments (the default). False is for a caller that
+        has already validated them (:class:`~camtheory.camera.Camera`):
+        they are then used as given, float arrays of the shapes above.
 
     Returns
     -------
     P : ndarray, shape (3, 4)
         Last row ``(0, 0, 0, 1)``.
     """
-    sx = as_scalar(sx, "sx", nonzero=True)
-    sy = as_scalar(sy, "sy", nonzero=True)
-    c0 = as_scalar(c0, "c0")
-    r0 = as_scalar(r0, "r0")
-    R, T = as_pose(R, T)
-    s = as_scalar(s, "s", nonzero=True)
+    if check:
+        sx = as_scalar(sx, "sx", nonzero=True)
+        sy = as_scalar(sy, "sy", nonzero=True)
+        c0 = as_scalar(c0, "c0")
+        r0 = as_scalar(r0, "r0")
+        R, T = as_pose(R, T)
+        s = as_scalar(s, "s", nonzero=True)
     P = np.zeros((3, 4))
     P[0, :3] = s * sx * R[0]
     P[1, :3] = s * sy * R[1]
@@ -155,7 +169,7 @@ def scaled_orthographic_matrix(sx, sy, c0, r0, R, T, s):
     return check_result(P, "sx, sy, T and s", "P")
 
 
-def paraperspective_matrix(W, R, T, Xbar):
+def paraperspective_matrix(W, R, T, Xbar, *, check=True):
     """Paraperspective matrix: first-order Taylor expansion of perspective about Xbar.
 
     Write the perspective map as the notes do, ``f(X) = ([w1; w2] R X +
@@ -181,15 +195,20 @@ def paraperspective_matrix(W, R, T, Xbar):
     Xbar : array_like, shape (3,)
         Reference point (usually the centroid) in the object frame; it must
         lie in front of the camera.
+    check : bool
+        Validate the arguments (the default). False is for a caller that
+        has already validated them (:class:`~camtheory.camera.Camera`):
+        they are then used as given, float arrays of the shapes above.
 
     Returns
     -------
     P_para : ndarray, shape (3, 4)
         ``[[J, pbar - J Xbar], [0, 0, 0, 1]]``.
     """
-    W = as_intrinsic(W)
-    R, T = as_pose(R, T)
-    Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
+    if check:
+        W = as_intrinsic(W)
+        R, T = as_pose(R, T)
+        Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
     w12 = W[:2]  # the rows w1, w2 of W
     dbar = positive_depth(float(R[2] @ Xbar + T[2]), "Xbar", "r3 Xbar + tz")
     pbar = (w12 @ R @ Xbar + w12 @ T) / dbar

@@ -119,7 +119,7 @@ def exterior_matrix(R, T):
     return np.column_stack([R, T])
 
 
-def project_homogeneous(P, X, return_mask=False, *, depth=None):
+def project_homogeneous(P, X, return_mask=False, *, depth=None, check=True):
     """Project points with a 3x4 matrix: eq. 9, ``lambda (c, r, 1) = P (x, y, z, 1)``.
 
     Parameters
@@ -138,6 +138,11 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
         chapters 4 and 5 has the same ``lambda = p34`` for every point, and
         :meth:`Camera.project` passes its camera's ``(r3, tz)`` here. A point
         with ``zc = 0`` is then projected, and counts as not in front.
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them (:meth:`Camera.project`, whose matrices have rank 3 by
+        construction): P and `depth` are then float arrays, X a float array
+        of shape (N, 3), used as given.
 
     Returns
     -------
@@ -161,11 +166,13 @@ def project_homogeneous(P, X, return_mask=False, *, depth=None):
     BehindCameraWarning
         If some point is not in front and `return_mask` is False.
     """
-    P = as_camera_matrix(P)
-    X = as_points(X, finite=False)  # NaN or infinity in X shows in its bound below
-    return_mask = as_flag(return_mask, "return_mask")
-    if depth is not None:  # the depth row goes under P, into the same product
-        depth = as_array(depth, "depth", (4,), allow_batch=False)
+    if check:
+        P = as_camera_matrix(P)
+        X = as_points(X, finite=False)  # NaN or infinity in X shows in its bound below
+        return_mask = as_flag(return_mask, "return_mask")
+        if depth is not None:
+            depth = as_array(depth, "depth", (4,), allow_batch=False)
+    # The depth row, if any, goes under P, into the same product.
     rows = P if depth is None else np.vstack([P, depth])
     rows, X, xmax = in_range(rows, X)  # powers of two: the same pixels, no overflow
     if not math.isfinite(xmax):
@@ -307,7 +314,9 @@ class Model(NamedTuple):
     ----------
     matrix : callable
         ``matrix(camera, reference)``: the model's 3x4 matrix, from the
-        formula of its chapter (``reference`` is None for a model without).
+        formula of its chapter (``reference`` is None for a model without),
+        called with ``check=False``: the camera's W, R and T were checked when
+        it was made and the reference by :meth:`Camera._reference`.
     references : tuple of str
         The reference arguments the model takes, from the one its matrix uses
         to the one every other follows from: ``s = f / zbar``,
@@ -327,28 +336,42 @@ class Model(NamedTuple):
 #: The models of :meth:`Camera.project`, by name. Adding one is an entry here and its chapter's function.
 MODEL_TABLE = {
     "perspective": Model(lambda cam, _: cam.P.copy(), linear=False),
-    "weak_perspective": Model(lambda cam, zbar: weak_perspective_matrix(cam.W, cam.R, cam.T, zbar), ("zbar", "Xbar")),
-    "orthographic": Model(lambda cam, _: orthographic_matrix(cam.sx, cam.sy, cam.c0, cam.r0, cam.R, cam.T)),
-    "scaled_orthographic": Model(
-        lambda cam, s: scaled_orthographic_matrix(cam.sx, cam.sy, cam.c0, cam.r0, cam.R, cam.T, s), ("s", "zbar", "Xbar")
+    "weak_perspective": Model(
+        lambda cam, zbar: weak_perspective_matrix(cam.W, cam.R, cam.T, zbar, check=False), ("zbar", "Xbar")
     ),
-    "paraperspective": Model(lambda cam, Xbar: paraperspective_matrix(cam.W, cam.R, cam.T, Xbar), ("Xbar",)),
-    "affine": Model(lambda cam, Xbar: affine_matrix(cam.W, cam.R, cam.T, Xbar), ("Xbar",), relative=True),
+    "orthographic": Model(
+        lambda cam, _: orthographic_matrix(cam.sx, cam.sy, cam.c0, cam.r0, cam.R, cam.T, check=False)
+    ),
+    "scaled_orthographic": Model(
+        lambda cam, s: scaled_orthographic_matrix(cam.sx, cam.sy, cam.c0, cam.r0, cam.R, cam.T, s, check=False),
+        ("s", "zbar", "Xbar"),
+    ),
+    "paraperspective": Model(
+        lambda cam, Xbar: paraperspective_matrix(cam.W, cam.R, cam.T, Xbar, check=False), ("Xbar",)
+    ),
+    "affine": Model(lambda cam, Xbar: affine_matrix(cam.W, cam.R, cam.T, Xbar, check=False), ("Xbar",), relative=True),
 }
 
 #: Projection models understood by :meth:`Camera.project`.
 MODELS = tuple(MODEL_TABLE)
 
 
+#: How a reference given by the caller is checked.
+_CHECK_GIVEN = {
+    "Xbar": lambda Xbar: as_array(Xbar, "Xbar", (3,), allow_batch=False),
+    "zbar": lambda zbar: positive_depth(as_scalar(zbar, "zbar"), "zbar"),
+    "s": lambda s: as_scalar(s, "s", nonzero=True),
+}
+
+
 def _depth_of(camera, Xbar):
     """The reference depth ``zbar = r3 Xbar + tz`` of a reference point, which must lie in front."""
-    Xbar = as_array(Xbar, "Xbar", (3,), allow_batch=False)
     return positive_depth(float(camera.R[2] @ Xbar + camera.T[2]), "Xbar", "zbar = r3 Xbar + tz")
 
 
 def _scale_of(camera, zbar):
     """The scale ``s = f / zbar`` of scaled orthography that makes it weak perspective."""
-    return camera.f / positive_depth(as_scalar(zbar, "zbar"), "zbar")
+    return camera.f / zbar
 
 
 #: How a reference follows from the next one: zbar from Xbar, s from zbar.
@@ -512,7 +535,7 @@ class Camera:
     # -- frames -------------------------------------------------------------
     def to_camera(self, X):
         """Camera-frame coordinates ``Xc = R X + T`` (eq. 1), shape (N, 3)."""
-        return object_to_camera(X, self._R, self._T)
+        return object_to_camera(as_points(X, "X"), self._R, self._T, check=False)  # R, T: checked when made
 
     def depth(self, X):
         """Depths ``zc = r3 X + tz`` of object points (eq. 11), shape (N,)."""
@@ -521,35 +544,33 @@ class Camera:
 
     # -- models -------------------------------------------------------------
     def _reference(self, model, X, zbar, s, Xbar):
-        """The reference of the model's matrix: the one given, or the one that follows from it or from X.
+        """The points X and the reference of the model's matrix, each checked here, once.
 
-        Along ``Xbar -> zbar -> s`` each follows from the next (:data:`_FOLLOWS`),
-        and Xbar is by default the centroid of X. None for a model without one.
+        The reference is the one given, or the one that follows from it or from
+        X: along ``Xbar -> zbar -> s`` each follows from the next
+        (:data:`_FOLLOWS`), and Xbar is by default the centroid of X.
+        Returns ``(X, reference)``: X None when not given, the reference None
+        for a model without one.
         """
+        if X is not None:
+            X = as_points(X, "X", finite=False)  # NaN or infinity shows in the centroid or in eq. 9's bounds
         names = MODEL_TABLE[model].references
         if not names:
-            return None
+            return X, None
         given = {"zbar": zbar, "s": s, "Xbar": Xbar}
         k = next((i for i, name in enumerate(names) if given[name] is not None), None)
         if k is not None:
-            value = given[names[k]]
+            value = _CHECK_GIVEN[names[k]](given[names[k]])
         elif X is None:
             raise ValueError(f"X or a reference must be given for model {model!r}, which needs a reference "
                              f"({', '.join(names)} or the points X); got neither")
         else:
-            k, value = len(names) - 1, self._centroid(X)
+            k, value = len(names) - 1, centroid(X)
+            if not np.isfinite(value).all():
+                check_finite(X, "X")
         for name in reversed(names[:k]):
             value = _FOLLOWS[name](self, value)
-        return value
-
-    @staticmethod
-    def _centroid(X):
-        """The centroid of the points X, the default reference; NaN or infinity in X is found in it."""
-        X = as_points(X, "X", finite=False)
-        Xbar = centroid(X)
-        if not np.isfinite(Xbar).all():
-            check_finite(X, "X")
-        return Xbar
+        return X, value
 
     def projection_matrix(self, model="perspective", X=None, *, zbar=None, s=None, Xbar=None):
         """The 3x4 projection matrix of a model.
@@ -589,7 +610,8 @@ class Camera:
             does not use is given, or more than one reference is given.
         """
         entry = _model(model, zbar, s, Xbar)
-        return entry.matrix(self, self._reference(model, X, zbar, s, Xbar))
+        _, reference = self._reference(model, X, zbar, s, Xbar)
+        return entry.matrix(self, reference)
 
     def project(self, X, model="perspective", *, zbar=None, s=None, Xbar=None, return_mask=False):
         """Project object points to pixels ``(c, r)`` with the chosen model.
@@ -630,8 +652,13 @@ class Camera:
             of the size of the terms summed into it).
         """
         entry = _model(model, zbar, s, Xbar)
-        P = self._object_matrix(entry, self._reference(model, X, zbar, s, Xbar))
-        return project_homogeneous(P, X, return_mask, depth=self._M[2] if entry.linear else None)
+        if X is None:
+            raise ValueError("X must be numeric (real numbers), got None")  # as for any other function
+        X, reference = self._reference(model, X, zbar, s, Xbar)
+        P = self._object_matrix(entry, reference)
+        return_mask = as_flag(return_mask, "return_mask")
+        # X is checked and P has rank 3 by construction: eq. 9 need not check them again.
+        return project_homogeneous(P, X, return_mask, depth=self._M[2] if entry.linear else None, check=False)
 
     def _object_matrix(self, entry, reference):
         """The model's matrix acting on object points ``(X, 1)``: eq. 17's ``(X - Xbar, 1)`` folded in."""
@@ -662,7 +689,8 @@ class Camera:
         if not entry.linear:
             linear = ", ".join(name for name, m in MODEL_TABLE.items() if m.linear)
             raise ValueError(f"model must be one of {linear} (the affine cameras), got {model!r}")
-        return AffineCamera.from_P(self._object_matrix(entry, self._reference(model, X, zbar, s, Xbar)))
+        _, reference = self._reference(model, X, zbar, s, Xbar)
+        return AffineCamera.from_P(self._object_matrix(entry, reference))
 
     def __repr__(self):
         return (

@@ -53,7 +53,7 @@ __all__ = [
 ZERO_DEPTH_RTOL = _depth.ZERO_DEPTH_RTOL
 
 
-def object_to_camera(X, R, T):
+def object_to_camera(X, R, T, *, check=True):
     """Transform object-frame points to the camera frame, ``Xc = R X + T`` (eq. 1).
 
     Parameters
@@ -65,14 +65,19 @@ def object_to_camera(X, R, T):
         relative to the camera frame.
     T : array_like, shape (3,)
         Translation ``(tx, ty, tz)``: the object-frame origin in camera coordinates.
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        (:meth:`camtheory.camera.Camera.to_camera`): X is then a float array
+        of shape (N, 3), R and T float arrays, used as given.
 
     Returns
     -------
     Xc : ndarray, shape (N, 3)
         Points ``(xc, yc, zc)`` in the camera frame.
     """
-    X = as_points(X, "X")
-    R, T = as_pose(R, T)
+    if check:
+        X = as_points(X, "X")
+        R, T = as_pose(R, T)
     # Row-vector form of R X + T for a stack of points.
     return check_result(X @ R.T + T, "X", "R X + T")
 

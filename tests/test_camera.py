@@ -358,6 +358,90 @@ def test_models_constant():
     assert MODELS[0] == "perspective" and len(set(MODELS)) == 6
 
 
+
+# -- each argument checked once -------------------------------------------------------------------
+# The camera's W, R and T are checked when it is made, X and the references once per call: the
+# chapter formulas and eq. 9 that Camera calls take them through check=False.
+
+_POSE_CHECKS = ("as_pose", "as_intrinsic", "as_camera_matrix", "as_rotation", "as_interior")
+
+
+def _refuse_pose_checks(monkeypatch):
+    """Make every check of W, R, T and P fail, in each module Camera reaches."""
+    from camtheory import affine, frames
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("checked again: W, R, T and P were checked when the camera was made")
+
+    for module in (camera, approximations, affine, frames):
+        for name in _POSE_CHECKS:
+            if hasattr(module, name):
+                monkeypatch.setattr(module, name, refuse)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_project_does_not_check_the_camera_again(model, monkeypatch):
+    X = points_in_front()
+    expected = CAM.project(X, model)
+    matrix = CAM.projection_matrix(model, X)
+    _refuse_pose_checks(monkeypatch)
+    np.testing.assert_array_equal(CAM.project(X, model), expected)
+    np.testing.assert_array_equal(CAM.projection_matrix(model, X), matrix)
+    np.testing.assert_array_equal(CAM.to_camera(X), X @ CAM.R.T + CAM.T)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_project_checks_X_once(model, monkeypatch):
+    calls = []
+    checked = camera.as_points
+
+    def counting(*args, **kwargs):
+        calls.append(args[1] if len(args) > 1 else kwargs.get("name", "X"))
+        return checked(*args, **kwargs)
+
+    monkeypatch.setattr(camera, "as_points", counting)
+    CAM.project(points_in_front(), model)
+    assert calls == ["X"]
+
+
+@pytest.mark.parametrize(
+    "function, args",
+    [
+        (approximations.weak_perspective_matrix, (CAM.W, CAM.R, CAM.T, 5.5)),
+        (approximations.orthographic_matrix, (SX, SY, C0, ROW0, CAM.R, CAM.T)),
+        (approximations.scaled_orthographic_matrix, (SX, SY, C0, ROW0, CAM.R, CAM.T, 0.01)),
+        (approximations.paraperspective_matrix, (CAM.W, CAM.R, CAM.T, np.array([0.1, 0.2, 0.3]))),
+        (camera.affine_matrix, (CAM.W, CAM.R, CAM.T, np.array([0.1, 0.2, 0.3]))),
+    ],
+    ids=lambda a: getattr(a, "__name__", ""),
+)
+def test_unchecked_formula_is_the_same_formula(function, args):
+    np.testing.assert_array_equal(function(*args, check=False), function(*args))
+
+
+def test_unchecked_eq9_is_the_same_formula():
+    X = points_in_front()
+    for depth in (None, CAM.M[2]):
+        checked = project_homogeneous(CAM.P, X, True, depth=depth)
+        unchecked = project_homogeneous(CAM.P, X, True, depth=depth, check=False)
+        for a, b in zip(checked, unchecked):
+            np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("reference, match", [
+    (dict(zbar=-1.0), "zbar must be positive"),
+    (dict(zbar="far"), "zbar must be"),
+    (dict(Xbar=[0, 0]), r"Xbar must have shape \(3,\)"),
+    (dict(Xbar=[0, 0, -99.0]), "Xbar"),
+])
+def test_given_reference_is_still_checked(reference, match):
+    model = "weak_perspective" if "zbar" in reference else "paraperspective"
+    with pytest.raises(ValueError, match=match):
+        CAM.project(points_in_front(), model, **reference)
+    with pytest.raises(ValueError, match=match):
+        CAM.projection_matrix(model, **reference)
+
+
 # -- bad input ----------------------------------------------------------------------------
 
 
