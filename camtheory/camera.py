@@ -72,7 +72,7 @@ __all__ = [
 ]
 
 
-def intrinsic_matrix(f, sx, sy, c0, r0):
+def intrinsic_matrix(f, sx, sy, c0, r0, *, check=True):
     """The intrinsic matrix W (eq. 7).
 
     Parameters
@@ -83,6 +83,9 @@ def intrinsic_matrix(f, sx, sy, c0, r0):
         Scale factors, pixels per unit length.
     c0, r0 : float
         Principal point, in pixels.
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them; they are then used as given.
 
     Returns
     -------
@@ -94,7 +97,8 @@ def intrinsic_matrix(f, sx, sy, c0, r0):
         If f, sx or sy is zero (then ``det W = f^2 sx sy = 0``), naming which,
         or if ``f sx`` or ``f sy`` overflows or underflows to 0 in float64.
     """
-    f, sx, sy, c0, r0 = as_interior(f, sx, sy, c0, r0)
+    if check:
+        f, sx, sy, c0, r0 = as_interior(f, sx, sy, c0, r0)
     return np.array([[f * sx, 0.0, c0],
                      [0.0, f * sy, r0],
                      [0.0, 0.0, 1.0]])
@@ -442,7 +446,7 @@ class Camera:
 
     def __init__(self, f, sx, sy, c0, r0, R, T):
         self._f, self._sx, self._sy, self._c0, self._r0 = as_interior(f, sx, sy, c0, r0)
-        self._W = _readonly(intrinsic_matrix(self._f, self._sx, self._sy, self._c0, self._r0))
+        self._W = _readonly(intrinsic_matrix(self._f, self._sx, self._sy, self._c0, self._r0, check=False))
         self._M = _readonly(exterior_matrix(R, T))
         with np.errstate(over="ignore", invalid="ignore"):  # an overflow is reported by check_result
             self._P = _readonly(check_result(self._W @ self._M, "T", "P = W M"))

@@ -209,7 +209,7 @@ def fit_conic(points, rtol=DEFAULT_RTOL):
 # ----------------------------------------------------------------- points on a conic
 
 
-def conic_length_scale(C):
+def conic_length_scale(C, *, check=True):
     """Intrinsic length scale of a conic, used as the unit of :func:`is_on_conic`.
 
     ``L = sqrt(|det C| / (|tr Q|^3 + |det Q|^(3/2)))`` with Q the upper-left
@@ -223,12 +223,17 @@ def conic_length_scale(C):
     ----------
     C : array_like, shape (3, 3)
         Symmetric conic matrix.
+    check : bool
+        Validate C (the default). False is for a caller that has validated
+        it (:func:`is_on_conic`); it is then used as given.
 
     Returns
     -------
     float
     """
-    C = unit_size(as_conic(C, "C"), axis=None)  # C * 1e-200 used to give L = 0, C * 1e200 an overflow
+    if check:
+        C = as_conic(C, "C")
+    C = unit_size(C, axis=None)  # C * 1e-200 used to give L = 0, C * 1e200 an overflow
     Q = C[:2, :2]
     denom = abs(np.trace(Q)) ** 3 + abs(np.linalg.det(Q)) ** 1.5
     if denom == 0:
@@ -325,4 +330,4 @@ def is_on_conic(C, points, rtol=DEFAULT_RTOL, atol=0.0):
     # residual <= tol + slack, multiplied through by |grad| so that a zero gradient
     # (the centre of an ellipse) does not turn the rounding allowance infinite.
     # With x scaled by k, the distance tolerance enters as tol * k (see _conic_terms).
-    return np.abs(F) <= (atol + rtol * conic_length_scale(C)) * k * grad + ROUNDING_SLACK * rounding
+    return np.abs(F) <= (atol + rtol * conic_length_scale(C, check=False)) * k * grad + ROUNDING_SLACK * rounding

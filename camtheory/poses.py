@@ -87,7 +87,7 @@ def _translations(T, name="T"):
     return as_array(T, name, (3,))
 
 
-def pose_matrix(R, T):
+def pose_matrix(R, T, *, check=True):
     """The 4x4 pose ``G = [[R, T], [0, 0, 0, 1]]``: ``(Xc, 1) = G (X, 1)`` is eq. 1.
 
     Parameters
@@ -96,13 +96,17 @@ def pose_matrix(R, T):
         Rotations (world-to-camera, as in eq. 1).
     T : array_like, shape (..., 3)
         Translations: the world origin in camera coordinates; broadcast against R.
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them; they are then used as given.
 
     Returns
     -------
     G : ndarray, shape (..., 4, 4)
     """
-    R = as_rotation(R, "R")
-    T = _translations(T)
+    if check:
+        R = as_rotation(R, "R")
+        T = _translations(T)
     shape = broadcast_shapes({"R": R.shape[:-2], "T": T.shape[:-1]}, "leading shapes")
     G = np.zeros(shape + (4, 4))
     G[..., :3, :3] = R
@@ -121,19 +125,23 @@ def _as_pose_matrix(G, name="G"):
     return G
 
 
-def pose_parts(G):
+def pose_parts(G, *, check=True):
     """The rotation and translation of 4x4 poses: ``(G[:3, :3], G[:3, 3])``.
 
     Parameters
     ----------
     G : array_like, shape (..., 4, 4)
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them; they are then used as given.
 
     Returns
     -------
     R : ndarray, shape (..., 3, 3)
     T : ndarray, shape (..., 3)
     """
-    G = _as_pose_matrix(G)
+    if check:
+        G = _as_pose_matrix(G)
     return G[..., :3, :3].copy(), G[..., :3, 3].copy()
 
 
@@ -159,7 +167,7 @@ def compose_poses(G_ab, G_bc):
     return G_ab @ G_bc
 
 
-def invert_pose(G):
+def invert_pose(G, *, check=True):
     """The inverse pose, ``G^-1 = [[R^T, -R^T T], [0, 0, 0, 1]]`` (no matrix inverse needed).
 
     From ``Xc = R X + T``: ``X = R^T (Xc - T) = R^T Xc - R^T T``. Both parts
@@ -169,12 +177,16 @@ def invert_pose(G):
     Parameters
     ----------
     G : array_like, shape (..., 4, 4)
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them; they are then used as given.
 
     Returns
     -------
     ndarray, shape (..., 4, 4)
     """
-    G = _as_pose_matrix(G)
+    if check:
+        G = _as_pose_matrix(G)
     Rt = np.swapaxes(G[..., :3, :3], -1, -2)
     out = np.zeros_like(G)
     out[..., :3, :3] = Rt
@@ -216,7 +228,8 @@ def camera_to_world(R, T):
     C : ndarray, shape (..., 3)
         ``-R^T T``: the camera's centre in the world.
     """
-    return pose_parts(invert_pose(pose_matrix(R, T)))
+    G = pose_matrix(R, T)  # R and T checked here, once
+    return pose_parts(invert_pose(G, check=False), check=False)
 
 
 def world_to_camera(R_wc, C):
@@ -238,7 +251,8 @@ def world_to_camera(R_wc, C):
     """
     R_wc = as_rotation(R_wc, "R_wc")
     C = _translations(C, "C")
-    return pose_parts(invert_pose(pose_matrix(R_wc, C)))
+    G = pose_matrix(R_wc, C, check=False)
+    return pose_parts(invert_pose(G, check=False), check=False)
 
 
 # ----------------------------------------------------------------------------------------- Euler conventions
@@ -475,7 +489,7 @@ def se3_exp(xi):
     """
     xi = as_array(xi, "xi", (6,))
     v, w = xi[..., :3], xi[..., 3:]
-    return pose_matrix(so3_exp(w), (_V(w) @ v[..., None])[..., 0])
+    return pose_matrix(so3_exp(w), (_V(w) @ v[..., None])[..., 0], check=False)  # a rotation by construction
 
 
 def se3_log(G):

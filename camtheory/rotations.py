@@ -482,22 +482,26 @@ def _axis_angle(q):
     return axis, scalar_or_array(theta)
 
 
-def quaternion_multiply(p, q):
+def quaternion_multiply(p, q, *, check=True):
     """Hamilton product ``p q``, so that ``R(p q) = R(p) @ R(q)``.
 
     Parameters
     ----------
     p, q : array_like, shape (..., 4)
         Quaternions, scalar first (not normalised); broadcast against each other.
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them; they are then used as given.
 
     Returns
     -------
     ndarray, shape (..., 4)
         ``(p0 q0 - pv . qv, p0 qv + q0 pv + pv x qv)``.
     """
-    p = as_array(p, "p", (4,))
-    q = as_array(q, "q", (4,))
-    _broadcast(p=p.shape[:-1], q=q.shape[:-1])
+    if check:
+        p = as_array(p, "p", (4,))
+        q = as_array(q, "q", (4,))
+        _broadcast(p=p.shape[:-1], q=q.shape[:-1])
     p0, pv = p[..., :1], p[..., 1:]
     q0, qv = q[..., :1], q[..., 1:]
     scalar = p0 * q0 - np.sum(pv * qv, axis=-1, keepdims=True)
@@ -505,19 +509,23 @@ def quaternion_multiply(p, q):
     return np.concatenate([scalar, vector], axis=-1)
 
 
-def quaternion_conjugate(q):
+def quaternion_conjugate(q, *, check=True):
     """Conjugate ``(q0, -q1, -q2, -q3)``; for a unit q it is the inverse rotation.
 
     Parameters
     ----------
     q : array_like, shape (..., 4)
         Quaternions, scalar first.
+    check : bool
+        Validate the arguments (the default). False is for a caller that has
+        validated them; they are then used as given.
 
     Returns
     -------
     ndarray, shape (..., 4)
     """
-    q = as_array(q, "q", (4,))
+    if check:
+        q = as_array(q, "q", (4,))
     return q * np.array([1.0, -1.0, -1.0, -1.0])
 
 
@@ -780,4 +788,5 @@ def quaternion_rotate(q, v):
     v = as_array(v, "v", (3,))
     _broadcast(q=q.shape[:-1], v=v.shape[:-1])
     pure = np.concatenate([np.zeros(v.shape[:-1] + (1,)), v], axis=-1)
-    return quaternion_multiply(quaternion_multiply(q, pure), quaternion_conjugate(q))[..., 1:]
+    q_pure = quaternion_multiply(q, pure, check=False)  # q and v checked above, once
+    return quaternion_multiply(q_pure, quaternion_conjugate(q, check=False), check=False)[..., 1:]

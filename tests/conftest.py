@@ -12,6 +12,27 @@ RNG_SEED = 20240517
 
 
 @pytest.fixture
+def calls_of(monkeypatch):
+    """``calls_of(module, name)``: the list of argument tuples of every later call of ``module.name``.
+
+    For tests that an argument is checked once: the check is wrapped where the
+    calling module looks it up, and still runs.
+    """
+
+    def record(module, name):
+        seen, original = [], getattr(module, name)
+
+        def recording(*args, **kwargs):
+            seen.append(args)
+            return original(*args, **kwargs)
+
+        monkeypatch.setattr(module, name, recording)
+        return seen
+
+    return record
+
+
+@pytest.fixture
 def rng():
     """A fresh random generator, seeded with :data:`RNG_SEED`."""
     return np.random.default_rng(RNG_SEED)

@@ -391,17 +391,16 @@ def test_project_does_not_check_the_camera_again(model, monkeypatch):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_project_checks_X_once(model, monkeypatch):
-    calls = []
-    checked = camera.as_points
-
-    def counting(*args, **kwargs):
-        calls.append(args[1] if len(args) > 1 else kwargs.get("name", "X"))
-        return checked(*args, **kwargs)
-
-    monkeypatch.setattr(camera, "as_points", counting)
+def test_project_checks_X_once(model, calls_of):
+    calls = calls_of(camera, "as_points")
     CAM.project(points_in_front(), model)
-    assert calls == ["X"]
+    assert [args[1] for args in calls] == ["X"]
+
+
+def test_camera_checks_its_interior_parameters_once(calls_of):
+    calls = calls_of(camera, "as_interior")
+    Camera(F, SX, SY, C0, ROW0, R0, T0)
+    assert len(calls) == 1
 
 
 @pytest.mark.parametrize(

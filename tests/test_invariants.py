@@ -745,3 +745,14 @@ def test_far_points_are_not_on_a_unit_conic():
     x = np.array([3.0, 2.0, 1.0])
     direct = abs(x @ ELLIPSE @ x) / (2 * np.linalg.norm((ELLIPSE @ x)[:2]))
     np.testing.assert_allclose(invariants.conic_residual(ELLIPSE, [x[:2]]), [direct], rtol=1e-14)
+
+
+def test_is_on_conic_checks_the_conic_once(calls_of):
+    from camtheory import conics
+
+    C = conic_from_ellipse([7.0, -1.0], [3.0, 2.0], 0.4)
+    on = [7.0 + 3.0 * np.cos(0.4), -1.0 + 3.0 * np.sin(0.4)]
+    calls = calls_of(conics, "as_conic")
+    assert is_on_conic(C, [on, [0.0, 0.0]]).tolist() == [True, False]
+    assert len(calls) == 1
+    assert conic_length_scale(C, check=False) == conic_length_scale(C)

@@ -199,3 +199,26 @@ def test_se3_exp_is_the_matrix_exponential_and_log_comes_back(rng, angle):
 def test_se3_exp_without_turning_is_a_translation():
     G = S.se3_exp([1.0, 2.0, 3.0, 0.0, 0.0, 0.0])
     assert np.array_equal(G, S.pose_matrix(np.eye(3), [1.0, 2.0, 3.0]))
+
+
+# -- each argument checked once ------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("convert", [S.camera_to_world, S.world_to_camera])
+def test_pose_conversions_check_the_rotation_once(convert, calls_of):
+    R = euler_to_matrix(0.3, -0.2, 1.1)
+    expected = convert(R, [0.5, -1.0, 4.0])
+    calls = calls_of(S, "as_rotation")
+    for a, b in zip(convert(R, [0.5, -1.0, 4.0]), expected):
+        np.testing.assert_array_equal(a, b)
+    assert len(calls) == 1
+
+
+@pytest.mark.parametrize("function, args", [
+    (S.pose_matrix, (euler_to_matrix(0.3, -0.2, 1.1), np.array([0.5, -1.0, 4.0]))),
+    (S.invert_pose, (S.pose_matrix(euler_to_matrix(0.3, -0.2, 1.1), [0.5, -1.0, 4.0]),)),
+    (S.pose_parts, (S.pose_matrix(euler_to_matrix(0.3, -0.2, 1.1), [0.5, -1.0, 4.0]),)),
+], ids=lambda a: getattr(a, "__name__", ""))
+def test_unchecked_pose_formula_is_the_same_formula(function, args):
+    # The unchecked call takes float arrays, as a checking caller hands them on.
+    np.testing.assert_equal(function(*args, check=False), function(*args))

@@ -1045,3 +1045,21 @@ def test_slerp_at_the_edges_matches_the_sine_formula(seed):
         np.testing.assert_allclose(got[far], expected[far], rtol=0, atol=EDGE_ATOL)
         near = units((1 - t[~far, None]) * a[~far] + t[~far, None] * b[~far])  # the normalised lerp
         np.testing.assert_allclose(got[~far], near, rtol=0, atol=EDGE_ATOL)
+
+
+# -- each argument checked once ------------------------------------------------------------------
+
+
+def test_quaternion_rotate_checks_q_and_v_once(calls_of):
+    q, v = rot.axis_angle_to_quaternion([0.0, 0.6, 0.8], 1.2), np.array([[1.0, 2.0, 3.0], [-1.0, 0.5, 0.0]])
+    expected = rot.quaternion_rotate(q, v)
+    calls = calls_of(rot, "as_array")
+    np.testing.assert_array_equal(rot.quaternion_rotate(q, v), expected)
+    assert [args[1] for args in calls] == ["v"]
+    np.testing.assert_allclose(expected, v @ rot.quaternion_to_matrix(q).T, atol=1e-15)
+
+
+def test_unchecked_quaternion_products_are_the_same_formula():
+    p, q = np.array([0.5, -0.1, 0.7, 0.2]), np.array([[0.1, 0.2, 0.3, 0.4], [1.0, 0.0, 0.0, 0.0]])
+    np.testing.assert_array_equal(rot.quaternion_multiply(p, q, check=False), rot.quaternion_multiply(p, q))
+    np.testing.assert_array_equal(rot.quaternion_conjugate(q, check=False), rot.quaternion_conjugate(q))
