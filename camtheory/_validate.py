@@ -88,6 +88,10 @@ def as_float_array(a, name, allow_bool=False):
         For None, strings, complex values, booleans (unless `allow_bool`),
         ragged nested lists and anything else that is not real numbers.
     """
+    if type(a) is np.ndarray and a.dtype == np.float64:  # already one: nothing to convert or refuse
+        return a
+    if type(a) is float:  # one angle, one scale: the common scalar
+        return np.array(a)
     expected = f"{name} must be numeric (real numbers)"
     if a is None:
         raise ValueError(f"{expected}, got None")
@@ -118,7 +122,7 @@ def check_finite(arr, name):
     """Raise ValueError if `arr` holds NaN or infinity."""
     # A NaN or an infinity makes the sum non-finite: one reduction and no boolean temporary in
     # the common case. (A non-finite sum of finite entries, an overflow, goes to the exact test.)
-    if type(arr) is np.ndarray and arr.dtype == np.float64 and math.isfinite(arr.sum()):
+    if type(arr) is np.ndarray and arr.dtype == np.float64 and math.isfinite(arr if arr.ndim == 0 else arr.sum()):
         return arr
     if not np.all(np.isfinite(arr)):
         bad = int(np.size(arr) - np.count_nonzero(np.isfinite(arr)))
@@ -296,6 +300,10 @@ def as_unit_vectors(v, name, length):
     size 1e-300 or 1e300 normalise without underflow or overflow.
     """
     v = as_array(v, name, (length,))
+    if v.ndim == 1:  # one vector: its length as a number (hypot neither underflows nor overflows)
+        n = math.hypot(*v.tolist())
+        if 0 < n < math.inf:
+            return v / n
     n2 = np.einsum("...i,...i->...", v, v)
     if v.size and 1e-280 < n2.min() and n2.max() < 1e280:  # the squares neither underflow nor overflow
         return v / np.sqrt(n2)[..., None]

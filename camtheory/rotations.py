@@ -114,6 +114,8 @@ def _matrix(rows, shape):
     The entries are numbers or arrays that broadcast to `shape`: a formula
     written as the matrix of the notes works for one rotation and for a batch.
     """
+    if not shape:  # one matrix: its entries are numbers
+        return np.array(rows, dtype=float)
     out = np.empty(tuple(shape) + (len(rows), len(rows[0])))
     for i, row in enumerate(rows):
         for j, entry in enumerate(row):

@@ -1063,3 +1063,28 @@ def test_unchecked_quaternion_products_are_the_same_formula():
     p, q = np.array([0.5, -0.1, 0.7, 0.2]), np.array([[0.1, 0.2, 0.3, 0.4], [1.0, 0.0, 0.0, 0.0]])
     np.testing.assert_array_equal(rot.quaternion_multiply(p, q, check=False), rot.quaternion_multiply(p, q))
     np.testing.assert_array_equal(rot.quaternion_conjugate(q, check=False), rot.quaternion_conjugate(q))
+
+
+# -- one rotation: the checks' number paths ------------------------------------------------------
+
+
+@pytest.mark.parametrize("scale", [1e-300, 1e-150, 1.0, 1e150, 1e300, 1.7e308])
+def test_one_axis_normalises_as_a_batch_does(scale):
+    axis = np.array([0.2, -0.3, 0.9]) * scale
+    one = rot.axis_angle_to_matrix(axis, 0.7)
+    batch = rot.axis_angle_to_matrix(axis[None], [0.7])[0]
+    np.testing.assert_allclose(one, batch, rtol=0, atol=4e-16)
+    unit = np.array([0.2, -0.3, 0.9]) / np.linalg.norm([0.2, -0.3, 0.9])
+    np.testing.assert_allclose(one, Rotation.from_rotvec(0.7 * unit).as_matrix(), atol=1e-15)
+
+
+@pytest.mark.parametrize("theta", [float("nan"), float("inf"), -float("inf")])
+def test_one_python_float_angle_is_still_checked(theta):
+    with pytest.raises(ValueError, match=r"theta must be finite, got 1 NaN or infinite value"):
+        rot.axis_angle_to_matrix([0.0, 0.0, 1.0], theta)
+
+
+def test_one_zero_axis_is_still_refused():
+    for axis in ([0.0, 0.0, 0.0], np.zeros(3), [0.0, -0.0, 0.0]):
+        with pytest.raises(ValueError, match="axis must be a nonzero vector of length 3, got the zero vector"):
+            rot.axis_angle_to_matrix(axis, 0.3)
