@@ -320,7 +320,7 @@ class Model(NamedTuple):
         ``matrix(camera, reference)``: the model's 3x4 matrix, from the
         formula of its chapter (``reference`` is None for a model without),
         called with ``check=False``: the camera's W, R and T were checked when
-        it was made and the reference by :meth:`Camera._reference`.
+        it was made and the reference once per call by the camera.
     references : tuple of str
         The reference arguments the model takes, from the one its matrix uses
         to the one every other follows from: ``s = f / zbar``,
