@@ -1,6 +1,6 @@
 """Measure grading throughput against the cost of starting Python: the fork server, the process path, `import numpy`.
 
-The class: N submissions cycling through the seven exercises; two in three
+The class: N submissions cycling through the exercises (nine today); two in three
 are the instructor solutions (every task runs to the end), one in three the
 untouched student notebook. Each round runs, in turn and each as a fresh
 process as an instructor runs it:
