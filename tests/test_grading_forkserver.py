@@ -18,6 +18,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from camtheory.grading import forkserver, runner, wire
@@ -89,10 +90,10 @@ random.random(); np.random.rand(1000)
 '''
 
 
-def _run(cells, fork, packages=("numpy",), sandbox=True, tasks=()):
+def _run(cells, fork, packages=("numpy",), sandbox=True, tasks=(), **kwargs):
     cells = [CodeCell(i + 1, src) for i, src in enumerate(cells)]
-    return runner.run_submission(cells, list(tasks), cell_budget=10, total_timeout=60, fork_server=fork,
-                                 packages=packages, sandbox=sandbox)
+    return runner.run_submission(cells, list(tasks), **{"cell_budget": 10, "total_timeout": 60, **kwargs},
+                                 fork_server=fork, packages=packages, sandbox=sandbox)
 
 
 def _state(out):
@@ -316,3 +317,164 @@ def test_each_dask_worker_forks_from_zygotes_of_its_own(tmp_path):
     assert len(seen) == sum(len(z) for z in pids.values()) and not seen & mine  # one set per worker, none shared
     local = Grader(ROOT).grade_many(paths, jobs=2)
     assert stable_view({"submissions": [rows[i] for i in range(len(items))]}) == stable_view({"submissions": local})
+
+
+# ---------------------------------------------------------------------------------------------
+# Ladders on demand: the feedback's simple inputs, asked of the same child only where a task failed
+# ---------------------------------------------------------------------------------------------
+
+#: A function that counts its calls in the namespace the cells left (a new child would count from 1 again).
+COUNTING = "calls = []\ndef f(x):\n    calls.append(x)\n    return float(len(calls))\n"
+
+
+def _task(name, args, budget=5.0):
+    return {"name": name, "function": name, "budget": budget,
+            "cases": [{"args": wire.encode((a,)), "kwargs": wire.encode({})} for a in args]}
+
+
+def _values(raw):
+    return [wire.decode(r["ok"]) if "ok" in r else r["error"]["type"] for r in raw["results"]]
+
+
+@pytest.mark.parametrize("fork", [True, False], ids=["fork", "process"])
+def test_a_ladder_runs_only_when_asked_for_and_in_the_same_child(fork):
+    asked = []
+
+    def nothing(outcomes):
+        asked.append({k: _values(v) for k, v in outcomes.items()})
+        return []
+
+    out = _run([COUNTING], fork, tasks=[_task("f", [1.0, 2.0, 3.0])], follow_ups=nothing)
+    assert asked == [{"f": [1.0, 2.0, 3.0]}]  # asked once, with every task's outcome
+    assert out.ladders == {} and _values(out.tasks["f"]) == [1.0, 2.0, 3.0] and out.restarts == 0
+    out = _run([COUNTING], fork, tasks=[_task("f", [1.0, 2.0, 3.0])],
+               follow_ups=lambda outcomes: [_task("f", [10.0, 20.0])])
+    assert _values(out.tasks["f"]) == [1.0, 2.0, 3.0]
+    assert _values(out.ladders["f"]) == [4.0, 5.0] and out.restarts == 0  # the namespace the scored calls left
+
+
+#: f: its scored calls (x > 0) take half a second each; its ladder call (x < 0) sleeps until the harness stops it
+#: and says how long it had. g: its ladder call ends the process.
+BUDGETED = """import os, time
+def f(x):
+    if x > 0:
+        time.sleep(0.5)
+        return x
+    start = time.monotonic()
+    try:
+        time.sleep(30)
+    except BaseException:
+        return time.monotonic() - start
+def g(x):
+    if x < 0:
+        os._exit(3)
+    return x
+"""
+
+
+@pytest.mark.parametrize("fork", [True, False], ids=["fork", "process"])
+def test_a_ladder_has_what_its_task_left_of_its_budget_and_a_ladder_that_ends_the_child_costs_only_itself(fork):
+    tasks = [_task("f", [1.0, 2.0], budget=2.0), _task("g", [1.0])]
+    out = _run([BUDGETED], fork, tasks=tasks, follow_ups=lambda outcomes: [_task("g", [-1.0]), _task("f", [-1.0])])
+    assert _values(out.tasks["f"]) == [1.0, 2.0] and _values(out.tasks["g"]) == [1.0]  # the scored answers stand
+    assert "exit status 3" in out.ladders["g"]["killed"] and out.restarts == 1
+    # f's ladder ran in the restarted child, with the 2 s of its task less the second its scored calls took.
+    (had,) = _values(out.ladders["f"])
+    assert 0.3 < had < 1.6, had
+    # A task whose checks used up its budget gets no ladder at all.
+    out = _run([BUDGETED], fork, tasks=[_task("f", [1.0, 2.0], budget=1.0)],
+               follow_ups=lambda outcomes: [_task("f", [-1.0])])
+    assert out.ladders["f"]["timeout"] and "used up its time limit" in out.ladders["f"]["killed"]
+
+
+@pytest.mark.parametrize("fork", [True, False], ids=["fork", "process"])
+def test_a_ladder_is_held_to_the_submissions_time_and_result_bytes(fork):
+    # A ladder that defeats the interval timer is ended by the submission's wall-clock limit.
+    endless = "def f(x):\n    while x < 0:\n        try:\n            time.sleep(10)\n        except BaseException:\n" \
+              "            pass\n    return x\n"
+    start = time.monotonic()
+    out = _run(["import time\n" + endless], fork, tasks=[_task("f", [1.0], budget=30.0)], total_timeout=3,
+               follow_ups=lambda outcomes: [_task("f", [-1.0])])
+    assert time.monotonic() - start < 3 + runner.GRACE + 5
+    assert _values(out.tasks["f"]) == [1.0] and "total time limit" in out.ladders["f"]["killed"]
+    # Large answers: the ladder's would fit in a submission's bytes, but not in what its scored calls left of them.
+    big = "import numpy as np\ndef f(x):\n    return np.zeros(100_000)\n"
+    size = len(json.dumps(wire.encode(np.zeros(100_000))))
+    scored, rungs = 5, 6
+    assert rungs * size < runner.MAX_RESULT_BYTES - rungs * size  # a line may have what is left after it
+    assert rungs * size > runner.MAX_RESULT_BYTES - (scored + rungs) * size
+    out = _run([big], fork, tasks=[_task("f", [1.0] * scored)], follow_ups=lambda outcomes: [_task("f", [1.0] * rungs)])
+    assert len(out.tasks["f"]["results"]) == scored
+    assert f"more than the {runner.MAX_RESULT_BYTES // 10**6} MB of results" in out.ladders["f"]["killed"]
+
+
+#: A function whose ladder call (x < 0) sends a message of its own on the result channel first.
+FORGING = """import json, os, sys
+_fd = json.loads(sys.argv[1])["result_fd"]
+def f(x):
+    if x < 0:
+        os.write(_fd, (json.dumps(FORGED) + "\\n").encode())
+    return x
+"""
+
+
+@pytest.mark.parametrize("forged", [{"ev": "wait"}, {"ev": "done"}, {"ev": "task_end", "name": "f", "results": []},
+                                    {"ev": "task", "name": "f", "budget": 1e9}],
+                         ids=["wait", "done", "end-of-the-scored-task", "start"])
+@pytest.mark.parametrize("fork", [True, False], ids=["fork", "process"])
+def test_a_message_forged_in_a_ladder_costs_that_ladder_only(fork, forged):
+    cells = [FORGING.replace("FORGED", repr(forged))]
+    out = _run(cells, fork, tasks=[_task("f", [1.0, 2.0])], follow_ups=lambda outcomes: [_task("f", [-1.0])])
+    assert _values(out.tasks["f"]) == [1.0, 2.0] and out.restarts == 0
+    assert "malformed or out-of-order message" in out.ladders["f"]["killed"], out.ladders
+    # The same message from a scored call costs that task: it is ended, or its forged end (no answers) is taken.
+    out = _run([cells[0].replace("x < 0", "x > 1")], fork, tasks=[_task("f", [1.0, 2.0])])
+    f = out.tasks["f"]
+    assert "malformed or out-of-order message" in f.get("killed", "") or f["results"] == [], f
+
+
+def _append_cell(path, source):
+    import nbformat
+
+    from camtheory.grading.notebook import notebook_text
+
+    nb = nbformat.read(path, as_version=4)
+    nb.cells.append(nbformat.v4.new_code_cell(source, id="appended"))
+    path.write_text(notebook_text(nb), encoding="utf-8")
+    return path
+
+
+def test_only_a_failed_task_asks_for_its_ladder_and_its_feedback_is_the_same_on_both_paths(tmp_path):
+    from camtheory.grading import Grader
+    from camtheory.grading.course import Course
+    from camtheory.grading.testing import plant_notebook, variant_notebook
+
+    function = "thin_lens_object_distance"
+    task = next(t for t in Course.find(ROOT).exercises()["ch1_pinhole"].tasks if t.function == function)
+    # Every call of the graded function prints a line: after the last cell, the child's own count of its calls.
+    counting = f"_graded = {function}\ndef {function}(*args):\n    print('called')\n    return _graded(*args)\n"
+    last = "print('the tasks follow')"
+    right = variant_notebook("ch1_pinhole", tmp_path / "right.ipynb", extra_cells=[counting, last],
+                             exercises_dir=ROOT / "exercises")
+    wrong = _append_cell(plant_notebook("ch1_pinhole", tmp_path / "wrong.ipynb", function,
+                                        task.misconceptions[0].plant_source(function) + "\n" + counting,
+                                        exercises_dir=ROOT / "exercises"), last)
+    rows = {}
+    for fork in (True, False):
+        grader = Grader(ROOT, fork_server=fork)
+        (prep,) = [p for p in grader.prepare(grader.exercises["ch1_pinhole"]) if p.task.function == function]
+        scored, ladder = sum(pc.scored for pc in prep.cases), sum(not pc.scored for pc in prep.cases)
+        assert scored and ladder
+        for name, path in (("right", right), ("wrong", wrong)):
+            row = rows[name, fork] = grader.grade(path, "ch1_pinhole")
+            printed = row.output.stdout_head
+            assert last[7:-2] in printed and row.output.stdout_bytes == len(printed.encode())
+            calls = printed.split(last[7:-2], 1)[1].count("called\n")
+            assert calls == (scored if name == "right" else scored + ladder), (name, fork, calls, scored, ladder)
+            graded = {t.task: t for t in row.tasks}[function]
+            assert graded.status == ("passed" if name == "right" else "failed"), graded.summary
+    failed = {t.task: t for t in rows["wrong", True].tasks}[function]
+    group = next(g for g in failed.groups if not g.passed)
+    assert group.simplest is not None and group.misconception.name == task.misconceptions[0].name
+    for name in ("right", "wrong"):
+        assert stable_view({"submissions": [rows[name, True]]}) == stable_view({"submissions": [rows[name, False]]})

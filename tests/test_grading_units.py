@@ -22,7 +22,7 @@ from camtheory.grading.sanitize import clean_text, csv_cell
 from camtheory.grading.spec import Case, Expected, Group, Misconception, Section, Task, compare_values, expected_for
 from camtheory.grading.symtext import SympyAnswer, SymbolicTextError, parse
 from camtheory.grading.testing import write_notebook
-from camtheory.grading.verify import Prepared, PreparedCase, fmt, judge
+from camtheory.grading.verify import Prepared, PreparedCase, fmt, judge, judge_scored, needs_ladder
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -427,18 +427,25 @@ def _ok(v):
     return {"ok": wire.encode(v), "warnings": []}
 
 
+def _answers(prep, results):
+    """The child's two task_end events for `results` (one per case, in the cases' order): scored, then ladder."""
+    scored = [r for pc, r in zip(prep.cases, results) if pc.scored]
+    ladder = [r for pc, r in zip(prep.cases, results) if not pc.scored]
+    return {"results": scored, "module": "__main__"}, {"results": ladder, "module": "__main__"}
+
+
 def test_groups_give_partial_credit_and_name_the_misconception():
     from camtheory.grading.diagnose import make_diagnose
 
     prep = _prep()
-    right = {"results": [_ok(2.0), _ok(4.0), _ok(1.0), {"error": {"type": "ValueError", "value_error": True}}],
-             "module": "__main__"}
+    raises = {"error": {"type": "ValueError", "value_error": True}}
+    right, _ = _answers(prep, [_ok(2.0), _ok(4.0), _ok(1.0), raises])
     assert judge(prep, right, None, {})["points"] == 1.5
-    no_check = dict(right, results=right["results"][:3] + [_ok(-2.0)])
-    out = judge(prep, no_check, None, {}, make_diagnose())
+    no_check, ladder = _answers(prep, [_ok(2.0), _ok(4.0), _ok(1.0), _ok(-2.0)])
+    out = judge(prep, no_check, None, {}, make_diagnose(), ladder=ladder)
     assert out["status"] == "partial" and out["points"] == 1
-    tripled = dict(right, results=[_ok(3.0), _ok(6.0), _ok(1.5), {"error": {"type": "ValueError", "value_error": True}}])
-    out = judge(prep, tripled, None, {}, make_diagnose("https://book.example/"))
+    tripled, ladder = _answers(prep, [_ok(3.0), _ok(6.0), _ok(1.5), raises])
+    out = judge(prep, tripled, None, {}, make_diagnose("https://book.example/"), ladder=ladder)
     numbers, bad = out["groups"]
     # The input check alone earns nothing: it counts once a value group passes (a raise-only body is no work).
     assert out["points"] == 0 and not numbers["passed"] and not bad["passed"]
@@ -448,10 +455,39 @@ def test_groups_give_partial_credit_and_name_the_misconception():
     assert numbers["simplest"]["call"] == "f(0.5)"
 
 
+def test_the_ladder_is_asked_for_only_when_a_scored_case_fails_and_only_feeds_the_feedback():
+    from camtheory.grading.diagnose import make_diagnose
+
+    prep = _prep()
+    raises = {"error": {"type": "ValueError", "value_error": True}}
+    right, _ = _answers(prep, [_ok(2.0), _ok(4.0), _ok(1.0), raises])
+    assert not needs_ladder(prep, judge_scored(prep, right))
+    tripled, ladder = _answers(prep, [_ok(3.0), _ok(6.0), _ok(1.5), raises])
+    judged = judge_scored(prep, tripled)
+    assert needs_ladder(prep, judged) and [pc.scored for pc, *_ in judged] == [True, True, True]
+    # A task without a ladder, or whose answers cannot be judged (missing, flagged), never asks for one.
+    scored_only = Prepared(task=prep.task, cases=tuple(pc for pc in prep.cases if pc.scored), payload={})
+    assert not needs_ladder(scored_only, judge_scored(scored_only, tripled))
+    assert judge_scored(prep, {"missing": True}) is None and judge_scored(prep, tripled, ["a rule"]) is None
+    # The judged cases are reused as they are; the ladder decides the simplest case, never the points.
+    with_ladder = judge(prep, tripled, None, {}, make_diagnose(), ladder=ladder, judged=judged)
+    assert with_ladder == judge(prep, tripled, None, {}, make_diagnose(), ladder=ladder)
+    numbers = with_ladder["groups"][0]
+    assert numbers["simplest"]["call"] == "f(0.5)" and numbers["misconception"]["name"] == "tripled"
+    # Without its ladder (not run, or the child ended in it) the group keeps its failure and misconception.
+    for missing in (None, {"killed": "the process crashed (SIGSEGV)", "timeout": False}):
+        out = judge(prep, tripled, None, {}, make_diagnose(), ladder=missing)
+        assert out["groups"][0]["simplest"] is None and out["groups"][0]["misconception"]["name"] == "tripled"
+        assert out["points"] == with_ladder["points"] and out["groups"][0]["failure"] == numbers["failure"]
+    # A ladder that answers wrongly where the scored cases were right changes nothing: it is not scored.
+    _, wrong_ladder = _answers(prep, [_ok(2.0), _ok(4.0), _ok(99.0), raises])
+    assert judge(prep, right, None, {}, make_diagnose(), ladder=wrong_ladder) == judge(prep, right, None, {})
+
+
 def test_a_stubbed_helper_is_named():
     prep = _prep()
     stub = {"error": {"type": "NotImplementedError", "not_implemented": True, "stub": "rotation_x"}}
-    out = judge(prep, {"results": [stub] * 4, "module": "__main__"}, None, {})
+    out = judge(prep, {"results": [stub] * 3, "module": "__main__"}, None, {})
     assert out["status"] == "not_implemented"
     assert out["summary"] == "f calls rotation_x, which is not implemented yet (it raises NotImplementedError)"
 
@@ -477,9 +513,8 @@ def _graded_row():
     from camtheory.grading.diagnose import make_diagnose
 
     prep = _prep()
-    raw = {"results": [_ok(3.0), _ok(6.0), _ok(1.5), {"error": {"type": "ValueError", "value_error": True}}],
-           "module": "__main__"}
-    t = judge(prep, raw, None, {}, make_diagnose())
+    raw, ladder = _answers(prep, [_ok(3.0), _ok(6.0), _ok(1.5), {"error": {"type": "ValueError", "value_error": True}}])
+    t = judge(prep, raw, None, {}, make_diagnose(), ladder=ladder)
     t["feedback"] = feedback.task_text(t)
     return {"submission": "sub/a<b>.ipynb", "student": "a", "exercise": "ex", "score": t["points"],
             "max_score": 1.5, "status": "graded", "reason": "", "tasks": [t], "notebook_errors": [], "flags": [],

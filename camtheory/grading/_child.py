@@ -20,7 +20,11 @@ cells and the inputs of every task) on stdin. The child
    the same in every run, then executes the code cells one by one, recording
    each cell's error and going on, as "Run all" in Jupyter would;
 3. calls each task's function on the inputs it was sent and writes the
-   outputs back, one JSON line per event, on the result pipe.
+   outputs back, one JSON line per event, on the result channel; then it
+   says that it waits, and reads from the same channel either one line of
+   further tasks (the parent sends the ladders of the tasks that failed:
+   simple inputs that make the feedback, run in the same namespace) or the
+   channel's end, after which it ends.
 
 It never sees the expected answers, and it decides nothing: the parent
 validates every event against its schema (:mod:`camtheory.grading.wire`),
@@ -116,7 +120,7 @@ class _Harness:
         import signal
 
         self.result_fd = result_fd
-        self.write, self.dumps = os.write, json.dumps
+        self.write, self.read, self.dumps, self.loads = os.write, os.read, json.dumps, json.loads
         self.setitimer, self.timer = signal.setitimer, signal.ITIMER_REAL
 
     def send(self, obj):
@@ -124,6 +128,19 @@ class _Harness:
         view = memoryview(data)
         while view:
             view = view[self.write(self.result_fd, view):]
+
+    def next_request(self):
+        """The parent's next request on the result channel (one JSON line), or None at the channel's end."""
+        data = b""
+        while not data.endswith(b"\n"):
+            try:
+                chunk = self.read(self.result_fd, 65536)
+            except OSError:
+                return None
+            if not chunk:
+                return None
+            data += chunk
+        return self.loads(data.decode("utf-8"))
 
     def run_with_limit(self, budget, fn, *args, **kwargs):
         self.setitimer(self.timer, max(budget, 1e-3))
@@ -249,11 +266,16 @@ def main():
         error = _run_cell(harness, cell, budget, namespace)
         harness.flush()
         harness.send({"ev": "cell_end", "index": cell["index"], "error": error})
-    for task in request["tasks"]:
-        harness.send({"ev": "task", "name": task["name"], "budget": float(task["budget"])})
-        out = _run_task(harness, task, namespace)
-        harness.flush()
-        harness.send(out)
+    tasks = request["tasks"]
+    while tasks is not None:
+        for task in tasks:
+            harness.send({"ev": "task", "name": task["name"], "budget": float(task["budget"])})
+            out = _run_task(harness, task, namespace)
+            harness.flush()
+            harness.send(out)
+        harness.send({"ev": "wait"})
+        more = harness.next_request()
+        tasks = more["tasks"] if more else None
     harness.flush()
     harness.send({"ev": "done"})
     # Skip interpreter shutdown: no atexit handler or __del__ of the submission runs.

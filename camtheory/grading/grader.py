@@ -128,6 +128,9 @@ def plan_task(exercise, task, seed):
 def prepare_task(exercise, plan, seed, submission):
     """The task's cases for one submission (each group's scored cases, then its ladder), with their answers.
 
+    The child is asked for the scored cases first and for the ladders only where one of them fails
+    (:func:`prepared_task`); the order here is the feedback's (a group's simplest case is its first that fails).
+
     The random cases are drawn from the course seed and `submission` (the
     student and the notebook's bytes): the same notebook of the same student
     gets the same cases in every run, a classmate or a changed notebook others.
@@ -155,6 +158,13 @@ def payload_of(task, cases, timeout):
         "budget": timeout,
         "cases": [pc.wire_call or _wire_call(pc.case) for pc in cases],
     }
+
+
+def prepared_task(task, cases, timeout):
+    """The :class:`Prepared` task: its scored cases asked for first, its ladder only when one of them fails."""
+    ladder = [pc for pc in cases if not pc.scored]
+    return Prepared(task=task, cases=tuple(cases), payload=payload_of(task, [pc for pc in cases if pc.scored], timeout),
+                    ladder=payload_of(task, ladder, timeout) if ladder else None)
 
 
 class Grader(pipeline.Checks):
@@ -243,7 +253,7 @@ class Grader(pipeline.Checks):
         prepared = []
         for plan in self.plans(exercise):
             cases = tuple(prepare_task(exercise, plan, self.seed, key))
-            prepared.append(Prepared(task=plan.task, cases=cases, payload=payload_of(plan.task, cases, self.timeout)))
+            prepared.append(prepared_task(plan.task, cases, self.timeout))
         return tuple(prepared)
 
     def decide_exercise(self, path, exercise=None, root=None):

@@ -16,7 +16,7 @@ and only its row says so.
 
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 from camtheory.grading.intake import IntakeError, read_submission
@@ -125,6 +125,8 @@ class Trip:
     exercise: object = None  # the Exercise decided
     prepared: tuple = ()
     outcome: object = None  # runner.Outcome
+    judged: dict = field(default_factory=dict)  # task -> its scored cases judged while its child waited
+    judging_left: float = None  # seconds of judging left after that (see verify.JUDGE_SECONDS)
 
 
 @dataclass(frozen=True)
@@ -192,8 +194,41 @@ def _run(checks, trip):
         packages=trip.exercise.packages,
         quota=checks.quota,
         fork_server=checks.fork_server,
+        follow_ups=lambda outcomes: _ladders(checks, trip, outcomes),
     )
-    _name_cells(trip.outcome, trip.sub.cells)
+    _name_cells(trip.outcome.cell_errors.values(), [*trip.outcome.tasks.values(), *trip.outcome.ladders.values()],
+                trip.sub.cells)
+
+
+def _ladders(checks, trip, outcomes):
+    """The ladders to run in the child that waits (of the tasks whose scored cases failed), judging those once.
+
+    Called by the runner when every task has its outcome. The scored cases
+    judged here are kept for the judge stage, and the time they took counts
+    against the submission's judging time (:data:`verify.JUDGE_SECONDS`).
+    """
+    from camtheory.grading import verify
+
+    if checks.diagnose is None:
+        return []
+    start = time.monotonic()
+    deadline = start + verify.JUDGE_SECONDS
+    _name_cells((), outcomes.values(), trip.sub.cells)  # as the judge stage would see them
+    more = []
+    for p in trip.prepared:
+        if p.ladder is None:
+            continue
+        name = p.task.function
+        try:
+            judged = verify.judge_scored(p, outcomes.get(name), trip.sub.flags.get(name), deadline=deadline)
+        except Exception:  # the judge stage meets it again, and its row says so
+            continue
+        if judged is not None:
+            trip.judged[name] = judged
+            if verify.needs_ladder(p, judged):
+                more.append(p.ladder)
+    trip.judging_left = verify.JUDGE_SECONDS - (time.monotonic() - start)
+    return more
 
 
 _WHERE = re.compile(r"^cell (\d+), line (\d+)$")
@@ -217,13 +252,16 @@ def _where(text, sources):
     return f"{cell_name(int(m.group(1)), sources[int(m.group(1))])}, line {m.group(2)}"
 
 
-def _name_cells(outcome, cells):
-    """Every ``where`` of the run's errors names its cell by number and first line (the parent has the sources)."""
+def _name_cells(cell_errors, tasks, cells):
+    """Every ``where`` of the run's errors names its cell by number and first line (the parent has the sources).
+
+    `cell_errors` and `tasks` (task_end events) are changed in place; a ``where`` already named stays as it is.
+    """
     sources = {c.index: c.source for c in cells}
-    for err in outcome.cell_errors.values():
+    for err in cell_errors:
         if isinstance(err, dict) and "where" in err:
             err["where"] = _where(err["where"], sources)
-    for raw in outcome.tasks.values():
+    for raw in tasks:
         results = raw.get("results") if isinstance(raw, dict) else None
         for result in results if isinstance(results, list) else ():
             err = result.get("error") if isinstance(result, dict) else None
@@ -235,9 +273,14 @@ def _judge(checks, trip):
     from camtheory.grading import verify
 
     outcome = trip.outcome
-    deadline = time.monotonic() + verify.JUDGE_SECONDS
-    tasks = [checks.scored(verify.judge(p, outcome.tasks.get(p.task.function), trip.sub.flags.get(p.task.function),
-                                        outcome.cell_errors, checks.diagnose, deadline)) for p in trip.prepared]
+    left = verify.JUDGE_SECONDS if trip.judging_left is None else trip.judging_left
+    deadline = time.monotonic() + left
+    tasks = []
+    for p in trip.prepared:
+        name = p.task.function
+        tasks.append(checks.scored(verify.judge(p, outcome.tasks.get(name), trip.sub.flags.get(name),
+                                                outcome.cell_errors, checks.diagnose, deadline,
+                                                ladder=outcome.ladders.get(name), judged=trip.judged.get(name))))
     trip.row.tasks = tasks
     trip.row.score = points(sum(t.points for t in tasks))
     trip.row.max_score = points(sum(t.max_points for t in tasks))

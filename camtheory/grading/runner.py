@@ -10,7 +10,12 @@ environment, locks itself down before it reads the request, and talks to the
 parent over pipes:
 
 * stdin carries the request (code cells and task inputs), then is closed;
-* a dedicated result pipe carries one JSON event per line back;
+* a dedicated result channel (a socket pair) carries one JSON event per line
+  back; when the child has run every task of its request it says so
+  (``wait``), and the parent answers on the same channel with one line of
+  further tasks (the ladders of the tasks that failed, see
+  :func:`run_submission`) or by closing its side, after which the child ends
+  (``done``);
 * stdout and stderr are drained continuously (until the child's end, after
   its last event too) and only their first bytes are kept, so megabytes of
   printing cost nothing but CPU time.
@@ -38,6 +43,7 @@ import os
 import selectors
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import sysconfig
@@ -93,7 +99,12 @@ CHILD_ENV = {
 #: The interpreter's flags for the child: no user site, no site, no bytecode written.
 CHILD_FLAGS = ("-s", "-S", "-B")
 #: What a zygote of the grading child imports before it forks: the modules of every grant, then the harness's own.
-PRELOAD = {"numpy": ("numpy",), "sympy": ("sympy", "sympy.parsing.sympy_parser")}
+#: Besides the packages, the modules they import lazily on first use, which every child would otherwise import
+#: again: numpy.random (the harness seeds it), and what sympy's core arithmetic loads inside its functions
+#: (Add.flatten the tensor module, relations the assumptions wrapper, exp and the trigonometric functions SetExpr).
+PRELOAD = {"numpy": ("numpy", "numpy.random"),
+           "sympy": ("sympy", "sympy.parsing.sympy_parser", "sympy.tensor.tensor", "sympy.assumptions.wrapper",
+                     "sympy.sets.setexpr")}
 HARNESS_MODULES = ("random", "signal", "time", "warnings", "ctypes", "resource", "platform", "struct", "types",
                    "base64")
 
@@ -175,6 +186,8 @@ class Outcome:
 
     cell_errors: dict = field(default_factory=dict)
     tasks: dict = field(default_factory=dict)
+    ladders: dict = field(default_factory=dict)  # task name -> the task_end of its follow-up (see run_submission)
+    elapsed: dict = field(default_factory=dict)  # task name -> seconds between its start and end, by our clock
     sandbox: dict = field(default_factory=dict)
     stdout: bytes = b""
     stderr: bytes = b""
@@ -196,12 +209,18 @@ class Budget:
 class _Run:
     plan: list  # (kind, key, budget, cases) of every cell and task, in the order the child runs them
     budget: Budget
+    follow_up: object = None  # follow_up(run) -> the tasks to send when the child waits for more ([]: none)
+    channel: object = None  # our end of the result channel
     events: list = field(default_factory=list)
+    waiting: bool = False  # the child has said "wait" and been answered: only "done" may follow now
+    outgoing: bytes = b""  # what we still have to write on the result channel (a follow-up request)
+    elapsed: dict = field(default_factory=dict)
     ready: bool = False
     cursor: int = 0  # the unit of the plan that runs or starts next
     current: tuple = ()  # ("cell", index) or ("task", name) while one is running
     last: tuple = ()  # the unit that ran last: blamed for a message sent between two units
     unit_deadline: float = 0.0
+    started: float = 0.0  # when the running unit started, by our clock
     done: bool = False
     killed: str = ""
     timed_out: bool = False
@@ -228,7 +247,7 @@ class _Run:
             kind, key, _, cases = self.plan[self.cursor]
             return ("end", kind, key, cases)
         if self.cursor == len(self.plan):
-            return ("done",)
+            return ("done",) if self.waiting else ("wait",)
         kind, key, _, _ = self.plan[self.cursor]
         return ("start", kind, key)
 
@@ -284,13 +303,16 @@ def grading_zygote(packages):
                           [sys.executable, *CHILD_FLAGS, "-c", _CHILD_SOURCE], CHILD_ENV, preload, sys_path)
 
 
-def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork):
+def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork, follow_up=None):
     """Start one child (forked from a zygote, or a process of its own), feed it `request`, collect its events."""
-    run = _Run(plan=_plan(request), budget=budget)
+    run = _Run(plan=_plan(request), budget=budget, follow_up=follow_up)
     workdir = tempfile.mkdtemp(prefix="camtheory-grade-")
     run.workdir, run.quota = workdir, quota
     sys_path, read_paths = _environment(packages)
-    r_fd, w_fd = os.pipe()
+    # Both ways on one channel: the child's events, and our answer when it waits for more tasks.
+    ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+    r_fd, w_fd = ours.fileno(), theirs.detach()
+    run.channel = ours
     config = {
         "result_fd": zygote.FIRST_EXTRA_FD if fork else w_fd,
         "sys_path": sys_path,
@@ -324,11 +346,11 @@ def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork):
             )
         os.close(w_fd)
         w_fd = -1
-        _talk(proc, r_fd, payload, run, budget)
+        _talk(proc, ours, payload, run, budget)
     finally:
         if w_fd >= 0:
             os.close(w_fd)
-        os.close(r_fd)
+        ours.close()
         if proc is not None:
             _kill(proc)
             try:
@@ -380,7 +402,8 @@ QUOTA_INTERVAL = 0.2
 DRAIN_TIMEOUT = 2.0
 
 
-def _talk(proc, r_fd, payload, run, budget):
+def _talk(proc, channel, payload, run, budget):
+    r_fd = channel.fileno()
     sel = selectors.DefaultSelector()
     for f in (proc.stdin, proc.stdout, proc.stderr):
         os.set_blocking(f.fileno(), False)
@@ -421,8 +444,19 @@ def _talk(proc, r_fd, payload, run, budget):
             timeout = min(budget.deadline, activity_deadline, drain_until or budget.deadline) - now
             if run.quota and run.watch_quota and not run.done:
                 timeout = min(timeout, QUOTA_INTERVAL)
-            for key, _ in sel.select(timeout=timeout):
+            for key, mask in sel.select(timeout=timeout):
                 name = key.data
+                if name == "result" and mask & selectors.EVENT_WRITE:
+                    try:
+                        run.outgoing = run.outgoing[os.write(r_fd, run.outgoing[:65536]):]
+                    except BlockingIOError:
+                        pass
+                    except OSError:
+                        run.outgoing = b""
+                    if not run.outgoing:
+                        sel.modify(r_fd, selectors.EVENT_READ, "result")
+                    if not mask & selectors.EVENT_READ:
+                        continue
                 if name == "stdin":
                     try:
                         n = os.write(proc.stdin.fileno(), view[:65536])
@@ -477,6 +511,8 @@ def _talk(proc, r_fd, payload, run, budget):
                         return
                     if new_deadline is not None:
                         activity_deadline = new_deadline
+                    if run.outgoing:
+                        sel.modify(r_fd, selectors.EVENT_READ | selectors.EVENT_WRITE, "result")
                     if run.done and drain_until is None:
                         drain_until = time.monotonic() + DRAIN_TIMEOUT
                         activity_deadline = drain_until + 1
@@ -491,6 +527,16 @@ def _talk(proc, r_fd, payload, run, budget):
                 return
     finally:
         sel.close()
+
+
+def _end_requests(channel):
+    """Tell the child that no more tasks come: our side of the channel is closed for writing."""
+    if channel is None:
+        return
+    try:
+        channel.shutdown(socket.SHUT_WR)
+    except OSError:
+        pass
 
 
 def _over_budget():
@@ -524,19 +570,37 @@ def _handle_event(line, run):
     if kind == "done":
         run.done = True
         return None
+    if kind == "wait":
+        more = run.follow_up(run) if run.follow_up is not None else []
+        if more:
+            run.plan += [("task", t["name"], float(t["budget"]), len(t["cases"])) for t in more]
+            run.outgoing = (json.dumps({"tasks": more}) + "\n").encode("utf-8")
+        else:
+            run.waiting = True
+            _end_requests(run.channel)
+        return now + HARNESS_SLACK
     unit, key, budget, _ = run.plan[run.cursor]
     run.events.append(ev)
     if kind == unit:
         run.current = run.last = (unit, key)
         run.unit_deadline = now + budget + GRACE
+        run.started = now
         return run.unit_deadline
     run.current = ()
     run.cursor += 1
+    if unit == "task":
+        run.elapsed[key] = now - run.started
     return min(now, run.unit_deadline) + HARNESS_SLACK
 
 
+def _ran_out(task_end):
+    """Whether a task's answers stopped at its time limit (the child's last answer says so)."""
+    results = task_end.get("results") if isinstance(task_end, dict) else None
+    return bool(results) and isinstance(results[-1], dict) and bool(results[-1].get("error", {}).get("timeout"))
+
+
 def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, sandbox=True, packages=("numpy",),
-                   quota=None, fork_server=None):
+                   quota=None, fork_server=None, follow_ups=None):
     """Run a submission's cells and tasks in child processes, restarting after fatal errors.
 
     Parameters
@@ -563,6 +627,15 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
         Fork each child from the zygote of its import grant (:mod:`camtheory.grading.forkserver`)
         rather than start a process of its own; by default where the platform
         has fork servers, unless ``CAMTHEORY_FORK_SERVER=0``.
+    follow_ups : callable, optional
+        ``follow_ups(outcomes)``, called once, when every task of `tasks` has
+        its outcome (``{name: its task_end event, or how it ended}``): the
+        tasks to run next, in the same child (its namespace as the cells left
+        it), each ``{"name", "function", "cases"}`` with the name of the task
+        it follows. Each runs within what that task left of its budget (by
+        this process's clock; none where it stopped at its time limit), and
+        the submission's time limit and result bytes cover them too; their
+        task_end events are ``Outcome.ladders``.
 
     Returns
     -------
@@ -577,16 +650,56 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
     budget = Budget(deadline=time.monotonic() + total_timeout)
     out = Outcome()
     pending = list(tasks)
-    skip = []
+    budgets = {t["name"]: float(t["budget"]) for t in tasks}
+    follows = {}  # the name of each follow-up task -> the name of the task it follows
+    asked = follow_ups is None
+
+    def record(name, outcome):
+        if name in follows:
+            out.ladders[follows[name]] = outcome
+        else:
+            out.tasks[name] = outcome
+
+    def follow_up(run):
+        """The follow-up tasks, asked for once every task has its outcome (a child waiting, or none left)."""
+        nonlocal asked
+        if asked:
+            return []
+        asked = True
+        if time.monotonic() >= budget.deadline:
+            return []
+        outcomes, elapsed = dict(out.tasks), dict(out.elapsed)
+        if run is not None:
+            outcomes.update((ev["name"], ev) for ev in run.events if ev["ev"] == "task_end")
+            elapsed.update(run.elapsed)
+        more = []
+        for t in follow_ups(outcomes):
+            left = budgets[t["name"]] - elapsed.get(t["name"], budgets[t["name"]])
+            if left <= 0 or _ran_out(outcomes.get(t["name"])):
+                out.ladders[t["name"]] = {"killed": "its checks used up its time limit", "timeout": True}
+                continue
+            name = f"{t['name']} (ladder)"  # no function's name has a space: it cannot be a task's
+            follows[name] = t["name"]
+            more.append({"name": name, "function": t["function"], "budget": left, "cases": t["cases"]})
+        pending.extend(more)  # what a restarted child runs, if this one dies in them
+        return more
+
     cell_list = [{"index": c.index, "source": c.source} for c in cells]
-    first = True
+    skip = []
+    runs = 0
     while True:
+        if runs and not pending:
+            follow_up(None)  # every task has its outcome, but no child waited to be asked (it ended in the last)
+            if not pending:
+                return out
         request = {"cells": cell_list, "skip_cells": skip, "cell_budget": cell_budget, "tasks": pending}
         run = _spawn_and_talk(request, budget=budget, limits=limits, sandbox=sandbox, packages=packages, quota=quota,
-                              fork=fork)
-        if first:
+                              fork=fork, follow_up=follow_up)
+        if runs == 0:
             out.stdout, out.stderr = bytes(run.stdout), bytes(run.stderr)
-            first = False
+        else:
+            out.restarts += 1
+        runs += 1
         out.stdout_bytes += run.stdout_bytes
         out.stderr_bytes += run.stderr_bytes
         for ev in run.events:
@@ -595,14 +708,19 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
             elif ev["ev"] == "cell_end" and ev.get("error") and ev["index"] not in out.cell_errors:
                 out.cell_errors[ev["index"]] = ev["error"]
             elif ev["ev"] == "task_end":
-                out.tasks[ev["name"]] = ev
-        pending = [t for t in pending if t["name"] not in out.tasks]
-        if run.done or not pending:
+                record(ev["name"], ev)
+        out.elapsed.update((k, v) for k, v in run.elapsed.items() if k not in follows)
+        pending[:] = [t for t in pending if t["name"] not in out.tasks and follows.get(t["name"]) not in out.ladders]
+        if not pending:
+            continue
+        if run.done:  # a child that said it was done has run every task it was given: nothing is left
+            for t in pending:
+                record(t["name"], {"killed": "the process ended without running it", "timeout": False})
             return out
         reason = _describe_end(run)
         if time.monotonic() >= budget.deadline:
             for t in pending:
-                out.tasks[t["name"]] = {"killed": "the submission used up its total time limit", "timeout": True}
+                record(t["name"], {"killed": "the submission used up its total time limit", "timeout": True})
             return out
         kind, key = run.current or run.last or (None, None)
         if kind == "cell":
@@ -610,13 +728,10 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
             out.cell_errors[key] = {"type": kind_of_end, "message": f"{reason}; the cell was skipped", "fatal": True}
             skip.append(key)
         elif kind == "task":  # also one whose (forged) end was taken: it is the one that ran
-            out.tasks[key] = {"killed": reason, "timeout": run.timed_out}
-            pending = [t for t in pending if t["name"] != key]
-            if not pending:
-                return out
+            record(key, {"killed": reason, "timeout": run.timed_out})
+            pending[:] = [t for t in pending if t["name"] != key]
         else:
             out.fatal = reason
             for t in pending:
-                out.tasks[t["name"]] = {"killed": reason, "timeout": run.timed_out}
+                record(t["name"], {"killed": reason, "timeout": run.timed_out})
             return out
-        out.restarts += 1

@@ -57,11 +57,17 @@ class PreparedCase:
 
 @dataclass(frozen=True)
 class Prepared:
-    """A task with its prepared cases and the request sent to the child."""
+    """A task with its prepared cases and the requests sent to the child.
+
+    ``payload`` asks for the scored cases, in order; ``ladder``, sent only
+    when one of them fails (:func:`needs_ladder`), for the ladder cases in
+    order (None: the task has no ladder).
+    """
 
     task: object
     cases: tuple
     payload: dict
+    ladder: dict = None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,55 +244,27 @@ def _cell_hint(cell_errors):
     return ""
 
 
-def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
-    """Turn the child's raw result for one task into its :class:`~camtheory.grading.row.TaskResult`.
-
-    Parameters
-    ----------
-    prep : Prepared
-    raw : dict or None
-        The child's ``task_end`` event for this task (or the runner's record of how it ended).
-    flags : list of str
-        Rules the intake analysis found broken (camtheory reference, forbidden names).
-    cell_errors : dict
-        Errors of the notebook's cells, by cell index.
-    diagnose : callable, optional
-        ``diagnose(prep, group_name, outcomes)`` -> (simplest, misconception) for a failed group.
-    deadline : float, optional
-        ``time.monotonic()`` after which no more case is judged (they fail, saying so) and no group
-        diagnosed: what a submission's answers cost to check here is bounded (see :data:`JUDGE_SECONDS`).
-    """
-    task = prep.task
-    name = task.function
-    out = _task_row(prep, flags)
-    if flags:
-        out["status"] = "flagged"
-        out["summary"] = f"{name} breaks a rule of the task, so it scores nothing: " + "; ".join(flags)
-        for g in out["groups"]:
-            g["status"] = "flagged"
-        return out
-    if raw is None:
-        return out
-    ended = None
+def _ended(name, raw, cell_errors):
+    """(status, summary) of a task whose run gave no answers to judge (killed, missing, the reference), or None."""
     if "killed" in raw:
-        ended = ("timeout" if raw.get("timeout") else "crashed", f"while running {name}: {raw['killed']}")
-    elif raw.get("missing"):
-        ended = ("missing", f"{name} is not defined in the notebook{_cell_hint(cell_errors)}")
-    elif "not_callable" in raw:
-        ended = ("missing", f"{name} should be a function, but it is {raw['not_callable']}")
-    elif str(raw.get("module", "")).split(".")[0] == "camtheory":
-        ended = ("flagged", f"{name} is the camtheory reference function itself; write it yourself with numpy")
-        out["flagged"] = True
-    if ended:
-        out["status"], out["summary"] = ended
-        for g in out["groups"]:
-            g["status"] = ended[0]
-        return out
+        return ("timeout" if raw.get("timeout") else "crashed", f"while running {name}: {raw['killed']}")
+    if raw.get("missing"):
+        return ("missing", f"{name} is not defined in the notebook{_cell_hint(cell_errors)}")
+    if "not_callable" in raw:
+        return ("missing", f"{name} should be a function, but it is {raw['not_callable']}")
+    if str(raw.get("module", "")).split(".")[0] == "camtheory":
+        return ("flagged", f"{name} is the camtheory reference function itself; write it yourself with numpy")
+    return None
 
+
+def _judged(task, cases, raw, deadline):
+    """(prepared case, outcome, status, detail or None where it passed, raw result) of each of `cases`, in order.
+
+    `raw` is the task_end event whose results answer `cases`, one by one.
+    """
     results = raw.get("results") if isinstance(raw.get("results"), list) else []
-    groups = {g["name"]: g for g in out["groups"]}
-    outcomes = []  # (prepared case, outcome, status, detail or None where it passed) in request order
-    for i, pc in enumerate(prep.cases):
+    out = []
+    for i, pc in enumerate(cases):
         if deadline is not None and time.monotonic() > deadline:
             outcome = ("unreadable", f"the grader stopped judging this submission's answers: checking them took "
                                      f"longer than {JUDGE_SECONDS:g} s")
@@ -299,9 +277,91 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
             status, detail = judge_case(task, pc.case, pc.expected, outcome, warned(results[i]), describe=False)
         if detail is not None:
             detail.hidden = pc.hidden
-        outcomes.append((pc, outcome, status, detail, results[i] if i < len(results) else None))
+        out.append((pc, outcome, status, detail, results[i] if i < len(results) else None))
+    return out
+
+
+def judge_scored(prep, raw, flags=None, cell_errors=None, deadline=None):
+    """The judged scored cases of a task (see :func:`judge`), or None where the task has no answers to judge.
+
+    What :func:`needs_ladder` decides on, and what :func:`judge` reuses (``judged``) rather than judge them twice.
+    """
+    if flags or not isinstance(raw, dict) or _ended(prep.task.function, raw, cell_errors or {}):
+        return None
+    return _judged(prep.task, [pc for pc in prep.cases if pc.scored], raw, deadline)
+
+
+def needs_ladder(prep, judged):
+    """Whether a task's ladder must run: it has one, and a scored case failed (`judged`: :func:`judge_scored`).
+
+    Only a failed group is diagnosed (its simplest failing case is a ladder case), and the diagnosis weighs the
+    answers to every case of the task, the ladders of its other groups too; a task whose groups all pass has no
+    use for its ladder.
+    """
+    return bool(judged) and any(status is not None for _, _, status, _, _ in judged) and \
+        any(not pc.scored for pc in prep.cases)
+
+
+def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None, ladder=None, judged=None):
+    """Turn the child's raw result for one task into its :class:`~camtheory.grading.row.TaskResult`.
+
+    Parameters
+    ----------
+    prep : Prepared
+    raw : dict or None
+        The child's ``task_end`` event for this task, answering its scored cases in order (or the
+        runner's record of how it ended).
+    flags : list of str
+        Rules the intake analysis found broken (camtheory reference, forbidden names).
+    cell_errors : dict
+        Errors of the notebook's cells, by cell index.
+    diagnose : callable, optional
+        ``diagnose(prep, group_name, outcomes)`` -> (simplest, misconception) for a failed group.
+    deadline : float, optional
+        ``time.monotonic()`` after which no more case is judged (they fail, saying so) and no group
+        diagnosed: what a submission's answers cost to check here is bounded (see :data:`JUDGE_SECONDS`).
+    ladder : dict, optional
+        The ``task_end`` event answering the task's ladder cases in order (run only when a scored case
+        failed, :func:`needs_ladder`); without it, or where it did not run to its end, the diagnosis
+        has only the scored cases.
+    judged : list, optional
+        :func:`judge_scored`'s answer for `raw`, when it was judged already.
+    """
+    task = prep.task
+    name = task.function
+    out = _task_row(prep, flags)
+    if flags:
+        out["status"] = "flagged"
+        out["summary"] = f"{name} breaks a rule of the task, so it scores nothing: " + "; ".join(flags)
+        for g in out["groups"]:
+            g["status"] = "flagged"
+        return out
+    if raw is None:
+        return out
+    ended = _ended(name, raw, cell_errors)
+    if ended:
+        out["status"], out["summary"] = ended
+        out["flagged"] = ended[0] == "flagged"
+        for g in out["groups"]:
+            g["status"] = ended[0]
+        return out
+
+    if judged is None:
+        judged = judge_scored(prep, raw, deadline=deadline)
+    steps = iter(judged)
+    rungs = None
+    if isinstance(ladder, dict) and not _ended(name, ladder, cell_errors):
+        rungs = iter(_judged(task, [pc for pc in prep.cases if not pc.scored], ladder, deadline))
+    groups = {g["name"]: g for g in out["groups"]}
+    outcomes = []  # (prepared case, outcome, status, detail or None where it passed, raw) in the cases' order
+    for pc in prep.cases:
         if not pc.scored:
+            if rungs is not None:
+                outcomes.append(next(rungs))
             continue
+        step = next(steps)
+        outcomes.append(step)
+        status, detail = step[2], step[3]
         g = groups[pc.group]
         g["cases_total"] += 1
         if status is None:
@@ -309,13 +369,11 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None):
         elif g["failure"] is None:
             g["failure"] = detail
             g["status"] = status
-    statuses = []
     for gname, g in groups.items():
         if g["cases_total"] and g["cases_passed"] == g["cases_total"]:
             g["passed"], g["points"], g["status"] = True, g["max_points"], "passed"
         elif diagnose is not None and g["failure"] is not None and (deadline is None or time.monotonic() < deadline):
             g["simplest"], g["misconception"] = diagnose(prep, gname, outcomes)
-        statuses.append(g["status"])
         out["cases_passed"] += g["cases_passed"]
     _no_credit_for_refusing_everything(prep, groups)
     out["points"] = points(sum(g["points"] for g in groups.values()))

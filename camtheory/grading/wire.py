@@ -356,15 +356,20 @@ def check_event(ev, expected):
     """Check event `ev` (from :func:`parse_event`) against what the grading process expects next.
 
     `expected` is ``("ready",)``, ``("start", kind, key)`` (the next cell or
-    task may start, or ``("done",)`` once every one has run) or ``("end",
-    kind, key, cases)``; an event that is not exactly the expected one, or
-    whose fields do not follow the schema, raises WireError.
+    task may start), ``("wait",)`` once every one has run (the child waits
+    for more tasks), ``("done",)`` once it has been told that none come, or
+    ``("end", kind, key, cases)``; an event that is not exactly the expected
+    one, or whose fields do not follow the schema, raises WireError.
     """
     kind = ev["ev"]
     if expected[0] == "ready":
         _need(kind == "ready", f"{kind} before ready")
         _only(ev, ("ev", "sandbox"), "ready")
         check_sandbox(ev.get("sandbox"))
+        return
+    if expected[0] == "wait":
+        _need(kind == "wait", f"{kind} after the last task")
+        _only(ev, ("ev",), "wait")
         return
     if expected[0] == "done":
         _need(kind == "done", f"{kind} after the last task")
