@@ -98,6 +98,24 @@ def test_decode_never_evaluates_sympy_text():
         wire.decode({"t": "sympy_in", "v": "Symbol('x')"})  # only the child builds sympy inputs
 
 
+def test_the_child_builds_every_sympy_input_of_the_hidden_tests_as_sympify_does():
+    sympy = pytest.importorskip("sympy")
+    from camtheory.grading import Grader
+
+    grader = Grader(Course.find(ROOT))
+    texts = [a.text for ex in grader.exercises.values() for p in grader.prepare(ex) for pc in p.cases
+             for a in (*pc.case.args, *pc.case.kwargs.values()) if type(a).__name__ == "SympyInput"]
+    assert len(texts) > 50
+    for text in texts:
+        built = wire.decode({"t": "sympy_in", "v": text}, sympy_inputs=True)
+        expected = sympy.sympify(text)
+        assert type(built) is type(expected) and sympy.srepr(built) == sympy.srepr(expected) == text
+    for bad in ("__import__('os')", "Symbol('x').__class__", "open('f')", "Add(**d)", "Integer(", "[x for x in y]",
+                "_sympify('x')"):
+        with pytest.raises(wire.WireError):
+            wire.decode({"t": "sympy_in", "v": bad}, sympy_inputs=True)
+
+
 # ---------------------------------------------------------------------------------------------
 # Symbolic answers are parsed as data in the grading process
 # ---------------------------------------------------------------------------------------------

@@ -49,6 +49,7 @@ def make_diagnose(book_url=""):
     """The ``diagnose(prep, group, outcomes)`` callable of :func:`camtheory.grading.verify.judge`."""
 
     def diagnose(prep, group, outcomes):
+        # outcomes: (prepared case, outcome, status, a callable giving its detail or None, raw) of each case
         task = prep.task
         simplest = None
         failing, everything = [], []
@@ -60,7 +61,7 @@ def make_diagnose(book_url=""):
                 continue
             failing.append((pc, outcome, raw))
             if not pc.scored and simplest is None:
-                simplest = detail
+                simplest = detail()
         k = misconception_of(task, failing, everything)
         found = describe_misconception(task.misconceptions[k], book_url) if k is not None else None
         return simplest, found

@@ -135,8 +135,11 @@ def describe_expected(exp):
 # ---------------------------------------------------------------------------------------------
 
 
-def decode_result(task, raw):
-    """The child's output of one case: ("ok", value) | ("error", info) | ("unreadable", why)."""
+def decode_result(task, raw, parsed=None):
+    """The child's output of one case: ("ok", value) | ("error", info) | ("unreadable", why).
+
+    `parsed` (a dict) keeps each sympy answer's parse by its text, for the other cases of the task.
+    """
     if not isinstance(raw, dict):
         return "unreadable", "the grader received no readable result"
     err = raw.get("error")
@@ -149,7 +152,11 @@ def decode_result(task, raw):
     except wire.WireError as exc:
         return "unreadable", f"it returned a value the grader cannot read ({exc})"
     if isinstance(got, wire.SympyText):
-        got = SympyAnswer(got.text)
+        if parsed is None:
+            return "ok", SympyAnswer(got.text)
+        if got.text not in parsed:
+            parsed[got.text] = SympyAnswer(got.text)  # read-only once made: one parse serves every case
+        got = parsed[got.text]
     return "ok", got
 
 
@@ -164,13 +171,17 @@ def judge_case(task, case, exp, outcome, warnings_seen=(), describe=True):
     status, fields = _verdict(task, case, exp, outcome, warnings_seen)
     if status is None and not describe:
         return None, None
+    return status, _detail(task, case, exp, outcome, fields)
+
+
+def _detail(task, case, exp, outcome, fields):
     detail = Detail(call=describe_call(task, case), note=case.note, expected=describe_expected(exp))
     kind, got = outcome
     if kind == "ok":
         detail["got"] = fmt(got)
     for key, value in fields.items():
         detail[key] = value
-    return status, detail
+    return detail
 
 
 def _verdict(task, case, exp, outcome, warnings_seen):
@@ -257,26 +268,41 @@ def _ended(name, raw, cell_errors):
     return None
 
 
-def _judged(task, cases, raw, deadline):
-    """(prepared case, outcome, status, detail or None where it passed, raw result) of each of `cases`, in order.
+class _Later:
+    """A failed case's detail, written when a feedback shows it (a group shows its first failure and ladder case)."""
 
-    `raw` is the task_end event whose results answer `cases`, one by one.
+    __slots__ = ("_fields", "_detail")
+
+    def __init__(self, task, pc, outcome, fields):
+        self._fields, self._detail = (task, pc, outcome, fields), None
+
+    def __call__(self):
+        if self._detail is None:
+            task, pc, outcome, fields = self._fields
+            self._detail = _detail(task, pc.case, pc.expected, outcome, fields)
+            self._detail.hidden = pc.hidden
+        return self._detail
+
+
+def _judged(task, cases, raw, deadline):
+    """(prepared case, outcome, status, its detail or None where it passed, raw result) of each of `cases`.
+
+    `raw` is the task_end event whose results answer `cases`, one by one. A
+    detail is a callable that writes it (:class:`_Later`): only a few are read.
     """
     results = raw.get("results") if isinstance(raw.get("results"), list) else []
-    out = []
+    out, parsed = [], {}
     for i, pc in enumerate(cases):
+        seen = ()
         if deadline is not None and time.monotonic() > deadline:
             outcome = ("unreadable", f"the grader stopped judging this submission's answers: checking them took "
                                      f"longer than {JUDGE_SECONDS:g} s")
-            status, detail = judge_case(task, pc.case, pc.expected, outcome)
         elif i >= len(results):
             outcome = ("unreadable", f"no result for this case (the task stopped after {len(results)} calls)")
-            status, detail = judge_case(task, pc.case, pc.expected, outcome)
         else:
-            outcome = decode_result(task, results[i])
-            status, detail = judge_case(task, pc.case, pc.expected, outcome, warned(results[i]), describe=False)
-        if detail is not None:
-            detail.hidden = pc.hidden
+            outcome, seen = decode_result(task, results[i], parsed), warned(results[i])
+        status, fields = _verdict(task, pc.case, pc.expected, outcome, seen)
+        detail = None if status is None else _Later(task, pc, outcome, fields)
         out.append((pc, outcome, status, detail, results[i] if i < len(results) else None))
     return out
 
@@ -353,7 +379,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None, ladder=No
     if isinstance(ladder, dict) and not _ended(name, ladder, cell_errors):
         rungs = iter(_judged(task, [pc for pc in prep.cases if not pc.scored], ladder, deadline))
     groups = {g["name"]: g for g in out["groups"]}
-    outcomes = []  # (prepared case, outcome, status, detail or None where it passed, raw) in the cases' order
+    outcomes = []  # (prepared case, outcome, status, its detail or None where it passed, raw) in the cases' order
     for pc in prep.cases:
         if not pc.scored:
             if rungs is not None:
@@ -367,7 +393,7 @@ def judge(prep, raw, flags, cell_errors, diagnose=None, deadline=None, ladder=No
         if status is None:
             g["cases_passed"] += 1
         elif g["failure"] is None:
-            g["failure"] = detail
+            g["failure"] = detail()
             g["status"] = status
     for gname, g in groups.items():
         if g["cases_total"] and g["cases_passed"] == g["cases_total"]:

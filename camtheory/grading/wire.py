@@ -64,7 +64,7 @@ def _encode_array(np, arr, scalar):
     }
 
 
-def _is_sympy(obj):
+def is_sympy(obj):
     module = getattr(type(obj), "__module__", "") or ""
     return isinstance(module, str) and module.split(".")[0] == "sympy"
 
@@ -90,7 +90,7 @@ def encode(obj, depth=0):
         return {"t": "str", "v": obj[:MAX_STR]}
     if type(obj).__name__ == "SympyInput" and isinstance(getattr(obj, "text", None), str):
         return {"t": "sympy_in", "v": obj.text}
-    if _is_sympy(obj):
+    if is_sympy(obj):
         return _encode_sympy(obj)
     if isinstance(obj, (int, float, complex, np.generic)) and not isinstance(obj, (str, bytes)):
         try:
@@ -124,6 +124,53 @@ def _encode_sympy(obj):
     if not isinstance(text, str) or len(text) > MAX_SYMPY_TEXT:
         return {"t": "toolarge", "shape": [len(text) if isinstance(text, str) else 0]}
     return {"t": "sympy", "v": text}
+
+
+def sympy_from_srepr(text):
+    """The sympy object whose ``srepr`` is `text` (a sympy input, in the child): its constructor calls, made.
+
+    What ``sympify`` of the text gives, a fifth of its cost (it tokenizes and transforms the text, then
+    evaluates it): the text is read with :mod:`ast`, and only calls of sympy's public names on literals,
+    lists and tuples of them are made.
+
+    Raises
+    ------
+    WireError
+        If the text is not such calls.
+    """
+    import ast
+
+    import sympy
+
+    def build(node):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+            return name(node.func.id)(*[build(a) for a in node.args],
+                                      **{kw.arg: build(kw.value) for kw in node.keywords if _keyword(kw)})
+        if isinstance(node, ast.Name):
+            return name(node.id)
+        if isinstance(node, ast.Constant):
+            return node.value
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            return -build(node.operand)
+        if isinstance(node, (ast.List, ast.Tuple)):
+            items = [build(e) for e in node.elts]
+            return items if isinstance(node, ast.List) else tuple(items)
+        raise WireError(f"not srepr text ({type(node).__name__})")
+
+    def name(text):
+        _need(not text.startswith("_") and hasattr(sympy, text), f"not a sympy name: {text[:40]!r}")
+        return getattr(sympy, text)
+
+    try:
+        tree = ast.parse(text, mode="eval")
+    except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
+        raise WireError(f"not srepr text ({type(exc).__name__})") from None
+    return build(tree.body)
+
+
+def _keyword(kw):
+    _need(kw.arg is not None, "not srepr text (**)")
+    return True
 
 
 class SympyText:
@@ -221,9 +268,7 @@ def decode(msg, depth=0, sympy_inputs=False):
         return SympyText(msg["v"])
     if tag == "sympy_in":
         _need(sympy_inputs and isinstance(msg.get("v"), str), "unexpected sympy input")
-        import sympy
-
-        return sympy.sympify(msg["v"])
+        return sympy_from_srepr(msg["v"])
     if tag == "object":
         _need(isinstance(msg.get("type"), str) and isinstance(msg.get("repr"), str), "bad object")
         return Opaque(msg["type"][:100], msg["repr"][:400])
