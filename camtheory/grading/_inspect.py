@@ -461,11 +461,28 @@ class _DeadCode(ast.NodeTransformer):
         return node
 
 
+def copy_tree(node):
+    """A copy of the syntax tree `node` (lists of nodes too): every node new, its constants shared (immutable).
+
+    What :func:`copy.deepcopy` makes of a tree from :func:`ast.parse`, at a fraction of its cost (deepcopy's
+    bookkeeping was most of a notebook's fingerprinting).
+    """
+    if isinstance(node, list):
+        return [copy_tree(n) for n in node]
+    if not isinstance(node, ast.AST):
+        return node
+    new = node.__class__()
+    for name, value in ast.iter_fields(node):
+        setattr(new, name, copy_tree(value))
+    for name in node._attributes:
+        if hasattr(node, name):
+            setattr(new, name, getattr(node, name))
+    return new
+
+
 def live(fn):
     """A copy of function `fn` without its dead code and decorators (see :class:`_DeadCode`)."""
-    import copy
-
-    fn = copy.deepcopy(fn)
+    fn = copy_tree(fn)
     read = {n.id for n in ast.walk(fn) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
     nested = [n for n in ast.walk(fn) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n is not fn]
     dead = {id(n) for n in nested if n.name not in read}

@@ -167,6 +167,23 @@ def prepared_task(task, cases, timeout):
                     ladder=payload_of(task, ladder, timeout) if ladder else None)
 
 
+def start_fork_servers(grants=(("numpy",),), fork_server=None):
+    """Start the intake zygote and one grading zygote per import grant in `grants`, unless they run.
+
+    Each imports in a process of its own: started before the hidden tests load
+    (``camtheory grade`` starts those every course needs), they use the core
+    that the grading process's own start leaves idle.
+    """
+    if not forkserver.enabled(fork_server):
+        return
+    from camtheory.grading.intake import intake_zygote
+    from camtheory.grading.runner import grading_zygote
+
+    intake_zygote().start()
+    for packages in grants:
+        grading_zygote(packages).start()
+
+
 class Grader(pipeline.Checks):
     """Grades notebooks of a course against its hidden tests.
 
@@ -272,14 +289,7 @@ class Grader(pipeline.Checks):
         They import numpy and sympy in the background while the grading
         process gets ready; without fork servers, nothing happens.
         """
-        if not forkserver.enabled(self.fork_server):
-            return
-        from camtheory.grading.intake import intake_zygote
-        from camtheory.grading.runner import grading_zygote
-
-        intake_zygote().start()
-        for packages in sorted({tuple(ex.packages) for ex in self.exercises.values()}):
-            grading_zygote(packages).start()
+        start_fork_servers(sorted({tuple(ex.packages) for ex in self.exercises.values()}), self.fork_server)
 
     def __getstate__(self):
         # Sent to Dask workers: everything but the lock.
