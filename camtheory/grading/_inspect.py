@@ -148,9 +148,24 @@ def _module_parts(name):
     return (name or "").split(".")
 
 
+#: id(tree) -> (tree, its nodes): the trees walked during one analysis (see _nodes).
+_WALKED = {}
+
+
+def _nodes(tree):
+    """Every node of `tree` in :func:`ast.walk`'s order, listed once per analysis: the rules read each statement
+    many times (once for every task that reaches it). Only for trees that nothing changes: the parsed cells and
+    the code parsed from their strings (a function's live copy is walked afresh).
+    """
+    hit = _WALKED.get(id(tree))
+    if hit is None or hit[0] is not tree:
+        hit = _WALKED[id(tree)] = (tree, list(ast.walk(tree)))
+    return hit[1]
+
+
 def _docstrings(node):
     out = set()
-    for sub in ast.walk(node):
+    for sub in _nodes(node):
         if isinstance(sub, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef, ast.Module)) and sub.body:
             if _is_docstring(sub.body[0]):
                 out.add(id(sub.body[0].value))
@@ -193,7 +208,7 @@ def fold_string(node):
 def code_strings(node):
     """(line, parsed code) of every ``exec``/``eval``/``compile`` call in `node` whose code is a constant string."""
     out = []
-    for sub in ast.walk(node):
+    for sub in _nodes(node):
         if (isinstance(sub, ast.Call) and sub.args and
                 (isinstance(sub.func, ast.Name) and sub.func.id in CODE_CALLS or
                  isinstance(sub.func, ast.Attribute) and sub.func.attr in CODE_CALLS)):
@@ -215,7 +230,7 @@ def _touches(node, forbidden, depth=0):
     constant string passed to exec, eval or compile.
     """
     docs = _docstrings(node)
-    for sub in ast.walk(node):
+    for sub in _nodes(node):
         if id(sub) in docs:
             continue
         line = getattr(sub, "lineno", 0)
@@ -253,7 +268,7 @@ def _touches(node, forbidden, depth=0):
 
 
 def _dynamic(node):
-    for sub in ast.walk(node):
+    for sub in _nodes(node):
         name = sub.id if isinstance(sub, ast.Name) else sub.attr if isinstance(sub, ast.Attribute) else None
         if name in DYNAMIC:
             return getattr(sub, "lineno", 0), f"uses {name}"
@@ -483,10 +498,11 @@ def copy_tree(node):
 def live(fn):
     """A copy of function `fn` without its dead code and decorators (see :class:`_DeadCode`)."""
     fn = copy_tree(fn)
-    read = {n.id for n in ast.walk(fn) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
-    nested = [n for n in ast.walk(fn) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n is not fn]
+    nodes = list(ast.walk(fn))  # ast.walk lists a node's children before it yields it: the same nodes as below
+    read = {n.id for n in nodes if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+    nested = [n for n in nodes if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n is not fn]
     dead = {id(n) for n in nested if n.name not in read}
-    for node in ast.walk(fn):
+    for node in nodes:
         for name in ("body", "orelse", "finalbody"):
             block = getattr(node, name, None)
             if isinstance(block, list) and not isinstance(node, ast.IfExp):
@@ -569,9 +585,12 @@ def fingerprint_source(source):
         tree = parse_python(source)
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return {}
-    statements = _statements([(0, tree)])
-    return {fn.name: sorted(function_prints(fn)) for _, stmt, _, _ in statements for fn in definitions(
-        ast.Module(body=[stmt], type_ignores=[]))}
+    try:
+        statements = _statements([(0, tree)])
+        return {fn.name: sorted(function_prints(fn)) for _, stmt, _, _ in statements for fn in definitions(
+            ast.Module(body=[stmt], type_ignores=[]))}
+    finally:
+        _WALKED.clear()
 
 
 def _fingerprints(statements, functions):
@@ -607,6 +626,13 @@ def _fingerprints(statements, functions):
 
 
 def inspect_bytes(data, tasks):
+    try:
+        return _inspect_bytes(data, tasks)
+    finally:
+        _WALKED.clear()
+
+
+def _inspect_bytes(data, tasks):
     claimed, cells = read_cells(data)
     trees = []
     for cell in cells:
