@@ -478,3 +478,23 @@ def test_only_a_failed_task_asks_for_its_ladder_and_its_feedback_is_the_same_on_
     assert group.simplest is not None and group.misconception.name == task.misconceptions[0].name
     for name in ("right", "wrong"):
         assert stable_view({"submissions": [rows[name, True]]}) == stable_view({"submissions": [rows[name, False]]})
+
+
+@pytest.mark.parametrize("exercise", ["ch1_pinhole", "ch5_affine", "ch7_invariants"])
+def test_a_forked_child_imports_nothing_of_numpy_or_sympy_that_its_zygote_could_have(tmp_path, exercise):
+    # What the packages import lazily on first use (numpy.random, sympy's units for simplify, ...) is preloaded:
+    # a solution's cells, the exercises' own use of numpy and sympy, import none of it again in each child.
+    from camtheory.grading import Grader
+    from camtheory.grading.testing import variant_notebook
+
+    grader = Grader(ROOT, fork_server=True)
+    packages = grader.exercises[exercise].packages
+    nb = variant_notebook(exercise, tmp_path / f"{exercise}.ipynb", exercises_dir=ROOT / "exercises")
+    from camtheory.grading.intake import read_submission
+
+    cells = [c.source for c in read_submission(nb, fork_server=True).cells]
+    first = "import sys as _sys\n_before = set(_sys.modules)"
+    last = ("print(sorted(m for m in set(_sys.modules) - _before\n"
+            "             if m.split('.')[0] in ('numpy', 'sympy', 'mpmath')))")
+    out = _run([first, *cells, last], fork=True, packages=packages)
+    assert out.stdout.decode().strip().splitlines()[-1] == "[]", out.stdout.decode()[-2000:]
