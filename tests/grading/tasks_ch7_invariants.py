@@ -1,5 +1,7 @@
 """Hidden tests of exercise 7: cross ratios, pencils, homographies, Chasles' theorem."""
 
+import functools
+
 import numpy as np
 import sympy as sp
 
@@ -516,6 +518,16 @@ def _symbols(names):
     return sp.symbols(names, real=True)
 
 
+def _srepr(X):
+    """``srepr`` of a point (a sympy matrix) or a symbol: the same few for every submission, each written once."""
+    return _srepr_of(sp.ImmutableMatrix(X) if isinstance(X, sp.MatrixBase) else X, type(X))
+
+
+@functools.lru_cache(maxsize=None)
+def _srepr_of(key, kind):
+    return sp.srepr(kind(key) if issubclass(kind, sp.MatrixBase) else key)
+
+
 def _numeric(M, values):
     return np.array([float(e) for e in M.xreplace({k: sp.Float(v, 30) for k, v in values.items()}).evalf(30)])
 
@@ -531,7 +543,7 @@ def _proof_case(P, pts, t, values, t_value, keeps_t, note, decoys, t_ref=None):
     P_eval = _numeric(P, {**values, t: t_value})
     P_ref = P_eval if t_ref is None else _numeric(P, {**values, t: t_ref})
     extra = {"P_ref": P_ref, "P0": _numeric(P, {**values, t: 0.0}), "abcd": tuple(evaluate[k] for k in "abcd")}
-    args = tuple(SympyInput(sp.srepr(X)) for X in (P, *pts)) + (SympyInput(sp.srepr(t)),)
+    args = tuple(SympyInput(_srepr(X)) for X in (P, *pts)) + (SympyInput(_srepr(t)),)
     return Case(args=args, evaluate=evaluate, ref_args=(P_eval, *nums, extra),
                 tags=("t stays" if keeps_t else "t cancels", t.name), note=note)
 
