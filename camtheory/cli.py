@@ -193,5 +193,26 @@ def main(argv=None):
         return 1
 
 
+def command(argv=None):
+    """The ``camtheory`` command: :func:`main`, then its exit without the interpreter's teardown.
+
+    When main returns, the command's work is done (its reports written and
+    closed). The exit handlers run (the fork servers stop, the temporary
+    folders go) and the output is flushed; what is skipped is the interpreter
+    taking its modules apart one by one, which after grading a class (numpy,
+    sympy and the hidden tests loaded) costs a fifth of a second of nothing.
+    """
+    import atexit
+
+    code = main(argv)
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code if isinstance(code, int) else 1)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    command()

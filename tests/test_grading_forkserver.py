@@ -16,6 +16,7 @@ import os
 import signal
 import threading
 import time
+import types
 from pathlib import Path
 
 import numpy as np
@@ -498,3 +499,90 @@ def test_a_forked_child_imports_nothing_of_numpy_or_sympy_that_its_zygote_could_
             "             if m.split('.')[0] in ('numpy', 'sympy', 'mpmath')))")
     out = _run([first, *cells, last], fork=True, packages=packages)
     assert out.stdout.decode().strip().splitlines()[-1] == "[]", out.stdout.decode()[-2000:]
+
+
+def _cmdline(proc):
+    try:
+        return (proc / "cmdline").read_bytes().decode("utf-8", "replace")
+    except OSError:
+        return ""
+
+
+def test_the_command_skips_the_interpreters_teardown_but_not_its_exit_handlers(tmp_path):
+    # `camtheory grade` ends with os._exit once its exit handlers have run: its status and output are the
+    # command's, its zygotes are stopped and the folders of their environments removed.
+    import subprocess
+    import sys
+
+    from camtheory.grading.testing import variant_notebook
+
+    folder = tmp_path / "class"
+    folder.mkdir()
+    variant_notebook("ch1_pinhole", folder / "ch1_pinhole.ipynb", exercises_dir=ROOT / "exercises")
+    variant_notebook("ch7_invariants", folder / "ch7_invariants.ipynb", variant="student",
+                     exercises_dir=ROOT / "exercises")
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    env = dict(os.environ, TMPDIR=str(tmp), XDG_CACHE_HOME=str(tmp_path / "cache"))
+    report = tmp_path / "grades.json"
+    command = [sys.executable, "-m", "camtheory.cli", "grade", str(folder), "--report", str(report),
+               "--course", str(ROOT), "--jobs", "2"]
+    done = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.strip().splitlines()[-1].startswith("graded 2 of 2 submission(s)")
+    rows = json.loads(report.read_text(encoding="utf-8"))["submissions"]
+    assert [r["status"] for r in rows] == ["graded", "graded"] and rows[0]["score"] == rows[0]["max_score"]
+    assert list(tmp.iterdir()) == []  # the zygotes' environments (link folders) and the children's folders
+    assert [p for p in Path("/proc").iterdir() if p.name.isdigit() and str(tmp) in _cmdline(p)] == []
+    # A refused command (after its zygotes were started) exits with its status, its zygotes stopped as well.
+    bad = subprocess.run([*command, "--task", "no_such_task"], env=env, capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "task must name a graded function, got no_such_task" in bad.stderr
+    assert list(tmp.iterdir()) == []
+    assert [p for p in Path("/proc").iterdir() if p.name.isdigit() and str(tmp) in _cmdline(p)] == []
+
+
+def test_several_jobs_take_the_costliest_exercises_submissions_first():
+    from camtheory.grading.executors import LongestFirst
+
+    # Items of three exercises, interleaved as a class's files are; "slow" takes ten times as long.
+    exercises = ["fast", "slow", "mid"] * 4 + [None]
+    order = LongestFirst(exercises)
+    taken = [order.take() for _ in range(4)]
+    assert taken == [0, 1, 2, 3]  # before anything is measured: the items' order
+    for i, seconds in zip(taken, (0.1, 1.0, 0.3, 0.1)):
+        order.done(i, seconds)
+    rest = []
+    while (i := order.take()) is not None:
+        rest.append(i)
+        order.done(i, {"fast": 0.1, "slow": 1.0, "mid": 0.3, None: 0.01}[exercises[i]])
+    # The undecided one has not been measured yet: it counts as the costliest. Then the costliest exercise
+    # first, and within an exercise its items in order.
+    assert rest == [12, 4, 7, 10, 5, 8, 11, 6, 9]
+    closed = LongestFirst(exercises)
+    closed.close()
+    assert closed.take() is None
+
+
+def test_several_jobs_give_every_row_once_in_its_place(tmp_path):
+    from camtheory.grading import executors
+
+    class Slow:
+        def __init__(self):
+            self.seen = []
+
+        def grade(self, path, exercise, **kwargs):
+            self.seen.append(path)
+            time.sleep(0.02 if exercise == "slow" else 0.001)
+            return types.SimpleNamespace(path=path, seconds=0.02 if exercise == "slow" else 0.001)
+
+    items = [{"path": f"p{i}", "exercise": "slow" if i % 3 == 0 else "fast"} for i in range(30)]
+    grader = Slow()
+    got = dict(executors.local(grader, items, jobs=3))
+    assert sorted(got) == list(range(30)) and all(got[i].path == f"p{i}" for i in range(30))
+    assert sorted(grader.seen) == sorted(f"p{i}" for i in range(30))
+    # A caller that stops early: the jobs finish what they have and take nothing more.
+    grader = Slow()
+    stream = executors.local(grader, items, jobs=2)
+    next(stream)
+    stream.close()
+    assert len(grader.seen) <= 3

@@ -26,9 +26,12 @@ empty), the grader is scattered again. Dask is imported only here, and only
 when a cluster is asked for.
 """
 
+import collections
+import math
+import queue
 import sys
 import tempfile
-from concurrent.futures import ThreadPoolExecutor, as_completed
+import threading
 from pathlib import Path
 
 from camtheory.grading.intake import IntakeError, open_regular
@@ -64,7 +67,12 @@ LOCAL_CLUSTER_CONFIG = {
 
 
 def local(grader, items, jobs=1):
-    """Grade ``items`` (dicts with path, exercise, student) in `jobs` threads; yield (index, row) as they finish."""
+    """Grade ``items`` (dicts with path, exercise, student) in `jobs` threads; yield (index, row) as they finish.
+
+    With more than one job, each job takes next the submission expected to take longest (see
+    :class:`LongestFirst`): a long one left for the end would keep the other jobs idle. One job grades
+    the items in their order. The rows are the same whatever the order.
+    """
     jobs = int(jobs)
     if jobs < 1:
         raise ValueError(f"jobs must be a positive integer, got {jobs}")
@@ -72,10 +80,81 @@ def local(grader, items, jobs=1):
         for i, item in enumerate(items):
             yield i, _grade(grader, item)
         return
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(_grade, grader, item): i for i, item in enumerate(items)}
-        for future in as_completed(futures):
-            yield futures[future], future.result()
+    order = LongestFirst([item["exercise"] for item in items])
+    finished = queue.Queue()
+
+    def work():
+        while (i := order.take()) is not None:
+            try:
+                row = _grade(grader, items[i])
+            except BaseException as exc:  # handed to the caller, as a future's result would be
+                finished.put((i, None, exc))
+                return
+            order.done(i, getattr(row, "seconds", 0.0))
+            finished.put((i, row, None))
+
+    threads = [threading.Thread(target=work, name=f"camtheory-grade-{k}", daemon=True)
+               for k in range(min(jobs, len(items)))]
+    for t in threads:
+        t.start()
+    try:
+        for _ in items:
+            i, row, exc = finished.get()
+            if exc is not None:
+                raise exc
+            yield i, row
+    finally:
+        order.close()  # a caller that stops early: the jobs finish the submission they have, and take no other
+        for t in threads:
+            t.join()
+
+
+class LongestFirst:
+    """The order a class is graded in by several jobs: the exercise whose submissions take longest first.
+
+    Each exercise's cost is the mean time of its submissions graded so far; an
+    exercise none of whose submissions has finished counts as the costliest, so
+    that each is measured early. Between exercises of equal cost, and within an
+    exercise, the items keep their order. A take costs one look at each exercise.
+
+    Parameters
+    ----------
+    exercises : list
+        The exercise of each item (None where none was decided).
+    """
+
+    def __init__(self, exercises):
+        self._exercises = list(exercises)
+        self._pending = {}
+        for i, ex in enumerate(self._exercises):
+            self._pending.setdefault(ex, collections.deque()).append(i)
+        self._seconds = {}  # exercise -> [seconds, submissions] of those finished
+        self._lock = threading.Lock()
+        self._closed = False
+
+    def _cost(self, ex):
+        seconds, n = self._seconds.get(ex, (0.0, 0))
+        return seconds / n if n else math.inf
+
+    def take(self):
+        """The index of the item to grade next, or None when none is left (or the order was closed)."""
+        with self._lock:
+            waiting = [ex for ex, q in self._pending.items() if q]
+            if self._closed or not waiting:
+                return None
+            ex = max(waiting, key=lambda e: (self._cost(e), -self._pending[e][0]))
+            return self._pending[ex].popleft()
+
+    def done(self, i, seconds):
+        """Item `i` was graded in `seconds`."""
+        with self._lock:
+            total = self._seconds.setdefault(self._exercises[i], [0.0, 0])
+            total[0] += float(seconds)
+            total[1] += 1
+
+    def close(self):
+        with self._lock:
+            self._closed = True
 
 
 def _grade(grader, item):
