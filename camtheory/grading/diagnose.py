@@ -2,9 +2,10 @@
 
 For a failed check group the grader looks at two things it already has:
 
-* the group's ladder of simple inputs (run with the other cases, never
-  scored): the first one that fails is the simplest failing case, shown
-  with at most four significant digits so that the student can redo it by hand;
+* the group's ladder of simple inputs (never scored, and run only for a task
+  one of whose scored cases failed, after them): the first one that fails is
+  the simplest failing case, shown with at most four significant digits so
+  that the student can redo it by hand;
 * the task's catalogue of misconceptions: each is a mutant of the reference
   whose answers the grader computed on every case. When the student's
   outputs agree with a mutant on every failing case of the group, the

@@ -25,8 +25,9 @@ Feedback is built from two more things a task may carry:
 
 * each group's *ladder* (``Group.simple``): a few simple inputs (identity
   rotation, quarter turns, integer points, f = 1), simplest first. They are
-  run with the others but never scored; when the group fails, the simplest
-  ladder case that still fails is shown, so the student can redo it by hand.
+  never scored, and run (in the same child, after the scored cases) only when
+  a scored case of the task fails; then the simplest ladder case that still
+  fails is shown, so the student can redo it by hand.
 * the task's catalogue of :class:`Misconception` s, each a *mutant* of the
   reference (R transposed, Euler factors reversed, degrees for radians ...).
   When the student's outputs agree with a mutant on every failing case, the

@@ -1,7 +1,5 @@
 """Hidden tests of exercise 7: cross ratios, pencils, homographies, Chasles' theorem."""
 
-import functools
-
 import numpy as np
 import sympy as sp
 
@@ -518,14 +516,16 @@ def _symbols(names):
     return sp.symbols(names, real=True)
 
 
+#: The srepr text of each point (keyed by its immutable copy and its type) and symbol written so far.
+_SREPR = {}
+
+
 def _srepr(X):
     """``srepr`` of a point (a sympy matrix) or a symbol: the same few for every submission, each written once."""
-    return _srepr_of(sp.ImmutableMatrix(X) if isinstance(X, sp.MatrixBase) else X, type(X))
-
-
-@functools.lru_cache(maxsize=None)
-def _srepr_of(key, kind):
-    return sp.srepr(kind(key) if issubclass(kind, sp.MatrixBase) else key)
+    key = (sp.ImmutableMatrix(X) if isinstance(X, sp.MatrixBase) else X, type(X))
+    if key not in _SREPR:
+        _SREPR[key] = sp.srepr(X)
+    return _SREPR[key]
 
 
 def _numeric(M, values):
