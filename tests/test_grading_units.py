@@ -98,6 +98,21 @@ def test_decode_never_evaluates_sympy_text():
         wire.decode({"t": "sympy_in", "v": "Symbol('x')"})  # only the child builds sympy inputs
 
 
+def test_an_answer_of_the_very_objects_of_the_previous_one_reuses_its_encoding():
+    sympy = pytest.importorskip("sympy")
+    x, y = sympy.symbols("x y")
+    encode = wire.Encoder()
+    first = encode(sympy.Matrix([[x * y, x + 1]]))
+    again = encode(sympy.Matrix([[x * y, x + 1]]))  # a new matrix of the same (cached) entries
+    assert again is first and first == wire.encode(sympy.Matrix([[x * y, x + 1]]))
+    other = encode(sympy.Matrix([[x * y, x + 2]]))
+    assert other is not first and wire.decode(other).text == sympy.srepr(sympy.Matrix([[x * y, x + 2]]))
+    assert wire.decode(encode(sympy.ImmutableMatrix([[x * y, x + 2]]))).text.startswith("ImmutableDenseMatrix")
+    arr = np.arange(3.0)
+    assert encode(arr) is not encode(arr)  # only sympy answers are remembered
+    assert encode(x + y) is encode(x + y)
+
+
 def test_the_child_builds_every_sympy_input_of_the_hidden_tests_as_sympify_does():
     sympy = pytest.importorskip("sympy")
     from camtheory.grading import Grader

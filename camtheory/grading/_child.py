@@ -205,29 +205,6 @@ def _run_cell(harness, cell, budget, namespace):
     return None
 
 
-def _identity(value):
-    """What makes a sympy answer the same objects as another (its entries, for a matrix), or None."""
-    if not wire.is_sympy(value):
-        return None
-    if hasattr(value, "shape") and hasattr(value, "__iter__"):
-        return (type(value), tuple(value.shape), tuple(id(e) for e in value))
-    return (type(value), id(value))
-
-
-def _encode(value, last):
-    """The answer's wire encoding; a sympy answer made of the very objects of the previous one reuses its text.
-
-    A symbolic function called on each case often returns the same expression (sympy keeps the objects it
-    made), and its ``srepr`` costs more than the call.
-    """
-    key = _identity(value)
-    if key is not None and key == last[0] and last[1] is not None:
-        return last[1][1]
-    encoded = wire.encode(value)
-    last[0], last[1] = key, (value, encoded)  # the value is kept: the ids in the key stay its own
-    return encoded
-
-
 def _run_task(harness, task, namespace):
     """Call the task's function on each of its cases; the task_end event with every output encoded."""
     import time
@@ -244,7 +221,7 @@ def _run_task(harness, task, namespace):
     module = getattr(fn, "__module__", None)
     out["module"] = module[:200] if isinstance(module, str) else wire.safe_repr(module, 200)
     deadline = time.monotonic() + float(task["budget"])
-    last = [None, None]  # the previous answer's identity and encoding
+    encode = wire.Encoder()  # one per task: it may reuse the task's previous answer
     for case in task["cases"]:
         args = wire.decode(case["args"], sympy_inputs=True)
         kwargs = wire.decode(case["kwargs"], sympy_inputs=True)
@@ -258,7 +235,7 @@ def _run_task(harness, task, namespace):
             start = time.monotonic()
             try:
                 value = harness.run_with_limit(left, fn, *args, **kwargs)
-                res = {"ok": harness.run_with_limit(max(deadline - time.monotonic(), 0.5), _encode, value, last)}
+                res = {"ok": harness.run_with_limit(max(deadline - time.monotonic(), 0.5), encode, value)}
             except BaseException as exc:
                 res = {"error": _describe_exception(exc)}
             res["seconds"] = time.monotonic() - start

@@ -117,6 +117,33 @@ def encode(obj, depth=0):
     return {"t": "object", "type": type(obj).__name__[:100], "repr": safe_repr(obj)}
 
 
+class Encoder:
+    """:func:`encode`, remembering the previous answer: one made of the very same sympy objects reuses its text.
+
+    A symbolic function called on each case of a task often returns the same expression (sympy keeps the
+    objects it made, a matrix's entries too), and its ``srepr`` costs more than the call.
+    """
+
+    def __init__(self):
+        self._last = (None, None, None)  # the previous answer's identity, the answer itself, its encoding
+
+    def __call__(self, value):
+        key = self._identity(value)
+        if key is not None and key == self._last[0]:
+            return self._last[2]
+        encoded = encode(value)
+        self._last = (key, value, encoded)  # the answer is kept: the ids in its key stay its own
+        return encoded
+
+    @staticmethod
+    def _identity(value):
+        if not is_sympy(value):
+            return None
+        if hasattr(value, "shape"):  # a matrix or an array: iterable entry by entry
+            return (type(value), tuple(value.shape), tuple(id(e) for e in value))
+        return (type(value), id(value))
+
+
 def _encode_sympy(obj):
     import sympy
 
