@@ -2,9 +2,10 @@
 
 For a failed check group the grader looks at two things it already has:
 
-* the group's ladder of simple inputs (run with the other cases, never
-  scored): the first one that fails is the simplest failing case, shown
-  with at most four significant digits so that the student can redo it by hand;
+* the group's ladder of simple inputs (never scored, and run only for a task
+  one of whose scored cases failed, after them): the first one that fails is
+  the simplest failing case, shown with at most four significant digits so
+  that the student can redo it by hand;
 * the task's catalogue of misconceptions: each is a mutant of the reference
   whose answers the grader computed on every case. When the student's
   outputs agree with a mutant on every failing case of the group, the
@@ -49,6 +50,7 @@ def make_diagnose(book_url=""):
     """The ``diagnose(prep, group, outcomes)`` callable of :func:`camtheory.grading.verify.judge`."""
 
     def diagnose(prep, group, outcomes):
+        # outcomes: (prepared case, outcome, status, a callable giving its detail or None, raw) of each case
         task = prep.task
         simplest = None
         failing, everything = [], []
@@ -60,7 +62,7 @@ def make_diagnose(book_url=""):
                 continue
             failing.append((pc, outcome, raw))
             if not pc.scored and simplest is None:
-                simplest = detail
+                simplest = detail()
         k = misconception_of(task, failing, everything)
         found = describe_misconception(task.misconceptions[k], book_url) if k is not None else None
         return simplest, found

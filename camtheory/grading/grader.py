@@ -128,6 +128,9 @@ def plan_task(exercise, task, seed):
 def prepare_task(exercise, plan, seed, submission):
     """The task's cases for one submission (each group's scored cases, then its ladder), with their answers.
 
+    The child is asked for the scored cases first and for the ladders only where one of them fails
+    (:func:`prepared_task`); the order here is the feedback's (a group's simplest case is its first that fails).
+
     The random cases are drawn from the course seed and `submission` (the
     student and the notebook's bytes): the same notebook of the same student
     gets the same cases in every run, a classmate or a changed notebook others.
@@ -155,6 +158,30 @@ def payload_of(task, cases, timeout):
         "budget": timeout,
         "cases": [pc.wire_call or _wire_call(pc.case) for pc in cases],
     }
+
+
+def prepared_task(task, cases, timeout):
+    """The :class:`Prepared` task: its scored cases asked for first, its ladder only when one of them fails."""
+    ladder = [pc for pc in cases if not pc.scored]
+    return Prepared(task=task, cases=tuple(cases), payload=payload_of(task, [pc for pc in cases if pc.scored], timeout),
+                    ladder=payload_of(task, ladder, timeout) if ladder else None)
+
+
+def start_fork_servers(grants=(("numpy",),), fork_server=None):
+    """Start the intake zygote and one grading zygote per import grant in `grants`, unless they run.
+
+    Each imports in a process of its own: started before the hidden tests load
+    (``camtheory grade`` starts those every course needs), they use the core
+    that the grading process's own start leaves idle.
+    """
+    if not forkserver.enabled(fork_server):
+        return
+    from camtheory.grading.intake import intake_zygote
+    from camtheory.grading.runner import grading_zygote
+
+    intake_zygote().start()
+    for packages in grants:
+        grading_zygote(packages).start()
 
 
 class Grader(pipeline.Checks):
@@ -243,7 +270,7 @@ class Grader(pipeline.Checks):
         prepared = []
         for plan in self.plans(exercise):
             cases = tuple(prepare_task(exercise, plan, self.seed, key))
-            prepared.append(Prepared(task=plan.task, cases=cases, payload=payload_of(plan.task, cases, self.timeout)))
+            prepared.append(prepared_task(plan.task, cases, self.timeout))
         return tuple(prepared)
 
     def decide_exercise(self, path, exercise=None, root=None):
@@ -262,14 +289,7 @@ class Grader(pipeline.Checks):
         They import numpy and sympy in the background while the grading
         process gets ready; without fork servers, nothing happens.
         """
-        if not forkserver.enabled(self.fork_server):
-            return
-        from camtheory.grading.intake import intake_zygote
-        from camtheory.grading.runner import grading_zygote
-
-        intake_zygote().start()
-        for packages in sorted({tuple(ex.packages) for ex in self.exercises.values()}):
-            grading_zygote(packages).start()
+        start_fork_servers(sorted({tuple(ex.packages) for ex in self.exercises.values()}), self.fork_server)
 
     def __getstate__(self):
         # Sent to Dask workers: everything but the lock.

@@ -64,7 +64,7 @@ def _encode_array(np, arr, scalar):
     }
 
 
-def _is_sympy(obj):
+def is_sympy(obj):
     module = getattr(type(obj), "__module__", "") or ""
     return isinstance(module, str) and module.split(".")[0] == "sympy"
 
@@ -90,7 +90,7 @@ def encode(obj, depth=0):
         return {"t": "str", "v": obj[:MAX_STR]}
     if type(obj).__name__ == "SympyInput" and isinstance(getattr(obj, "text", None), str):
         return {"t": "sympy_in", "v": obj.text}
-    if _is_sympy(obj):
+    if is_sympy(obj):
         return _encode_sympy(obj)
     if isinstance(obj, (int, float, complex, np.generic)) and not isinstance(obj, (str, bytes)):
         try:
@@ -117,6 +117,33 @@ def encode(obj, depth=0):
     return {"t": "object", "type": type(obj).__name__[:100], "repr": safe_repr(obj)}
 
 
+class Encoder:
+    """:func:`encode`, remembering the previous answer: one made of the very same sympy objects reuses its text.
+
+    A symbolic function called on each case of a task often returns the same expression (sympy keeps the
+    objects it made, a matrix's entries too), and its ``srepr`` costs more than the call.
+    """
+
+    def __init__(self):
+        self._last = (None, None, None)  # the previous answer's identity, the answer itself, its encoding
+
+    def __call__(self, value):
+        key = self._identity(value)
+        if key is not None and key == self._last[0]:
+            return self._last[2]
+        encoded = encode(value)
+        self._last = (key, value, encoded)  # the answer is kept: the ids in its key stay its own
+        return encoded
+
+    @staticmethod
+    def _identity(value):
+        if not is_sympy(value):
+            return None
+        if hasattr(value, "shape"):  # a matrix or an array: iterable entry by entry
+            return (type(value), tuple(value.shape), tuple(id(e) for e in value))
+        return (type(value), id(value))
+
+
 def _encode_sympy(obj):
     import sympy
 
@@ -124,6 +151,53 @@ def _encode_sympy(obj):
     if not isinstance(text, str) or len(text) > MAX_SYMPY_TEXT:
         return {"t": "toolarge", "shape": [len(text) if isinstance(text, str) else 0]}
     return {"t": "sympy", "v": text}
+
+
+def sympy_from_srepr(text):
+    """The sympy object whose ``srepr`` is `text` (a sympy input, in the child): its constructor calls, made.
+
+    What ``sympify`` of the text gives, a fifth of its cost (it tokenizes and transforms the text, then
+    evaluates it): the text is read with :mod:`ast`, and only calls of sympy's public names on literals,
+    lists and tuples of them are made.
+
+    Raises
+    ------
+    WireError
+        If the text is not such calls.
+    """
+    import ast
+
+    import sympy
+
+    def build(node):
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
+            return name(node.func.id)(*[build(a) for a in node.args],
+                                      **{kw.arg: build(kw.value) for kw in node.keywords if _keyword(kw)})
+        if isinstance(node, ast.Name):
+            return name(node.id)
+        if isinstance(node, ast.Constant):
+            return node.value
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            return -build(node.operand)
+        if isinstance(node, (ast.List, ast.Tuple)):
+            items = [build(e) for e in node.elts]
+            return items if isinstance(node, ast.List) else tuple(items)
+        raise WireError(f"not srepr text ({type(node).__name__})")
+
+    def name(text):
+        _need(not text.startswith("_") and hasattr(sympy, text), f"not a sympy name: {text[:40]!r}")
+        return getattr(sympy, text)
+
+    try:
+        tree = ast.parse(text, mode="eval")
+    except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
+        raise WireError(f"not srepr text ({type(exc).__name__})") from None
+    return build(tree.body)
+
+
+def _keyword(kw):
+    _need(kw.arg is not None, "not srepr text (**)")
+    return True
 
 
 class SympyText:
@@ -221,9 +295,7 @@ def decode(msg, depth=0, sympy_inputs=False):
         return SympyText(msg["v"])
     if tag == "sympy_in":
         _need(sympy_inputs and isinstance(msg.get("v"), str), "unexpected sympy input")
-        import sympy
-
-        return sympy.sympify(msg["v"])
+        return sympy_from_srepr(msg["v"])
     if tag == "object":
         _need(isinstance(msg.get("type"), str) and isinstance(msg.get("repr"), str), "bad object")
         return Opaque(msg["type"][:100], msg["repr"][:400])
@@ -356,15 +428,20 @@ def check_event(ev, expected):
     """Check event `ev` (from :func:`parse_event`) against what the grading process expects next.
 
     `expected` is ``("ready",)``, ``("start", kind, key)`` (the next cell or
-    task may start, or ``("done",)`` once every one has run) or ``("end",
-    kind, key, cases)``; an event that is not exactly the expected one, or
-    whose fields do not follow the schema, raises WireError.
+    task may start), ``("wait",)`` once every one has run (the child waits
+    for more tasks), ``("done",)`` once it has been told that none come, or
+    ``("end", kind, key, cases)``; an event that is not exactly the expected
+    one, or whose fields do not follow the schema, raises WireError.
     """
     kind = ev["ev"]
     if expected[0] == "ready":
         _need(kind == "ready", f"{kind} before ready")
         _only(ev, ("ev", "sandbox"), "ready")
         check_sandbox(ev.get("sandbox"))
+        return
+    if expected[0] == "wait":
+        _need(kind == "wait", f"{kind} after the last task")
+        _only(ev, ("ev",), "wait")
         return
     if expected[0] == "done":
         _need(kind == "done", f"{kind} after the last task")
