@@ -113,6 +113,20 @@ def test_an_answer_of_the_very_objects_of_the_previous_one_reuses_its_encoding()
     assert encode(x + y) is encode(x + y)
 
 
+def test_a_matrix_changed_in_place_is_encoded_afresh():
+    sympy = pytest.importorskip("sympy")
+    x, y = sympy.symbols("x y")
+    encode, M = wire.Encoder(), sympy.Matrix([[x * y, x + 1]])
+    encode(M)
+    # The key is the entries' ids: the encoder keeps those entries alive, so that an entry made after one of them
+    # is dropped from the matrix cannot take its id and pass for it.
+    entries = encode._last[1]
+    assert len(entries) == 2 and entries[0] is M[0, 0] and entries[1] is M[0, 1]
+    for k in range(20):
+        M[0, 0] = x * y + k
+        assert wire.decode(encode(M)).text == sympy.srepr(M)
+
+
 def test_the_child_builds_every_sympy_input_of_the_hidden_tests_as_sympify_does():
     sympy = pytest.importorskip("sympy")
     from camtheory.grading import Grader

@@ -128,20 +128,24 @@ class Encoder:
         self._last = (None, None, None)  # the previous answer's identity, the answer itself, its encoding
 
     def __call__(self, value):
-        key = self._identity(value)
+        key, objects = self._identity(value)
         if key is not None and key == self._last[0]:
             return self._last[2]
         encoded = encode(value)
-        self._last = (key, value, encoded)  # the answer is kept: the ids in its key stay its own
+        # The objects whose ids make the key are kept alive, so that no later object can take one of their
+        # ids: a mutable matrix changed in place keeps its identity but not its entries.
+        self._last = (key, objects, encoded)
         return encoded
 
     @staticmethod
     def _identity(value):
+        """``(key, objects)``: the key of the sympy objects an answer is made of, and those objects; (None, None)."""
         if not is_sympy(value):
-            return None
+            return None, None
         if hasattr(value, "shape"):  # a matrix or an array: iterable entry by entry
-            return (type(value), tuple(value.shape), tuple(id(e) for e in value))
-        return (type(value), id(value))
+            entries = tuple(value)
+            return (type(value), tuple(value.shape), tuple(id(e) for e in entries)), entries
+        return (type(value), id(value)), value
 
 
 def _encode_sympy(obj):
