@@ -300,9 +300,9 @@ def as_unit_vectors(v, name, length):
     size 1e-300 or 1e300 normalise without underflow or overflow.
     """
     v = as_array(v, name, (length,))
-    if v.ndim == 1:  # one vector: its length as a number (hypot neither underflows nor overflows)
+    if v.ndim == 1:  # one vector: its length as a number, where it has every bit (the batch's range below)
         n = math.hypot(*v.tolist())
-        if 0 < n < math.inf:
+        if 1e-140 < n < 1e140:
             return v / n
     n2 = np.einsum("...i,...i->...", v, v)
     if v.size and 1e-280 < n2.min() and n2.max() < 1e280:  # the squares neither underflow nor overflow

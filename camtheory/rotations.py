@@ -36,7 +36,7 @@ import warnings
 
 import numpy as np
 
-from camtheory._numeric import norm, scalar_or_array
+from camtheory._numeric import norm, scalar_or_array, unit_size
 from camtheory._validate import (
     as_array,
     as_float_array,
@@ -480,6 +480,9 @@ def _axis_angle(q):
     # atan2 of the vector norm and q0 >= 0 is accurate at both ends, unlike acos(q0).
     theta = 2.0 * np.arctan2(n, q[..., 0])
     turn = n > 0  # not the identity, whose axis is (1, 0, 0) by convention
+    if np.any(turn & (n < 1e-290)):  # parts so small that |v| lost bits: scaled up exactly (by 2^k) first
+        v = unit_size(v, axis=-1)
+        n = norm(v)
     axis = np.where(turn[..., None], v / np.where(turn, n, 1.0)[..., None], [1.0, 0.0, 0.0]) + 0.0
     return axis, scalar_or_array(theta)
 

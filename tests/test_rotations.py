@@ -1068,13 +1068,13 @@ def test_unchecked_quaternion_products_are_the_same_formula():
 # -- one rotation: the checks' number paths ------------------------------------------------------
 
 
-@pytest.mark.parametrize("scale", [1e-300, 1e-150, 1.0, 1e150, 1e300, 1.7e308])
+@pytest.mark.parametrize("scale", [5e-324, 1e-320, 1e-300, 1e-150, 1.0, 1e150, 1e300, 1.7e308])
 def test_one_axis_normalises_as_a_batch_does(scale):
-    axis = np.array([0.2, -0.3, 0.9]) * scale
+    axis = np.array([0.2, -0.3, 0.9]) * scale if scale > 1e-300 else np.array([1.0, 1.0, 0.0]) * scale
     one = rot.axis_angle_to_matrix(axis, 0.7)
     batch = rot.axis_angle_to_matrix(axis[None], [0.7])[0]
     np.testing.assert_allclose(one, batch, rtol=0, atol=4e-16)
-    unit = np.array([0.2, -0.3, 0.9]) / np.linalg.norm([0.2, -0.3, 0.9])
+    unit = axis / scale / np.linalg.norm(axis / scale)  # subnormal axes: the direction their bits still hold
     np.testing.assert_allclose(one, Rotation.from_rotvec(0.7 * unit).as_matrix(), atol=1e-15)
 
 
@@ -1088,3 +1088,12 @@ def test_one_zero_axis_is_still_refused():
     for axis in ([0.0, 0.0, 0.0], np.zeros(3), [0.0, -0.0, 0.0]):
         with pytest.raises(ValueError, match="axis must be a nonzero vector of length 3, got the zero vector"):
             rot.axis_angle_to_matrix(axis, 0.3)
+
+
+@pytest.mark.parametrize("tiny", [5e-324, 1e-323, 3e-320, 1e-310, 1e-300])
+def test_axis_of_a_subnormal_turn_is_a_unit_vector(tiny):
+    # Found by hypothesis: |v| of parts 5e-324 rounds to 5e-324 itself, and the axis came out as (1, 1, 0).
+    R = np.array([[1.0, 0.0, 2 * tiny], [0.0, 1.0, -2 * tiny], [-2 * tiny, 2 * tiny, 1.0]])
+    for axis in (rot.matrix_to_axis_angle(R)[0], rot.matrix_to_axis_angle(np.stack([R, np.eye(3)]))[0][0]):
+        assert np.linalg.norm(axis) == pytest.approx(1.0, abs=1e-15)
+        np.testing.assert_allclose(axis, [1 / np.sqrt(2), 1 / np.sqrt(2), 0.0], atol=1e-15)
