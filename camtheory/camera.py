@@ -656,8 +656,8 @@ class Camera:
             of the size of the terms summed into it).
         """
         entry = _model(model, zbar, s, Xbar)
-        if X is None:
-            raise ValueError("X must be numeric (real numbers), got None")  # as for any other function
+        if X is None:  # _reference takes X as optional; here it is not: the shared check says so
+            as_points(X, "X")
         X, reference = self._reference(model, X, zbar, s, Xbar)
         P = self._object_matrix(entry, reference)
         return_mask = as_flag(return_mask, "return_mask")
