@@ -547,16 +547,16 @@ class Camera:
         return check_result(X @ self._R[2] + self._T[2], "X", "the depth r3 X + tz")
 
     # -- models -------------------------------------------------------------
-    def _reference(self, model, X, zbar, s, Xbar):
+    def _reference(self, model, X, zbar, s, Xbar, points=False):
         """The points X and the reference of the model's matrix, each checked here, once.
 
         The reference is the one given, or the one that follows from it or from
         X: along ``Xbar -> zbar -> s`` each follows from the next
         (:data:`_FOLLOWS`), and Xbar is by default the centroid of X.
-        Returns ``(X, reference)``: X None when not given, the reference None
-        for a model without one.
+        Returns ``(X, reference)``: X None when not given (refused if `points`,
+        the caller projects them), the reference None for a model without one.
         """
-        if X is not None:
+        if X is not None or points:
             X = as_points(X, "X", finite=False)  # NaN or infinity shows in the centroid or in eq. 9's bounds
         names = MODEL_TABLE[model].references
         if not names:
@@ -656,9 +656,7 @@ class Camera:
             of the size of the terms summed into it).
         """
         entry = _model(model, zbar, s, Xbar)
-        if X is None:  # _reference takes X as optional; here it is not: the shared check says so
-            as_points(X, "X")
-        X, reference = self._reference(model, X, zbar, s, Xbar)
+        X, reference = self._reference(model, X, zbar, s, Xbar, points=True)
         P = self._object_matrix(entry, reference)
         return_mask = as_flag(return_mask, "return_mask")
         # X is checked and P has rank 3 by construction: eq. 9 need not check them again.
