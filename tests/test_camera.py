@@ -337,6 +337,16 @@ def test_missing_reference_point_raises(model):
         CAM.projection_matrix(model, np.zeros((0, 3)))
 
 
+@pytest.mark.parametrize("model", MODELS)
+def test_project_refuses_missing_points_even_with_a_reference(model):
+    # projection_matrix takes X as optional; project does not, whatever reference is given
+    references = {"weak_perspective": {"zbar": 5.0}, "scaled_orthographic": {"s": 0.2},
+                  "paraperspective": {"Xbar": [0, 0, 0]}, "affine": {"Xbar": [0, 0, 0]}}
+    for kwargs in ({}, references.get(model, {})):
+        with pytest.raises(ValueError, match="X must be numeric \\(real numbers\\), got None"):
+            CAM.project(None, model, **kwargs)
+
+
 @pytest.mark.parametrize(
     "model, kwargs, match",
     [
