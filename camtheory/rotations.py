@@ -32,6 +32,7 @@ Every function accepts a single input or a batch with leading dimensions;
 batches broadcast against each other the way numpy does.
 """
 
+import math
 import warnings
 
 import numpy as np
@@ -75,6 +76,10 @@ __all__ = [
 #: angles still reproduce R to about this tolerance.
 GIMBAL_TOL = 1e-12
 
+#: Rotations per block of a batch formula (see :func:`_in_blocks`): its temporaries
+#: (8 bytes a rotation each) stay in the processor's cache.
+BLOCK = 2048
+
 #: Below this angle between two quaternions slerp falls back to normalised lerp
 #: (the two differ by O(angle**3), far below rounding).
 _SLERP_NLERP_ANGLE = 1e-6
@@ -108,18 +113,49 @@ def _parts(a, k=1):
     return a if a.ndim == k else np.ascontiguousarray(np.moveaxis(a, tuple(range(-k, 0)), tuple(range(k))))
 
 
-def _matrix(rows, shape):
+def _matrix(rows, shape, out=None):
     """The matrices, shape ``shape + (3, 3)`` (or (4, 4)), whose entry (i, j) is ``rows[i][j]``.
 
     The entries are numbers or arrays that broadcast to `shape`: a formula
     written as the matrix of the notes works for one rotation and for a batch.
+    With `out` (of that shape) the entries are written there.
     """
     if not shape:  # one matrix: its entries are numbers
-        return np.array(rows, dtype=float)
-    out = np.empty(tuple(shape) + (len(rows), len(rows[0])))
+        if out is None:
+            return np.array(rows, dtype=float)
+        out[...] = rows
+        return out
+    if out is None:
+        out = np.empty(tuple(shape) + (len(rows), len(rows[0])))
     for i, row in enumerate(rows):
         for j, entry in enumerate(row):
             out[..., i, j] = entry
+    return out
+
+
+def _in_blocks(formula, shape, trailing, vectors, angles):
+    """``formula(parts, angles, out)`` over the batch `shape`, :data:`BLOCK` rotations at a time.
+
+    `vectors` has shape (..., k) and `angles` shape (...), leading shapes that
+    broadcast to `shape`. `formula` gets a block's vectors as their k
+    components (``_parts``: numbers for one rotation, arrays over the block
+    otherwise) and its angles, and writes its result into `out`, shape
+    ``block + trailing``. Returns the results, shape ``shape + trailing``.
+    On a whole batch of 10,000 the formula's two dozen temporaries took fresh
+    pages from the system on every call (about 350 page faults, two thirds of
+    its time); blocks reuse the same few, in the processor's cache. One
+    rotation or a small batch is one call.
+    """
+    out = np.empty(shape + trailing)
+    n = math.prod(shape)
+    if n <= BLOCK:
+        formula(_parts(vectors), angles, out)
+        return out
+    vectors = np.broadcast_to(vectors, shape + vectors.shape[-1:]).reshape(n, -1)
+    angles = np.broadcast_to(angles, shape).reshape(n)
+    rows = out.reshape((n,) + trailing)  # a view: out is new and contiguous
+    for a in range(0, n, BLOCK):
+        formula(_parts(vectors[a:a + BLOCK]), angles[a:a + BLOCK], rows[a:a + BLOCK])
     return out
 
 
@@ -318,15 +354,19 @@ def axis_angle_to_matrix(axis, theta):
     w = as_unit_vectors(axis, "axis", 3)
     theta = _angle(theta, "theta")
     shape = _broadcast(axis=w.shape[:-1], theta=theta.shape)
-    wx, wy, wz = _parts(w)
-    s2, c2 = np.sin(theta / 2), np.cos(theta / 2)  # the half angle
-    k = 2 * s2 * s2  # 1 - cos(theta)
-    c, s = 1 - k, 2 * s2 * c2  # cos(theta), sin(theta)
-    kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
-    sx, sy, sz = s * wx, s * wy, s * wz  # sin(theta) w
-    return _matrix([[c + kx * wx, kx * wy - sz, kx * wz + sy],
-                    [kx * wy + sz, c + ky * wy, ky * wz - sx],
-                    [kx * wz - sy, ky * wz + sx, c + kz * wz]], shape)
+
+    def rodrigues(w, theta, out):  # eq. rodrigues, for one rotation or a block of them, written into out
+        wx, wy, wz = w
+        s2, c2 = np.sin(theta / 2), np.cos(theta / 2)  # the half angle
+        k = 2 * s2 * s2  # 1 - cos(theta)
+        c, s = 1 - k, 2 * s2 * c2  # cos(theta), sin(theta)
+        kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
+        sx, sy, sz = s * wx, s * wy, s * wz  # sin(theta) w
+        return _matrix([[c + kx * wx, kx * wy - sz, kx * wz + sy],
+                        [kx * wy + sz, c + ky * wy, ky * wz - sx],
+                        [kx * wz - sy, ky * wz + sx, c + kz * wz]], out.shape[:-2], out)
+
+    return _in_blocks(rodrigues, shape, (3, 3), w, theta)
 
 
 def matrix_to_axis_angle(R):

@@ -746,6 +746,25 @@ def test_axis_angle_to_matrix_blocks_broadcasts_and_tiny_axes_match_scipy():
         rot.axis_angle_to_matrix([[1, 0, 0], [0, 0, 0], [0, 1, 0]], 0.5)
 
 
+@pytest.mark.parametrize("n", [rot.BLOCK - 1, rot.BLOCK, rot.BLOCK + 1, 3 * rot.BLOCK + 7])
+def test_axis_angle_to_matrix_in_blocks_is_the_formula_rotation_by_rotation(n):
+    # Blocks cut the flattened batch: every rotation, broadcast or not, equals the formula on it alone.
+    rng = np.random.default_rng(n)
+    axis, theta = rng.normal(size=(n, 3)), rng.uniform(-7, 7, size=n)
+    picks = [0, n // 2, rot.BLOCK - 1, n - 1] + ([rot.BLOCK] if n > rot.BLOCK else [])
+    one_axis_many_angles = rot.axis_angle_to_matrix(axis[0], theta)
+    many_axes_one_angle = rot.axis_angle_to_matrix(axis, theta[0])
+    grid = rot.axis_angle_to_matrix(axis[:, None], np.stack([theta, -theta], axis=1))  # (n, 1, 3) x (n, 2)
+    assert one_axis_many_angles.shape == many_axes_one_angle.shape == (n, 3, 3) and grid.shape == (n, 2, 3, 3)
+    for i in picks:  # a batch of one normalises its axis as the whole batch does, bit for bit
+        one = slice(i, i + 1)
+        np.testing.assert_array_equal(one_axis_many_angles[one], rot.axis_angle_to_matrix(axis[0], theta[one]))
+        np.testing.assert_array_equal(many_axes_one_angle[one], rot.axis_angle_to_matrix(axis[one], theta[0]))
+        np.testing.assert_array_equal(grid[one, 1], rot.axis_angle_to_matrix(axis[one], -theta[one]))
+    np.testing.assert_allclose(one_axis_many_angles, Rotation.from_rotvec(
+        np.outer(theta, axis[0] / np.linalg.norm(axis[0]))).as_matrix(), atol=1e-14)
+
+
 def test_matrix_to_quaternion_across_blocks_with_half_turns():
     # A batch longer than two blocks, with exact half turns (q0 == 0, sign from the first nonzero
     # component) and -0.0 entries placed in the second and last blocks, given as a strided view.
