@@ -224,13 +224,14 @@ def test_the_zygote_is_single_threaded_unsandboxed_and_holds_no_course_data(monk
     grader = Grader(ROOT, fork_server=True)
     row = grader.grade(path)
     assert row.status == "graded" and row.score == row.max_score
-    assert len(sent) == 2  # the intake child and the grading child
+    assert len(sent) == 1  # one fork per submission: its grading child reads the notebook too
     sandbox_keys = {"result_fd", "sys_path", "read_paths", "write_paths", "limits", "quota", "blocked_modules",
-                    "landlock", "seccomp", "private_tmpfs", "die_with_parent"}
-    intake_keys = {"max_bytes", "tasks", "limits"}
+                    "landlock", "seccomp", "private_tmpfs", "die_with_parent", "intake"}
     for message in sent:
         assert set(message) == {"argv", "cwd", "env", "fds"}
-        assert set(json.loads(message["argv"])) in (sandbox_keys, intake_keys)
+        config = json.loads(message["argv"])
+        assert set(config) == sandbox_keys
+        assert set(config["intake"]) == {"fd", "max_bytes", "tasks", "memory", "cpu"}  # the rules: no answer
         text = json.dumps(message)
         assert marker not in text and str(grader.seed) not in text.replace(" ", "")
     # Each zygote is one thread, without a seccomp filter of its own (its children add theirs).

@@ -158,17 +158,23 @@ def test_only_the_sandbox_sets_resource_limits():
     assert users == {"sandbox.py"}
 
 
-def test_the_child_is_its_wire_format_its_sandbox_its_fork_server_and_its_main():
-    from camtheory.grading import _child, intake, runner, sandbox, wire, zygote
+def test_the_child_is_its_wire_format_its_sandbox_its_fork_server_its_reader_and_its_main():
+    from camtheory.grading import _child, _inspect, intake, runner, sandbox, wire, zygote
 
-    program = sandbox.child_program(_child, [wire, sandbox, zygote])
+    program = sandbox.child_program(_child, [wire, sandbox, zygote, _inspect])
     assert runner._CHILD_SOURCE == program and intake._INSPECT_SOURCE.startswith(program[:40])
     assert "def main():" in program and "def lock_down(" in program and "def decode(" in program
     assert "def serve(" in program and program.rstrip().endswith("zygote.run(main)")
-    # The wire format, the sandbox and the fork server need nothing of camtheory: the child has no path to it.
-    for module in (wire, sandbox, zygote):
-        imported = {n.names[0].name.split(".")[0] for n in ast.walk(ast.parse(Path(module.__file__).read_text()))
-                    if isinstance(n, (ast.Import, ast.ImportFrom)) and not getattr(n, "level", 0)}
+    assert "def read_in_child(" in program  # the fork path's grading child reads its notebook itself
+    # The wire format, the sandbox, the fork server and the reader need nothing of camtheory: the child has no
+    # path to it.
+    for module in (wire, sandbox, zygote, _inspect):
+        tree = ast.parse(Path(module.__file__).read_text())
+        # What the grading process imports instead, when it loads the module itself (an ImportError's fallback).
+        fallback = {id(n) for h in ast.walk(tree) if isinstance(h, ast.ExceptHandler) for n in ast.walk(h)}
+        imported = {(n.module if isinstance(n, ast.ImportFrom) else n.names[0].name).split(".")[0]
+                    for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
+                    and not getattr(n, "level", 0) and id(n) not in fallback}
         assert "camtheory" not in imported, module.__name__
     assert len(Path(_child.__file__).read_text().splitlines()) < 300
 

@@ -2,11 +2,13 @@
 
 This file is the main program of the child process. The parent passes it
 with ``python -s -S -B -c`` (so the child needs no path into the
-repository), after its two libraries, :mod:`~camtheory.grading.wire` (the
-wire format) and :mod:`~camtheory.grading.sandbox` (the lock-down), loaded
-from their text (:func:`camtheory.grading.sandbox.child_program`); a JSON
-configuration comes as ``sys.argv[1]`` and the request (the notebook's code
-cells and the inputs of every task) on stdin. The child
+repository), after its libraries (:mod:`~camtheory.grading.wire`, the wire
+format; :mod:`~camtheory.grading.sandbox`, the lock-down; the fork server;
+:mod:`~camtheory.grading._inspect`, the notebook's reader) loaded from their
+text (:func:`camtheory.grading.sandbox.child_program`); a JSON configuration
+comes as ``sys.argv[1]`` and the request (the notebook's code cells and the
+inputs of every task) on stdin. On the fork path the child first reads the
+notebook itself, once locked down (the intake's answer is its first event). The child
 
 1. gives itself a private, size-limited working folder (a tmpfs in a mount
    namespace of its own: the disk quota of the submission), imports numpy,
@@ -39,11 +41,13 @@ import os
 import sys
 
 try:  # in the child: loaded by the program's first lines (sandbox.child_program)
+    import camtheory_child__inspect as reader
     import camtheory_child_sandbox as sandbox
     import camtheory_child_wire as wire
     import camtheory_child_zygote as zygote
 except ImportError:  # imported in the grading process (tests, documentation)
     from camtheory.grading import zygote
+    from camtheory.grading import _inspect as reader
     from camtheory.grading import sandbox, wire
 
 #: Exit status of a child that finished its request normally.
@@ -157,8 +161,8 @@ class _Harness:
                 pass
 
 
-def _start(config):
-    """Quota, imports, the request, the lock-down: everything before the submission's first line runs."""
+def _start(config, harness):
+    """Quota, imports, the lock-down, the notebook (fork path), the request: all before the submission runs."""
     quota = config.get("quota") or {}
     tmpfs = False
     if quota and config.get("private_tmpfs", True):
@@ -169,8 +173,11 @@ def _start(config):
     import random
     import signal
 
+    base = sandbox.address_space()  # read before Landlock closes /proc
     held = sandbox.lock_down(config)
     held["quota"] = "tmpfs" if tmpfs else "watchdog"
+    if "intake" in config:  # the fork path: this child reads its notebook itself, then waits for the request
+        harness.send({"ev": "intake", **reader.read_in_child(config["intake"], base)})
     # The submission is read only now, with every restriction in force.
     request = json.loads(sys.stdin.buffer.read().decode("utf-8"))
     devnull = os.open(os.devnull, os.O_RDONLY)
@@ -255,7 +262,7 @@ def _run_task(harness, task, namespace):
 def main():
     config = json.loads(sys.argv[1])
     harness = _Harness(int(config["result_fd"]))
-    request, held = _start(config)
+    request, held = _start(config, harness)
     harness.send({"ev": "ready", "sandbox": held})
     namespace = {"__name__": "__main__", "__builtins__": __builtins__}
     skip = set(request.get("skip_cells", []))

@@ -28,6 +28,7 @@ The module is also imported by the grading process, for :func:`fingerprint_sourc
 import ast
 import hashlib
 import json
+import os
 import re
 import symtable
 import sys
@@ -666,27 +667,61 @@ def _inspect_bytes(data, tasks):
     }
 
 
+def read_notebook(fd, max_bytes, tasks):
+    """The answer, ``{"ok": ...}`` or ``{"error": ...}``, for the notebook open on the descriptor `fd`.
+
+    Reads at most `max_bytes` (one more says it is too large) and parses it
+    with a deep recursion limit (put back afterwards): the caller has set the
+    limits the reading runs under.
+    """
+    depth = sys.getrecursionlimit()
+    sys.setrecursionlimit(20000)
+    try:
+        with open(fd, "rb", closefd=False) as fh:
+            data = fh.read(max_bytes + 1)
+        if len(data) > max_bytes:
+            return {"error": f"the notebook is larger than the limit of {max_bytes} bytes"}
+        try:
+            return {"ok": inspect_bytes(data, tasks)}
+        except NotNotebook as exc:
+            return {"error": str(exc)}
+        except (RecursionError, MemoryError) as exc:
+            return {"error": f"the notebook is too complex to analyse ({type(exc).__name__})"}
+    finally:
+        sys.setrecursionlimit(depth)
+
+
+#: The answer when the limits of reading could not be set: without them, nothing is read.
+UNLIMITED = "the grader could not limit its reading of the notebook"
+
+
+def read_in_child(settings, address_space):
+    """In the grading child (the fork path): the answer for its notebook, read under the intake's own limits.
+
+    `settings` is ``{"fd", "max_bytes", "tasks", "memory", "cpu"}``: the
+    notebook's descriptor (closed here), and the address space (beyond the
+    `address_space` bytes the child had before it read anything) and CPU
+    seconds the reading may take, as an intake child of its own would have.
+    Nothing of the submission has run yet: the answer is this program's own.
+    """
+    try:
+        with sandbox.reading_limits(settings["memory"], settings["cpu"], address_space) as held:
+            if not held:
+                return {"error": UNLIMITED}
+            return read_notebook(settings["fd"], int(settings["max_bytes"]), settings["tasks"])
+    finally:
+        os.close(settings["fd"])
+
+
 def main():
     config = json.loads(sys.argv[1])
     # Set before the first byte of the submission is read; without them, nothing is read.
     limits = config.get("limits", {})
     held = sandbox.set_limits(limits)
     if sorted(held) != sorted(limits):
-        sys.stdout.write(json.dumps({"error": f"the grader could not limit its reading of the notebook "
-                                              f"(limits held: {held})"}))
+        sys.stdout.write(json.dumps({"error": f"{UNLIMITED} (limits held: {held})"}))
         return
-    sys.setrecursionlimit(20000)
-    limit = int(config["max_bytes"])
-    data = sys.stdin.buffer.read(limit + 1)
-    if len(data) > limit:
-        out = {"error": f"the notebook is larger than the limit of {limit} bytes"}
-    else:
-        try:
-            out = {"ok": inspect_bytes(data, config["tasks"])}
-        except NotNotebook as exc:
-            out = {"error": str(exc)}
-        except (RecursionError, MemoryError) as exc:
-            out = {"error": f"the notebook is too complex to analyse ({type(exc).__name__})"}
+    out = read_notebook(0, int(config["max_bytes"]), config["tasks"])
     sys.stdout.write(json.dumps(out))
     sys.stdout.flush()
 

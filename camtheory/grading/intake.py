@@ -3,12 +3,17 @@
 The grading process never reads a submission's bytes itself. It opens the
 path without following a symbolic link and without blocking (a FIFO or a
 device cannot stall it), checks that what it opened is a regular file no
-larger than the limit, and passes the open file as standard input to the
-intake child (:mod:`camtheory.grading._inspect`, forked from the intake
-zygote or started afresh: see :mod:`camtheory.grading.forkserver`), which
-parses the notebook and analyses its code under a memory, CPU and
-wall-clock limit. Whatever the file holds, intake costs at most those
-limits.
+larger than the limit, and passes the open file to a child that parses the
+notebook and analyses its code (:mod:`camtheory.grading._inspect`) under a
+memory, CPU and wall-clock limit: whatever the file holds, intake costs at
+most those limits. That child is the intake child (:func:`read_submission`:
+forked from the intake zygote, or started afresh on the
+process-per-submission path), or, on the fork path when the file's name
+already decides the exercise, the submission's own grading child, which
+reads the notebook once it is locked down and before anything of it runs
+(:func:`camtheory.grading.runner.start_reading`): one fork per submission.
+Both give the same :class:`Submission`, or the same :class:`IntakeError`
+(:func:`submission_of`).
 """
 
 import json
@@ -137,7 +142,7 @@ def _forked_intake(config, fd):
                 break
             out += chunk
             if len(out) > MAX_INTAKE_OUTPUT:
-                break
+                return None, bytes(out)  # too large, whatever it does next (killed below), as the process path says
         return proc.wait(timeout=max(0.0, deadline - time.monotonic())), bytes(out)
     finally:
         proc.kill()
@@ -174,15 +179,35 @@ def read_submission(path, tasks=(), max_bytes=MAX_NOTEBOOK_BYTES, fork_server=No
                                   stdin=fd, capture_output=True, timeout=INTAKE_WALL, env=INTAKE_ENV)
             returncode, stdout = proc.returncode, proc.stdout
     except subprocess.TimeoutExpired:
-        raise IntakeError(f"reading the notebook took longer than {INTAKE_WALL:g} s (too complex to analyse)") from None
+        raise too_slow() from None
     finally:
         os.close(fd)
-    # None: a forked child whose zygote ended first (its status is unknown; its output still tells).
-    if returncode not in (0, None) or len(stdout) > MAX_INTAKE_OUTPUT:
+    return submission_of(path, st, returncode, stdout)
+
+
+def too_slow():
+    """The IntakeError of a notebook whose reading took longer than ``INTAKE_WALL`` seconds."""
+    return IntakeError(f"reading the notebook took longer than {INTAKE_WALL:g} s (too complex to analyse)")
+
+
+def submission_of(path, st, returncode, output):
+    """The :class:`Submission` of the file `path` (`st` its stat) from what its reader answered.
+
+    `returncode` is the reader's exit status (None: it still runs, or its fork
+    server lost it; its answer still tells) and `output` its answer, the JSON
+    that :func:`camtheory.grading._inspect.read_notebook` gives, whether an
+    intake child printed it or the grading child sent it as its first event.
+
+    Raises
+    ------
+    IntakeError
+        For a reader that failed, an answer too large or unreadable, or the reader's own reason.
+    """
+    if returncode not in (0, None) or len(output) > MAX_INTAKE_OUTPUT:
         why = "it used up the memory or time limit of reading" if returncode else "its analysis is too large"
         raise IntakeError(f"the notebook could not be read ({why}); is it a real notebook?")
     try:
-        answer = json.loads(stdout.decode("utf-8"))
+        answer = json.loads(output.decode("utf-8"))
     except (UnicodeDecodeError, ValueError):
         raise IntakeError("the notebook could not be read (its analysis was unreadable)") from None
     if "error" in answer:

@@ -19,9 +19,10 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable
 
+from camtheory.grading import forkserver
 from camtheory.grading.intake import IntakeError, read_submission
 from camtheory.grading.row import NotebookError, Output, Row, points
-from camtheory.grading.runner import run_submission
+from camtheory.grading.runner import run_submission, start_reading
 
 #: Wall-clock seconds for a whole submission, restarts included.
 DEFAULT_TOTAL_TIMEOUT = 180.0
@@ -121,6 +122,7 @@ class Trip:
     trust_metadata: bool = False
     named: object = None  # the exercise the naming gave, before the notebook was read
     sub: object = None  # intake.Submission
+    reading: object = None  # runner.Reading: the grading child that read the notebook, until the run takes it
     intake_for: object = None  # the exercise whose rules the intake applied
     exercise: object = None  # the Exercise decided
     prepared: tuple = ()
@@ -146,11 +148,25 @@ def _decide(checks, trip):
 
 
 def _intake(checks, trip):
-    _read(checks, trip, checks.exercise(trip.named) if trip.named else None)
+    ex = checks.exercise(trip.named) if trip.named else None
+    if ex is not None and not checks.metadata_first and forkserver.enabled(checks.fork_server):
+        # The naming decides the exercise, so its grading child can read the notebook: one fork, not two.
+        try:
+            trip.reading = start_reading(trip.path, checks.rules(ex), packages=ex.packages,
+                                         total_timeout=checks.total_timeout, limits=checks.limits,
+                                         sandbox=checks.sandbox, quota=checks.quota)
+        except IntakeError as exc:
+            raise Stop(f"cannot {checks.verb} this file: {exc}") from None
+        trip.sub, trip.intake_for = trip.reading.submission, ex
+        return
+    _read(checks, trip, ex)
 
 
 def _read(checks, trip, ex):
     """Read the notebook, applying the static rules of `ex` (None: no rules yet)."""
+    if trip.reading is not None:  # a child that read it for another exercise is not this one's
+        trip.reading.close()
+        trip.reading = None
     try:
         trip.sub = read_submission(trip.path, checks.rules(ex), fork_server=checks.fork_server)
     except IntakeError as exc:
@@ -195,6 +211,7 @@ def _run(checks, trip):
         quota=checks.quota,
         fork_server=checks.fork_server,
         follow_ups=lambda outcomes: _ladders(checks, trip, outcomes),
+        started=trip.reading if trip.reading is not None and trip.exercise is trip.intake_for else None,
     )
     _name_cells(trip.outcome.cell_errors.values(), [*trip.outcome.tasks.values(), *trip.outcome.ladders.values()],
                 trip.sub.cells)
@@ -351,6 +368,9 @@ def grade(checks, path, exercise=None, *, student=None, trust_metadata=False, su
     except Exception as exc:  # the grader reports its own failure in the row
         row.status = "error"
         row.reason = f"grader error ({stage.name if stage else 'start'}): {type(exc).__name__}: {exc}"
+    finally:
+        if trip.reading is not None:  # a child that read the notebook and was never run: it goes now
+            trip.reading.close()
     row.seconds = round(time.monotonic() - start, 3)
     return finished(row)
 

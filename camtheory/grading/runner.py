@@ -40,6 +40,7 @@ import atexit
 import importlib.util
 import json
 import os
+import select
 import selectors
 import shutil
 import signal
@@ -53,7 +54,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from camtheory.grading import _child, forkserver, wire, zygote
+from camtheory.grading import _child, _inspect, forkserver, intake, wire, zygote
 from camtheory.grading import sandbox as lockdown
 
 #: Bytes of stdout and of stderr kept for the report.
@@ -108,7 +109,7 @@ PRELOAD = {"numpy": ("numpy", "numpy.random"),
 HARNESS_MODULES = ("random", "signal", "time", "warnings", "ctypes", "resource", "platform", "struct", "types",
                    "base64")
 
-_CHILD_SOURCE = lockdown.child_program(_child, [wire, lockdown, zygote])
+_CHILD_SOURCE = lockdown.child_program(_child, [wire, lockdown, zygote, _inspect])
 _ENV_LOCK = threading.Lock()
 _ENVIRONMENTS = {}
 
@@ -303,72 +304,198 @@ def grading_zygote(packages):
                           [sys.executable, *CHILD_FLAGS, "-c", _CHILD_SOURCE], CHILD_ENV, preload, sys_path)
 
 
-def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork, follow_up=None):
-    """Start one child (forked from a zygote, or a process of its own), feed it `request`, collect its events."""
-    run = _Run(plan=_plan(request), budget=budget, follow_up=follow_up)
-    workdir = tempfile.mkdtemp(prefix="camtheory-grade-")
-    run.workdir, run.quota = workdir, quota
-    sys_path, read_paths = _environment(packages)
-    # Both ways on one channel: the child's events, and our answer when it waits for more tasks.
-    ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
-    r_fd, w_fd = ours.fileno(), theirs.detach()
-    run.channel = ours
-    config = {
-        "result_fd": zygote.FIRST_EXTRA_FD if fork else w_fd,
-        "sys_path": sys_path,
-        "read_paths": read_paths,
-        "write_paths": [workdir, os.devnull],
-        "limits": limits,
-        "quota": quota,
-        "blocked_modules": list(BLOCKED_MODULES),
-        "landlock": sandbox,
-        "seccomp": sandbox,
-        "private_tmpfs": sandbox,
-        "die_with_parent": not fork,
-    }
-    home = {"HOME": workdir, "TMPDIR": workdir}
-    payload = json.dumps(request).encode("utf-8")
-    proc = None
-    try:
-        if fork:
-            proc = grading_zygote(packages).spawn(json.dumps(config), workdir, home, stdin=forkserver.PIPE,
-                                                  stdout=forkserver.PIPE, stderr=forkserver.PIPE, extra=[w_fd])
-        else:
-            proc = subprocess.Popen(
-                [sys.executable, *CHILD_FLAGS, "-c", _CHILD_SOURCE, json.dumps(config)],
-                stdin=subprocess.PIPE,
-                stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE,
-                cwd=workdir,
-                env={**CHILD_ENV, **home},
-                pass_fds=(w_fd,),
-                start_new_session=True,
-            )
-        os.close(w_fd)
-        w_fd = -1
-        _talk(proc, ours, payload, run, budget)
-    finally:
-        if w_fd >= 0:
+class _Child:
+    """One grading child as it runs: its process, our end of its result channel, its working folder."""
+
+    def __init__(self, packages, limits, sandbox, quota, fork, intake=None):
+        """Start it: forked from the zygote of `packages`, or a process of its own.
+
+        `intake` (fork path only): ``(settings, descriptor)`` of the notebook it
+        reads first (see :func:`start_reading`); the descriptor becomes its 4.
+        """
+        self.packages, self.limits, self.sandbox, self.quota, self.fork = packages, limits, sandbox, quota, fork
+        self.proc = None
+        self.workdir = tempfile.mkdtemp(prefix="camtheory-grade-")
+        sys_path, read_paths = _environment(packages)
+        # Both ways on one channel: the child's events, and our answer when it waits for more tasks.
+        self.channel, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        w_fd = theirs.detach()
+        config = {
+            "result_fd": zygote.FIRST_EXTRA_FD if fork else w_fd,
+            "sys_path": sys_path,
+            "read_paths": read_paths,
+            "write_paths": [self.workdir, os.devnull],
+            "limits": limits,
+            "quota": quota,
+            "blocked_modules": list(BLOCKED_MODULES),
+            "landlock": sandbox,
+            "seccomp": sandbox,
+            "private_tmpfs": sandbox,
+            "die_with_parent": not fork,
+        }
+        extra = [w_fd]
+        if intake is not None:
+            config["intake"] = {**intake[0], "fd": zygote.FIRST_EXTRA_FD + 1}
+            extra.append(intake[1])
+        home = {"HOME": self.workdir, "TMPDIR": self.workdir}
+        try:
+            if fork:
+                self.proc = grading_zygote(packages).spawn(json.dumps(config), self.workdir, home,
+                                                           stdin=forkserver.PIPE, stdout=forkserver.PIPE,
+                                                           stderr=forkserver.PIPE, extra=extra)
+            else:
+                self.proc = subprocess.Popen(
+                    [sys.executable, *CHILD_FLAGS, "-c", _CHILD_SOURCE, json.dumps(config)],
+                    stdin=subprocess.PIPE,
+                    stdout=subprocess.PIPE,
+                    stderr=subprocess.PIPE,
+                    cwd=self.workdir,
+                    env={**CHILD_ENV, **home},
+                    pass_fds=(w_fd,),
+                    start_new_session=True,
+                )
+        except BaseException:
+            self.close()
+            raise
+        finally:
             os.close(w_fd)
-        ours.close()
+
+    def close(self, run=None):
+        """Kill the child (its process group) if it runs, reap it, and remove its folder; its end goes in `run`."""
+        self.channel.close()
+        proc, self.proc = self.proc, None
         if proc is not None:
             _kill(proc)
             try:
                 proc.wait(timeout=10)
             except subprocess.TimeoutExpired:
                 pass
-            if run.returncode is None:
-                run.returncode = proc.returncode
-            run.status_lost = getattr(proc, "lost", False)
-            if fork:
+            if run is not None:
+                if run.returncode is None:
+                    run.returncode = proc.returncode
+                run.status_lost = getattr(proc, "lost", False)
+            if self.fork:
                 proc.close()
             for stream in (proc.stdin, proc.stdout, proc.stderr):
                 try:
                     stream.close()
                 except OSError:
                     pass
-        shutil.rmtree(workdir, ignore_errors=True)
+        shutil.rmtree(self.workdir, ignore_errors=True)
+
+
+def _spawn_and_talk(request, *, budget, limits, sandbox, packages, quota, fork, follow_up=None, child=None):
+    """Start one child (forked from a zygote, or a process of its own), feed it `request`, collect its events.
+
+    `child`: a child already started (see :func:`start_reading`), used instead of a new one.
+    """
+    run = _Run(plan=_plan(request), budget=budget, follow_up=follow_up)
+    payload = json.dumps(request).encode("utf-8")
+    if child is None:
+        child = _Child(packages, limits, sandbox, quota, fork)
+    run.workdir, run.quota, run.channel = child.workdir, quota, child.channel
+    try:
+        _talk(child.proc, child.channel, payload, run, budget)
+    finally:
+        child.close(run)
     return run
+
+
+class Reading:
+    """A grading child forked to read its notebook first: the intake in the same warm child.
+
+    Made by :func:`start_reading`; ``submission`` is what it read. It waits
+    (blocked on its standard input, before any of the submission runs) for the
+    request that :func:`run_submission` sends it with ``started=``; ``close()``
+    ends it where the submission goes no further.
+    """
+
+    def __init__(self, child, submission):
+        self.child, self.submission = child, submission
+
+    def close(self):
+        if self.child is not None:
+            self.child.close()
+            self.child = None
+
+
+def _limits(limits, total_timeout):
+    limits = dict(DEFAULT_LIMITS if limits is None else limits)
+    limits.setdefault("cpu", int(total_timeout) + 2)
+    return limits
+
+
+def start_reading(path, rules, *, packages, total_timeout, limits=None, sandbox=True, quota=None,
+                  max_bytes=intake.MAX_NOTEBOOK_BYTES):
+    """Open the notebook `path` and fork the grading child of `packages`, which reads and analyses it first.
+
+    The child parses the notebook once it is locked down, under the intake's
+    own limits (:data:`camtheory.grading.intake.INTAKE_MEMORY` and
+    ``INTAKE_CPU``, and ``INTAKE_WALL`` seconds by this process's clock), and
+    sends its answer as its first event; a notebook that cannot be read gets
+    the same :class:`~camtheory.grading.intake.IntakeError` as
+    :func:`~camtheory.grading.intake.read_submission` gives it. One fork per
+    submission, where the intake child was a second one. Fork path only.
+
+    Parameters
+    ----------
+    path : str or Path
+    rules : list of dict
+        ``{"function", "forbid"}`` of each task: the static rules.
+    packages, total_timeout, limits, sandbox, quota
+        As :func:`run_submission` gets them (its first child is this one). The
+        CPU limit has the reading's ``INTAKE_CPU`` seconds added.
+
+    Returns
+    -------
+    Reading
+
+    Raises
+    ------
+    IntakeError
+    """
+    fd, st = intake.open_regular(path, max_bytes)
+    limits = _limits(limits, total_timeout)
+    limits["cpu"] += intake.INTAKE_CPU
+    settings = {"max_bytes": max_bytes, "tasks": list(rules), "memory": intake.INTAKE_MEMORY,
+                "cpu": intake.INTAKE_CPU}
+    try:
+        child = _Child(packages, limits, sandbox, DEFAULT_QUOTA if quota is None else dict(quota), True,
+                       intake=(settings, fd))
+    finally:
+        os.close(fd)
+    try:
+        returncode, answer = _read_answer(child)
+        return Reading(child, intake.submission_of(path, st, returncode, answer))
+    except BaseException:
+        child.close()
+        raise
+
+
+def _read_answer(child):
+    """(exit status or None, the child's first line): at most ``MAX_INTAKE_OUTPUT + 1`` bytes in ``INTAKE_WALL`` s.
+
+    Raises IntakeError when the time is up. The exit status is None while the
+    child runs (it sent its line and waits) or when its fork server lost it.
+    """
+    deadline = time.monotonic() + intake.INTAKE_WALL
+    sock, buf = child.channel, bytearray()
+    while b"\n" not in buf and len(buf) <= intake.MAX_INTAKE_OUTPUT:
+        left = deadline - time.monotonic()
+        if left <= 0 or not select.select([sock], [], [], left)[0]:
+            raise intake.too_slow()
+        try:
+            chunk = sock.recv(1 << 20)
+        except OSError:
+            chunk = b""
+        if not chunk:  # it ended without an answer: its exit status says why
+            try:
+                return child.proc.wait(timeout=max(0.0, deadline - time.monotonic())), bytes(buf)
+            except subprocess.TimeoutExpired:
+                raise intake.too_slow() from None
+        buf += chunk
+    line, _, rest = bytes(buf).partition(b"\n")
+    return None, bytes(buf) if rest else line  # nothing may follow the answer: what does is unreadable
 
 
 def _over_quota(run):
@@ -600,7 +727,7 @@ def _ran_out(task_end):
 
 
 def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, sandbox=True, packages=("numpy",),
-                   quota=None, fork_server=None, follow_ups=None):
+                   quota=None, fork_server=None, follow_ups=None, started=None):
     """Run a submission's cells and tasks in child processes, restarting after fatal errors.
 
     Parameters
@@ -636,6 +763,9 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
         this process's clock; none where it stopped at its time limit), and
         the submission's time limit and result bytes cover them too; their
         task_end events are ``Outcome.ladders``.
+    started : Reading, optional
+        The child that read the notebook (:func:`start_reading`, with the same
+        `packages`, `sandbox` and `quota`): the first child; closed here.
 
     Returns
     -------
@@ -643,10 +773,17 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
         With the time limit and the result bytes (``MAX_RESULT_BYTES``)
         shared by every restart of the child.
     """
-    limits = dict(DEFAULT_LIMITS if limits is None else limits)
+    limits = _limits(limits, total_timeout)
     quota = dict(DEFAULT_QUOTA if quota is None else quota)
-    limits.setdefault("cpu", int(total_timeout) + 2)
-    fork = forkserver.enabled(fork_server)
+    first = None
+    if started is not None:
+        first, started.child = started.child, None
+        if first is not None and (_grant(first.packages), first.sandbox, first.quota) != (_grant(packages), sandbox,
+                                                                                          quota):
+            first.close()
+            raise ValueError(f"started must be a child of this submission's packages, sandbox and quota, got "
+                             f"{first.packages}, {first.sandbox}, {first.quota} for {packages}, {sandbox}, {quota}")
+    fork = forkserver.enabled(fork_server) or first is not None
     budget = Budget(deadline=time.monotonic() + total_timeout)
     out = Outcome()
     pending = list(tasks)
@@ -694,7 +831,7 @@ def run_submission(cells, tasks, *, cell_budget, total_timeout, limits=None, san
                 return out
         request = {"cells": cell_list, "skip_cells": skip, "cell_budget": cell_budget, "tasks": pending}
         run = _spawn_and_talk(request, budget=budget, limits=limits, sandbox=sandbox, packages=packages, quota=quota,
-                              fork=fork, follow_up=follow_up)
+                              fork=fork, follow_up=follow_up, child=first if runs == 0 else None)
         if runs == 0:
             out.stdout, out.stderr = bytes(run.stdout), bytes(run.stderr)
         else:

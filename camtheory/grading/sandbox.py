@@ -49,6 +49,53 @@ def set_limits(limits):
     return done
 
 
+def address_space():
+    """Bytes of address space this process has mapped (0 where /proc cannot say: read it before Landlock)."""
+    try:
+        with open("/proc/self/statm", "rb") as fh:
+            return int(fh.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+class reading_limits:
+    """While the grading child reads its notebook: the intake's own memory and CPU limits, then its own again.
+
+    Lowers the soft limits only (an unprivileged process may raise a soft
+    limit again up to its hard limit, never the hard limit itself): the
+    address space to `base` + `memory` bytes and the CPU time to what the
+    process has used + `cpu` seconds, each at most what it was. ``with``
+    gives whether both hold; leaving puts the soft limits back.
+    """
+
+    def __init__(self, memory, cpu, base):
+        import resource
+
+        self._resource = resource
+        used = resource.getrusage(resource.RUSAGE_SELF)
+        self._wanted = {resource.RLIMIT_AS: int(base) + int(memory),
+                        resource.RLIMIT_CPU: int(used.ru_utime + used.ru_stime) + 1 + int(cpu)}
+        self._saved = {}
+
+    def __enter__(self):
+        r = self._resource
+        try:
+            for which, value in self._wanted.items():
+                soft, hard = self._saved[which] = r.getrlimit(which)
+                r.setrlimit(which, (value if soft == r.RLIM_INFINITY else min(value, soft), hard))
+        except (ValueError, OverflowError, OSError):
+            return False
+        return True
+
+    def __exit__(self, *exc):
+        for which, limits in self._saved.items():
+            try:
+                self._resource.setrlimit(which, limits)
+            except (ValueError, OverflowError, OSError):
+                pass
+        return False
+
+
 def _libc():
     import ctypes
 
