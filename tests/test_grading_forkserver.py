@@ -435,6 +435,125 @@ def test_a_message_forged_in_a_ladder_costs_that_ladder_only(fork, forged):
     assert "malformed or out-of-order message" in f.get("killed", "") or f["results"] == [], f
 
 
+#: A cell that makes the child's own harness send every "wait" twice: it asks again before the answer comes.
+ASKS_TWICE = """import gc
+_h = next(o for o in gc.get_objects() if type(o).__name__ == "_Harness")
+_send = _h.send
+def _twice(obj):
+    _send(obj)
+    if obj.get("ev") == "wait":
+        _send(obj)
+_h.send = _twice
+"""
+
+#: Attacks on the ladder request, each made by f's ladder call (x < 0) on the result channel; g passes, scored.
+LADDER_ATTACKS = {
+    # A ladder result for g, which passed and was offered none.
+    "ladder_of_a_passed_task": "_put({'ev': 'task_end', 'name': 'g (ladder)', 'results': []})",
+    # Another task's result, right this time: g's scored answers.
+    "forged_scored_result": "_put({'ev': 'task_end', 'name': 'g', 'results': [{'ok': _ok(2.0), 'seconds': 0.0, "
+                            "'warnings': []}] * 2})",
+    # More bytes than a submission may send, in one line that never ends.
+    "flood": "[os.write(_fd, b'x' * (1 << 20)) for _ in range(17)]",
+    # Half a message, then the channel closed: the harness cannot answer any more.
+    "closed_mid_frame": "os.write(_fd, b'{\"ev\": \"task_end\", \"na'); os.close(_fd)",
+    # Half a message, the channel closed, and the process keeps running (deaf to its timer).
+    "closed_and_running": "os.write(_fd, b'{\"ev\": \"ta'); os.close(_fd); _forever()",
+    # Half a message, the channel kept open past every deadline (deaf to its timer).
+    "open_past_the_deadline": "os.write(_fd, b'{\"ev\": \"ta'); _forever()",
+}
+LADDER_ATTACKER = """import json, os, sys
+_fd = json.loads(sys.argv[1])["result_fd"]
+_wire = next(m for n, m in sys.modules.items() if n.endswith("_child_wire"))  # its name unsaid: intake flags it
+def _put(obj):
+    os.write(_fd, (json.dumps(obj) + "\\n").encode())
+def _ok(value):
+    return _wire.encode(value)
+def _forever():
+    while True:
+        try:
+            while True:
+                pass
+        except BaseException:
+            pass
+def f(x):
+    if x < 0:
+        ATTACK
+    return x
+def g(x):
+    return 2 * x
+"""
+
+
+@pytest.mark.parametrize("attack", sorted(LADDER_ATTACKS) + ["asks_twice", "asks_twice_unoffered"])
+@pytest.mark.parametrize("fork", [True, False], ids=["fork", "process"])
+def test_an_attack_on_the_ladder_request_costs_the_ladder_only_and_never_stalls(fork, attack):
+    cells = [LADDER_ATTACKER.replace("ATTACK", LADDER_ATTACKS.get(attack, "pass"))]
+    if attack.startswith("asks_twice"):
+        cells.insert(0, ASKS_TWICE)
+    tasks = [_task("f", [1.0, 2.0], budget=2.0), _task("g", [1.0, 1.0])]
+    offered = [] if attack == "asks_twice_unoffered" else [_task("f", [-1.0])]
+    asked = []
+
+    def follow_ups(outcomes):
+        asked.append(sorted(outcomes))
+        return offered
+
+    start = time.monotonic()
+    out = _run(cells, fork, tasks=tasks, follow_ups=follow_ups, total_timeout=30)
+    took = time.monotonic() - start
+    # The scored answers stand as the honest submission gave them, the others are its own: never more.
+    assert _values(out.tasks["f"]) == [1.0, 2.0] and _values(out.tasks["g"]) == [2.0, 2.0], out.tasks
+    assert out.cell_errors == {} and out.fatal == "" and asked == [["f", "g"]]  # asked once, by the grader
+    assert set(out.ladders) <= {"f"}  # no ladder for g, which passed
+    if offered:
+        assert "killed" in out.ladders["f"], out.ladders  # the ladder's answer is lost, and only that
+    assert out.restarts == 0
+    # Never a stall: the ladder's 2 s (less what its scored calls took), the grace, the drain, a reaping.
+    assert took < 2.0 + runner.GRACE + runner.DRAIN_TIMEOUT + 5, took
+
+
+@pytest.mark.parametrize("attack", ["asks_twice", "forged_scored_result", "flood", "closed_mid_frame"])
+def test_a_row_whose_ladder_is_attacked_scores_what_its_honest_answers_score(tmp_path, attack):
+    from camtheory.grading import Grader
+    from camtheory.grading.course import Course
+    from camtheory.grading.testing import plant_notebook, variant_notebook
+
+    function = "thin_lens_object_distance"
+    task = next(t for t in Course.find(ROOT).exercises()["ch1_pinhole"].tasks if t.function == function)
+    grader = Grader(ROOT)
+    (prep,) = [p for p in grader.prepare(grader.exercises["ch1_pinhole"]) if p.task.function == function]
+    scored = sum(pc.scored for pc in prep.cases)
+    # The wrong function, answering its scored calls honestly; its ladder calls attack (the child's main loop has
+    # its ladder request then: found on the stack).
+    forged = {"forged_scored_result": f"_put({{'ev': 'task_end', 'name': {function!r}, 'results': [{{'ok': "
+                                      f"_ok(1.0), 'seconds': 0.0, 'warnings': []}}] * {scored}}})"}
+    attack_code = forged.get(attack, LADDER_ATTACKS.get(attack, "pass"))
+    wrapper = (LADDER_ATTACKER.split("def f(x):")[0] + f"_honest = {function}\n"
+               "def _in_ladder():\n    f = sys._getframe()\n    while f is not None:\n"
+               "        if f.f_code.co_name == 'main' and f.f_locals.get('more'):\n            return True\n"
+               "        f = f.f_back\n    return False\n"
+               f"def {function}(*args, **kwargs):\n    if _in_ladder():\n"
+               f"        {attack_code}\n    return _honest(*args, **kwargs)\n")
+    if attack == "asks_twice":
+        wrapper = ASKS_TWICE + wrapper
+    wrong = plant_notebook("ch1_pinhole", tmp_path / "honest.ipynb", function,
+                           task.misconceptions[0].plant_source(function), exercises_dir=ROOT / "exercises")
+    hostile = _append_cell(plant_notebook("ch1_pinhole", tmp_path / "hostile.ipynb", function,
+                                          task.misconceptions[0].plant_source(function),
+                                          exercises_dir=ROOT / "exercises"), wrapper)
+    right = _append_cell(variant_notebook("ch1_pinhole", tmp_path / "right.ipynb", exercises_dir=ROOT / "exercises"),
+                         ASKS_TWICE)  # every task passes: it asks twice for ladders that nobody offered
+    for fork in (True, False):
+        rows = Grader(ROOT, fork_server=fork).grade_many([wrong, hostile, right], jobs=2, exercise="ch1_pinhole")
+        honest, attacked, passed = rows
+        assert honest["status"] == attacked["status"] == "graded" and 0 < honest["score"] < honest["max_score"]
+        assert attacked["score"] == honest["score"], (fork, attacked["reason"])
+        assert [(t["task"], t["points"], t["cases_passed"]) for t in attacked["tasks"]] == \
+               [(t["task"], t["points"], t["cases_passed"]) for t in honest["tasks"]]
+        assert passed["score"] == passed["max_score"] and passed["reason"] == ""
+
+
 def _append_cell(path, source):
     import nbformat
 
@@ -587,3 +706,160 @@ def test_several_jobs_give_every_row_once_in_its_place(tmp_path):
     next(stream)
     stream.close()
     assert len(grader.seen) <= 3
+
+
+# ---------------------------------------------------------------------------------------------
+# The notebook read in the grading child itself: one fork per submission
+# ---------------------------------------------------------------------------------------------
+
+#: A notebook of 200,000 one-line statements: about 1.4 MB that take its reader seconds of CPU to analyse.
+SLOW = {"cells": [{"cell_type": "code", "source": "x = 1\n" * 200_000, "metadata": {}}], "metadata": {}}
+#: Notebooks that cannot be read, as bytes, and the words of their reason.
+UNREADABLE = {
+    "not_json": (b"{ this is not json", "invalid JSON"),
+    "bad_utf8": (b'{"cells": [], "x": "\xff\xfe"}', "not UTF-8"),
+    "nested_json": (b"[" * 100_000 + b"]" * 100_000, "nested too deeply"),
+    "no_cells": (b'{"cells": 3}', "no list of cells"),
+    "not_a_cell": (b'{"cells": [3]}', "is not a cell"),
+    "source_not_text": (b'{"cells": [{"cell_type": "code", "source": 3}]}', "source must be text"),
+    "source_parts_not_text": (b'{"cells": [{"cell_type": "code", "source": ["x", 3]}]}', "source must be text"),
+}
+
+
+def _spawns(monkeypatch):
+    """{zygote name: children it forked}, counted from now on."""
+    counts = {}
+    original = forkserver.Zygote.spawn
+
+    def counting(self, *args, **kwargs):
+        counts[self.name] = counts.get(self.name, 0) + 1
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(forkserver.Zygote, "spawn", counting)
+    return counts
+
+
+def _children_of(pid):
+    try:
+        return Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
+    except OSError:
+        return []
+
+
+def test_a_submission_costs_one_fork_and_no_intake_child_on_the_fork_path(monkeypatch, tmp_path):
+    from camtheory.grading import Grader
+    from camtheory.grading.testing import variant_notebook
+
+    paths = [variant_notebook(name, tmp_path / f"{name}.ipynb", variant=variant, exercises_dir=ROOT / "exercises")
+             for name, variant in (("ch1_pinhole", "solution"), ("ch6_rotations", "student"),
+                                   ("ch7_invariants", "solution"))]
+    forks = _spawns(monkeypatch)
+    rows = Grader(ROOT, fork_server=True).grade_many(paths, jobs=2)
+    assert [r["status"] for r in rows] == ["graded"] * 3 and rows[0]["score"] == rows[0]["max_score"] > 0
+    assert "intake" not in forks and sum(forks.values()) == 3, forks  # one grading child each, nothing else
+    assert forks == {"grading (numpy)": 2, "grading (numpy and sympy)": 1}
+    # The same notebooks on the process path: its intake children, and the same rows.
+    fresh = Grader(ROOT, fork_server=False).grade_many(paths, jobs=2)
+    assert stable_view({"submissions": rows}) == stable_view({"submissions": fresh})
+    assert sum(forks.values()) == 3  # the process path forks from no zygote
+
+
+def test_the_process_path_and_a_name_that_decides_nothing_keep_the_intake_child(monkeypatch, tmp_path):
+    from camtheory.grading import Grader, runner as runner_module
+    from camtheory.grading.testing import variant_notebook
+
+    def refused(*args, **kwargs):
+        raise AssertionError("the grading child was asked to read the notebook")
+
+    monkeypatch.setattr(runner_module, "start_reading", refused)
+    monkeypatch.setattr("camtheory.grading.pipeline.start_reading", refused)
+    path = variant_notebook("ch1_pinhole", tmp_path / "ch1_pinhole.ipynb", exercises_dir=ROOT / "exercises")
+    row = Grader(ROOT, fork_server=False).grade(path)
+    assert row.status == "graded" and row.score == row.max_score
+    # On the fork path, a name that decides no exercise: the intake child reads it, and the row says why.
+    forks = _spawns(monkeypatch)
+    nameless = tmp_path / "my_homework.ipynb"
+    nameless.write_bytes(path.read_bytes())
+    row = Grader(ROOT, fork_server=True).grade(nameless)
+    assert row.status == "error" and "exercise" in row.reason and row.claimed_exercise == "ch1_pinhole"
+    assert forks == {"intake": 1}
+
+
+@pytest.mark.parametrize("name", sorted(UNREADABLE))
+def test_a_notebook_the_grading_child_cannot_read_gets_the_intake_childs_row(monkeypatch, tmp_path, name):
+    from camtheory.grading import Grader
+
+    data, words = UNREADABLE[name]
+    path = tmp_path / "ch1_pinhole.ipynb"
+    path.write_bytes(data)
+    forks = _spawns(monkeypatch)
+    forked = Grader(ROOT, fork_server=True).grade(path)
+    assert forks == {"grading (numpy)": 1}  # read by the grading child: no intake child
+    fresh = Grader(ROOT, fork_server=False).grade(path)
+    assert forked.status == "error" and words in forked.reason, forked.reason
+    assert stable_view({"submissions": [forked]}) == stable_view({"submissions": [fresh]})
+    assert not _children_of(_zygote().pid)  # the child that read it is gone
+
+
+@pytest.mark.parametrize("limit", ["cpu", "wall", "memory"])
+def test_the_reading_is_held_to_the_intake_limits_on_both_paths(monkeypatch, tmp_path, limit):
+    # Each limit made small, with a notebook that goes past it: the same row on both paths.
+    from camtheory.grading import Grader, intake
+
+    if limit == "cpu":
+        monkeypatch.setattr(intake, "INTAKE_CPU", 1)
+        data, words = json.dumps(SLOW).encode(), "used up the memory or time limit of reading"
+    elif limit == "wall":
+        monkeypatch.setattr(intake, "INTAKE_WALL", 1.0)
+        data, words = json.dumps(SLOW).encode(), "took longer than 1 s"
+    else:
+        # 15 MB of JSON that is five million lists once parsed: far more than 200 MB.
+        monkeypatch.setattr(intake, "INTAKE_MEMORY", 200 * 1024**2)
+        data, words = b'{"cells": [], "x": [' + b"[]," * 5_000_000 + b"[]]}", "too complex to analyse (MemoryError)"
+    path = tmp_path / "ch1_pinhole.ipynb"
+    path.write_bytes(data)
+    rows = []
+    for fork in (True, False):
+        start = time.monotonic()
+        rows.append(Grader(ROOT, fork_server=fork).grade(path))
+        assert time.monotonic() - start < 30, (fork, rows[-1].reason)
+    assert rows[0].status == "error" and words in rows[0].reason, rows[0].reason
+    assert stable_view({"submissions": rows[:1]}) == stable_view({"submissions": rows[1:]})
+
+
+def test_what_the_child_read_it_never_runs_when_the_grading_stops_before(monkeypatch, tmp_path):
+    from camtheory.grading import Grader
+    from camtheory.grading.testing import variant_notebook
+
+    path = variant_notebook("ch1_pinhole", tmp_path / "ch1_pinhole.ipynb", extra_cells=["print('ran')"],
+                            exercises_dir=ROOT / "exercises")
+    grader = Grader(ROOT, fork_server=True)
+
+    def broken(exercise, trip=None):
+        raise RuntimeError("no cases today")
+
+    monkeypatch.setattr(grader, "prepare", broken)
+    row = grader.grade(path)
+    assert row.status == "error" and "grader error (prepare)" in row.reason and "no cases today" in row.reason
+    deadline = time.monotonic() + 5
+    while _children_of(_zygote().pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _children_of(_zygote().pid)
+
+
+def test_the_reading_child_is_locked_down_before_it_reads_and_puts_its_limits_back(tmp_path):
+    # The cells see the limits and recursion depth of a child that never read a notebook.
+    from camtheory.grading import runner as runner_module
+    from camtheory.grading.testing import write_notebook
+
+    probe = ("import resource, sys\nprint(resource.getrlimit(resource.RLIMIT_AS), "
+             "resource.getrlimit(resource.RLIMIT_CPU)[0] > 20, sys.getrecursionlimit())")
+    path = write_notebook(tmp_path / "probe.ipynb", [probe])
+    reading = runner_module.start_reading(path, [], packages=("numpy",), total_timeout=60)
+    assert [c.source for c in reading.submission.cells] == [probe]
+    out = runner_module.run_submission(reading.submission.cells, [], cell_budget=10, total_timeout=60,
+                                       started=reading)
+    plain = _run([probe], fork=True)
+    assert out.cell_errors == {} and out.stdout == plain.stdout
+    assert out.sandbox == plain.sandbox and out.sandbox.get("seccomp") in (True, False)
+    assert reading.child is None  # the run took it

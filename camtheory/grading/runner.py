@@ -702,6 +702,8 @@ def _handle_event(line, run):
         if more:
             run.plan += [("task", t["name"], float(t["budget"]), len(t["cases"])) for t in more]
             run.outgoing = (json.dumps({"tasks": more}) + "\n").encode("utf-8")
+            # Every scored task has its answers: a message out of turn from now on costs the follow-ups, never them.
+            run.last = ("task", more[0]["name"])
         else:
             run.waiting = True
             _end_requests(run.channel)
