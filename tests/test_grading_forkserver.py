@@ -314,7 +314,8 @@ def test_each_dask_worker_forks_from_zygotes_of_its_own(tmp_path):
     seen = set()
     for worker, zygotes in pids.items():
         assert zygotes and all(alive for _, alive in zygotes.values()), (worker, zygotes)
-        assert "intake" in zygotes and any(k.startswith("grade") for k in zygotes)
+        # Its grading zygotes; no intake zygote: each grading child read its own notebook (one fork each).
+        assert "intake" not in zygotes and any(k.startswith("grade") for k in zygotes)
         seen |= {pid for pid, _ in zygotes.values()}
     assert len(seen) == sum(len(z) for z in pids.values()) and not seen & mine  # one set per worker, none shared
     local = Grader(ROOT).grade_many(paths, jobs=2)
@@ -863,3 +864,43 @@ def test_the_reading_child_is_locked_down_before_it_reads_and_puts_its_limits_ba
     assert out.cell_errors == {} and out.stdout == plain.stdout
     assert out.sandbox == plain.sandbox and out.sandbox.get("seccomp") in (True, False)
     assert reading.child is None  # the run took it
+
+
+def test_the_grants_the_hidden_tests_declare_are_read_from_their_text(tmp_path):
+    from camtheory.grading import spec
+
+    assert spec.declared_grants(ROOT / "tests" / "grading") == {("numpy",), ("numpy", "sympy")}
+    folder = tmp_path / "hidden"
+    folder.mkdir()
+    (folder / "tasks_a.py").write_text("PACKAGES = tuple(['numpy', 'sympy'])\n")  # not a literal: the default
+    (folder / "tasks_b.py").write_text("X = 1\n")  # none: the default
+    (folder / "tasks_c.py").write_text("PACKAGES = ('numpy', 'scipy')  # not a grant\n")
+    assert spec.declared_grants(folder) == {("numpy",)}
+    (folder / "tasks_d.py").write_text("PACKAGES = ['sympy']  # numpy always\n")
+    assert spec.declared_grants(folder) == {("numpy",), ("numpy", "sympy")}
+    assert spec.declared_grants(None) == {("numpy",)}
+
+
+def test_the_command_starts_every_declared_zygote_before_the_hidden_tests_load(monkeypatch, tmp_path):
+    # Each imports numpy (and sympy) on the core that the grading process's own start leaves idle.
+    from camtheory.cli import main
+    from camtheory.grading import course as course_module
+    from camtheory.grading.testing import variant_notebook
+
+    forkserver.shutdown()
+    running = []
+    original = course_module.load_exercises
+
+    def loading(hidden_dir):
+        running.append({k for k, z in forkserver.zygotes().items() if z.pid is not None})
+        return original(hidden_dir)
+
+    monkeypatch.setattr(course_module, "load_exercises", loading)
+    folder = tmp_path / "class"
+    folder.mkdir()
+    variant_notebook("ch1_pinhole", folder / "ch1_pinhole.ipynb", exercises_dir=ROOT / "exercises")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    assert main(["grade", str(folder), "--report", str(tmp_path / "grades.json"), "--course", str(ROOT),
+                 "--quiet"]) == 0
+    # Both grants of the course (ch5 and ch7 grant sympy), and no intake zygote: no child reads for another.
+    assert running == [{("grade", ("numpy",)), ("grade", ("numpy", "sympy"))}], running

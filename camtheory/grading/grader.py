@@ -168,18 +168,19 @@ def prepared_task(task, cases, timeout):
 
 
 def start_fork_servers(grants=(("numpy",),), fork_server=None):
-    """Start the intake zygote and one grading zygote per import grant in `grants`, unless they run.
+    """Start one grading zygote per import grant in `grants`, unless they run.
 
     Each imports in a process of its own: started before the hidden tests load
-    (``camtheory grade`` starts those every course needs), they use the core
-    that the grading process's own start leaves idle.
+    (``camtheory grade`` starts those the hidden tests declare, see
+    :func:`camtheory.grading.spec.declared_grants`), they use the core that
+    the grading process's own start leaves idle. The intake zygote starts
+    when it is first needed: a grading child reads its own notebook wherever
+    the file's name decides the exercise.
     """
     if not forkserver.enabled(fork_server):
         return
-    from camtheory.grading.intake import intake_zygote
     from camtheory.grading.runner import grading_zygote
 
-    intake_zygote().start()
     for packages in grants:
         grading_zygote(packages).start()
 

@@ -166,6 +166,7 @@ class GradeRun:
     def run(self):
         args = self.args
         from camtheory.grading.grader import Grader, start_fork_servers
+        from camtheory.grading.spec import declared_grants
 
         course = Course.find(args.course)
         if args.pattern:
@@ -179,8 +180,8 @@ class GradeRun:
                              f"students' ids): pass --roster, or set [grading] roster in course.toml")
         executor = self._executor()
         fork_server = False if getattr(args, "process_per_submission", False) else None
-        if executor is None:
-            start_fork_servers(fork_server=fork_server)  # they import while the hidden tests load here
+        if executor is None:  # they import while the hidden tests load here
+            start_fork_servers(sorted(declared_grants(args.tests or course.hidden_dir)), fork_server=fork_server)
         grader = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],
                         seed=args.seed, fork_server=fork_server)
         only = Grader(course, hidden_dir=args.tests, timeout=args.timeout, total_timeout=opts["total_timeout"],

@@ -40,6 +40,7 @@ ever sent to the process that runs the submission.
 
 import importlib.util
 import inspect
+import re
 import sys
 import textwrap
 import threading
@@ -522,6 +523,41 @@ def _hidden_package(hidden_dir):
     package = types.ModuleType(HIDDEN_PACKAGE)
     package.__path__ = [str(hidden_dir)]
     sys.modules[HIDDEN_PACKAGE] = package
+
+
+#: A hidden-test module's PACKAGES, written on one line as a literal (what :func:`declared_grants` reads).
+_PACKAGES_LINE = re.compile(r"^PACKAGES\s*=\s*(.+?)\s*(?:#.*)?$", re.MULTILINE)
+
+
+def declared_grants(hidden_dir):
+    """The import grants that the ``tasks_*.py`` modules of `hidden_dir` declare, read from their text.
+
+    Before the modules load (they import sympy, and load for a good part of a
+    second), the grader starts the fork server of every grant they declare,
+    so that it imports while they load. A guess only: a module whose
+    ``PACKAGES`` is not a one-line literal counts as the default grant, and
+    what the loaded modules define decides (:func:`load_exercises`).
+
+    Returns
+    -------
+    set of tuple of str
+        Each grant sorted, numpy in every one.
+    """
+    import ast
+
+    if hidden_dir is None:  # no hidden tests (a student release): nothing to guess from
+        return {DEFAULT_PACKAGES}
+    grants = set()
+    for path in sorted(Path(hidden_dir).glob("tasks_*.py")):
+        try:
+            found = _PACKAGES_LINE.search(path.read_text(encoding="utf-8"))
+            packages = ast.literal_eval(found.group(1)) if found else DEFAULT_PACKAGES
+            grant = tuple(sorted(set(packages) | {"numpy"}))
+        except (OSError, UnicodeDecodeError, ValueError, TypeError, SyntaxError, MemoryError, RecursionError):
+            grant = DEFAULT_PACKAGES
+        if set(grant) <= set(KNOWN_PACKAGES):
+            grants.add(grant)
+    return grants
 
 
 def load_exercises(hidden_dir):
