@@ -22,6 +22,15 @@ The similarity references are kept in a cache (see
 fresh cache folder of their own and grades once before the rounds (reported
 as the cold run), so that every round reads the same warm cache.
 
+Byte code, as benchmarks/imports.py has it: an installed camtheory imports
+from cached ``.pyc`` files, as numpy does in every ``import numpy`` run. Where
+the environment sets ``PYTHONDONTWRITEBYTECODE`` (this project's development
+machine does), a grading run imported from the source tree would compile
+camtheory and the hidden tests on every start (a quarter of a CPU second)
+while numpy would not; so every run here has that variable removed and
+``PYTHONPYCACHEPREFIX`` set to a folder of the benchmark's own (never into the
+source tree), which the cold run fills.
+
     .venv/bin/python scripts/bench_grading.py                  # 60 submissions, 2 jobs, 2 rounds
     .venv/bin/python scripts/bench_grading.py -n 140 --rounds 3
     .venv/bin/python scripts/bench_grading.py --progress > log  # with a line per finished submission
@@ -71,10 +80,10 @@ def load():
     return os.getloadavg()[0]
 
 
-def numpy_starts(n, jobs):
+def numpy_starts(n, jobs, env):
     """Seconds for `n` fresh ``python -c "import numpy"`` processes, `jobs` at a time."""
     def one(_):
-        subprocess.run([sys.executable, "-c", "import numpy"], check=True)
+        subprocess.run([sys.executable, "-c", "import numpy"], check=True, env=env)
 
     start = time.perf_counter()
     with ThreadPoolExecutor(max_workers=jobs) as pool:
@@ -107,7 +116,8 @@ def main(argv=None):
         folder = tmp / "class"
         folder.mkdir()
         build_submissions(folder, args.n)
-        env = dict(os.environ, XDG_CACHE_HOME=str(tmp / "cache"))
+        env = dict(os.environ, XDG_CACHE_HOME=str(tmp / "cache"), PYTHONPYCACHEPREFIX=str(tmp / "pycache"))
+        env.pop("PYTHONDONTWRITEBYTECODE", None)  # see the docstring: byte code as an installation has it
         before = load()
         rc, cold = grade(folder, tmp / "cold.json", args.jobs, env, progress=args.progress)
         ok &= rc == 0
@@ -119,7 +129,7 @@ def main(argv=None):
             for what in ("numpy", "fork", "process"):
                 row[f"load_{what}"] = before = load()
                 if what == "numpy":
-                    seconds = numpy_starts(args.n, args.jobs)
+                    seconds = numpy_starts(args.n, args.jobs, env)
                 else:
                     report = tmp / f"{what}-{k}.json"
                     rc, seconds = grade(folder, report, args.jobs, env, what == "process", args.progress)
