@@ -235,3 +235,53 @@ def test_a_rule_that_cannot_be_checked_flags_its_task(monkeypatch):
     out = _inspect.inspect_bytes(json.dumps(nb).encode(), [{"function": "f", "forbid": ["sympy"]},
                                                            {"function": "g", "forbid": []}])
     assert out["flags"] == {"f": ["the grader could not check this task's rules on the notebook (RuntimeError)"]}
+
+
+#: Statements whose own source is easy to cut wrongly: decorators, several on a line after non-ASCII text, line
+#: ends other than \n, a form feed, continuations, every compound statement.
+AWKWARD_SOURCES = [
+    "é = 1; x = é  # ü\ny = 'ß'; z = y",
+    "@dec\n@other(1,\n  2)\ndef f(a, *, b=lambda q: q + g):\n    global G\n    G = a\n    return b\n",
+    "@dataclass\nclass C(Base, metaclass=M):\n    x: int = 1\n    def m(self):\n        return self.x + outside\n",
+    "x = 1 \\\n    + 2\ny = (3 +\n     4)\n",
+    "a = 1\r\nb = a + 1\r\nc = b\r",
+    "a = 1\rb = a\r",
+    "\x0cx = 1\n\x0cy = x\n",
+    "if (n := len(s)) > 3: print(n)\nelse: pass\n",
+    "match p:\n    case [x, y, *rest] if x > y:\n        out = rest\n    case {'k': v}:\n        out = v\n"
+    "    case Point(x=0) as q:\n        out = q\n",
+    "async def g():\n    async with a as b:\n        await c\n    return [i async for i in b]\n",
+    "try:\n    r = 1 / 0\nexcept* ValueError as e:\n    err = e\nfinally:\n    done = True\n",
+    "s = '''multi\nline''' ; t = f\"{s!r:>{w}}\"",
+    "with open(f) as fh, lock: data = fh.read()\n",
+    "def h():\n    def inner():\n        nonlocal v\n        v = 2\n    v = 1\n    return [w for w in range(v)]\n",
+    "x = [y for y in range(3) if (z := y)]\nprint(z)\n",
+    "if True:\n\tz = 1\n\tw = z\n",
+    "x = '\\u00e9'; y = '\U0001F600'; z = 1\n",
+]
+
+
+def test_a_statements_scope_is_read_from_its_own_source_as_from_its_unparsed_tree():
+    # The analysis reads each top-level statement's names from its source text (unparsing it was a fifth of the
+    # analysis): the same names, on every cell of every exercise and on the awkward cases above.
+    from camtheory.grading.testing import variant_notebook
+
+    sources = list(AWKWARD_SOURCES)
+    for nb in sorted((ROOT / "exercises").glob("*.ipynb")):
+        sources += [c["source"] for c in _inspect.read_cells(nb.read_bytes())[1]]
+    sources += [p.read_text(encoding="utf-8") for p in sorted((ROOT / "camtheory" / "grading").glob("*.py"))]
+    checked = 0
+    for source in sources:
+        tree = ast.parse(source)
+        lines = _inspect.source_lines(source)
+        for stmt in tree.body:
+            text = _inspect.statement_text(lines, stmt)
+            assert text is not None and ast.parse(text).body[0].__class__ is stmt.__class__, (source, text)
+            if not getattr(stmt, "decorator_list", None):
+                assert text == ast.get_source_segment(source, stmt), (source, text)
+            assert _inspect.scope_of(stmt, text) == _inspect.scope_of(stmt), (source, text)
+            checked += 1
+    assert checked > 1000
+    # A text that is not the statement's own source is not read: the tree's unparsed text is.
+    stmt = ast.parse("x = y").body[0]
+    assert _inspect.scope_of(stmt, "def (") == ({"x"}, {"y"})

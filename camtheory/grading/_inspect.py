@@ -276,7 +276,7 @@ def _dynamic(node):
     return None
 
 
-def scope_of(stmt):
+def scope_of(stmt, text=None):
     """(names `stmt` binds at the top level, names it reads from there), as Python's own scoping has them.
 
     From :mod:`symtable`, so a lambda's or a method's parameters, a
@@ -284,9 +284,17 @@ def scope_of(stmt):
     mistaken for the notebook's top-level names, and every way of binding
     one is seen: assignments, imports, definitions, ``for`` targets, match
     captures, walrus targets (in a comprehension too), ``except ... as``
-    names, and ``global`` declarations in functions.
+    names, and ``global`` declarations in functions. `text`: the statement's
+    own source (:func:`statement_text`), read instead of its
+    :func:`ast.unparse` (a fifth of a notebook's analysis), which stays the
+    fallback.
     """
-    table = symtable.symtable(ast.unparse(stmt), "<statement>", "exec")
+    try:
+        table = symtable.symtable(text, "<statement>", "exec") if text is not None else None
+    except (SyntaxError, ValueError):
+        table = None
+    if table is None:
+        table = symtable.symtable(ast.unparse(stmt), "<statement>", "exec")
     binds, uses = set(), set()
     for sym in table.get_symbols():
         if sym.is_assigned() or sym.is_imported() or sym.is_namespace():
@@ -305,18 +313,53 @@ def scope_of(stmt):
     return binds, uses
 
 
-def _statements(trees):
+#: Where Python's tokenizer ends a line (a form feed or another of str.splitlines' separators does not).
+_LINE_END = re.compile(r"\r\n|\r|\n")
+
+
+def source_lines(source):
+    """The lines of `source` as :mod:`ast` numbers them (from 1: index 0 is line 1), each with its line end."""
+    out, start = [], 0
+    for m in _LINE_END.finditer(source):
+        out.append(source[start:m.end()])
+        start = m.end()
+    out.append(source[start:])
+    return out
+
+
+def statement_text(lines, stmt):
+    """The source of the top-level statement `stmt` (its decorators too) from `lines`, or None.
+
+    As :func:`ast.get_source_segment` cuts it (columns are UTF-8 byte
+    offsets), without splitting the whole source again for each statement.
+    """
+    decorators = getattr(stmt, "decorator_list", None)
+    first = decorators[0].lineno if decorators else stmt.lineno
+    if stmt.end_lineno is None or stmt.end_col_offset is None or not 1 <= first <= stmt.end_lineno <= len(lines):
+        return None
+    col = 0 if decorators else stmt.col_offset  # a decorator's "@" starts its line at the top level
+    chunk = [line.encode("utf-8") for line in lines[first - 1:stmt.end_lineno]]
+    chunk[-1] = chunk[-1][:stmt.end_col_offset]
+    chunk[0] = chunk[0][col:]
+    return b"".join(chunk).decode("utf-8")
+
+
+def _statements(trees, sources=None):
     """(where, statement, binds, uses) of every top-level statement, the code of exec'd constant strings too.
 
     `where` is the cell index, or for code run by exec ``(cell index, line of the exec call)``.
+    `sources` maps a cell index to the source its tree was parsed from (read instead of unparsing its statements).
     """
     out = []
     for index, tree in trees:
+        source = (sources or {}).get(index)
+        lines = source_lines(source) if source is not None else None
         todo = [(stmt, index, 0) for stmt in tree.body]
         while todo:
             stmt, where, depth = todo.pop(0)
             try:
-                binds, uses = scope_of(stmt)
+                text = statement_text(lines, stmt) if lines is not None and depth == 0 else None
+                binds, uses = scope_of(stmt, text)
             except (SyntaxError, ValueError, RecursionError, MemoryError):
                 continue
             out.append((where, stmt, binds, uses))
@@ -587,7 +630,7 @@ def fingerprint_source(source):
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return {}
     try:
-        statements = _statements([(0, tree)])
+        statements = _statements([(0, tree)], {0: source})
         return {fn.name: sorted(function_prints(fn)) for _, stmt, _, _ in statements for fn in definitions(
             ast.Module(body=[stmt], type_ignores=[]))}
     finally:
@@ -642,7 +685,7 @@ def _inspect_bytes(data, tasks):
         except (SyntaxError, ValueError, RecursionError, MemoryError):
             continue  # the runner reports the cell's SyntaxError
     functions = [t["function"] for t in tasks]
-    statements = _statements(trees)
+    statements = _statements(trees, {cell["index"]: cell["source"] for cell in cells})
     try:
         flags = analyse(trees, tasks, statements)
     except Exception as exc:  # a rule that cannot be checked is not passed: its tasks are flagged (fail closed)
