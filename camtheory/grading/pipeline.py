@@ -150,16 +150,37 @@ def _decide(checks, trip):
 def _intake(checks, trip):
     ex = checks.exercise(trip.named) if trip.named else None
     if ex is not None and not checks.metadata_first and forkserver.enabled(checks.fork_server):
-        # The naming decides the exercise, so its grading child can read the notebook: one fork, not two.
+        # The naming decides the exercise, so its grading child can read the notebook: one fork, not two. While
+        # it reads, the cases are prepared here for the file's bytes as they are now (kept if the child read those).
         try:
             trip.reading = start_reading(trip.path, checks.rules(ex), packages=ex.packages,
                                          total_timeout=checks.total_timeout, limits=checks.limits,
-                                         sandbox=checks.sandbox, quota=checks.quota)
+                                         sandbox=checks.sandbox, quota=checks.quota,
+                                         meanwhile=lambda: _prepared_early(checks, trip, ex))
         except IntakeError as exc:
             raise Stop(f"cannot {checks.verb} this file: {exc}") from None
         trip.sub, trip.intake_for = trip.reading.submission, ex
+        early = trip.reading.meanwhile
+        if early is not None and early[0] == trip.sub.digest:
+            trip.prepared = early[1]
         return
     _read(checks, trip, ex)
+
+
+def _prepared_early(checks, trip, ex):
+    """(digest, prepared tasks) of `ex` for the file's bytes as they are now, or None (the prepare stage then does it).
+
+    The grading child reads the notebook meanwhile; its digest decides whether these cases are the submission's.
+    """
+    from types import SimpleNamespace
+
+    from camtheory.grading.report import file_digest
+
+    try:
+        digest = file_digest(trip.path)
+        return digest, tuple(checks.prepare(ex, SimpleNamespace(sub=SimpleNamespace(digest=digest), row=trip.row)))
+    except Exception:  # the prepare stage meets it again, and its row says so
+        return None
 
 
 def _read(checks, trip, ex):
@@ -167,6 +188,7 @@ def _read(checks, trip, ex):
     if trip.reading is not None:  # a child that read it for another exercise is not this one's
         trip.reading.close()
         trip.reading = None
+        trip.prepared = ()
     try:
         trip.sub = read_submission(trip.path, checks.rules(ex), fork_server=checks.fork_server)
     except IntakeError as exc:
@@ -195,7 +217,8 @@ def _exercise(checks, trip):
 
 
 def _prepare(checks, trip):
-    trip.prepared = tuple(checks.prepare(trip.exercise, trip))
+    if not (trip.prepared and trip.exercise is trip.intake_for):  # none prepared while the child read the notebook
+        trip.prepared = tuple(checks.prepare(trip.exercise, trip))
     trip.row.max_score = points(sum(p.task.points for p in trip.prepared))
 
 

@@ -412,6 +412,7 @@ class Reading:
 
     def __init__(self, child, submission):
         self.child, self.submission = child, submission
+        self.meanwhile = None
 
     def close(self):
         if self.child is not None:
@@ -426,7 +427,7 @@ def _limits(limits, total_timeout):
 
 
 def start_reading(path, rules, *, packages, total_timeout, limits=None, sandbox=True, quota=None,
-                  max_bytes=intake.MAX_NOTEBOOK_BYTES):
+                  max_bytes=intake.MAX_NOTEBOOK_BYTES, meanwhile=None):
     """Open the notebook `path` and fork the grading child of `packages`, which reads and analyses it first.
 
     The child parses the notebook once it is locked down, under the intake's
@@ -445,6 +446,9 @@ def start_reading(path, rules, *, packages, total_timeout, limits=None, sandbox=
     packages, total_timeout, limits, sandbox, quota
         As :func:`run_submission` gets them (its first child is this one). The
         CPU limit has the reading's ``INTAKE_CPU`` seconds added.
+    meanwhile : callable, optional
+        Called while the child reads (this process would only wait): its
+        value is the Reading's ``meanwhile``.
 
     Returns
     -------
@@ -465,11 +469,14 @@ def start_reading(path, rules, *, packages, total_timeout, limits=None, sandbox=
     finally:
         os.close(fd)
     try:
+        early = meanwhile() if meanwhile is not None else None
         returncode, answer = _read_answer(child)
-        return Reading(child, intake.submission_of(path, st, returncode, answer))
+        reading = Reading(child, intake.submission_of(path, st, returncode, answer))
     except BaseException:
         child.close()
         raise
+    reading.meanwhile = early
+    return reading
 
 
 def _read_answer(child):
