@@ -907,7 +907,7 @@ def test_the_command_starts_every_declared_zygote_before_the_hidden_tests_load(m
 
 
 def test_the_cases_are_prepared_while_the_child_reads_and_kept_only_for_the_bytes_it_read(monkeypatch, tmp_path):
-    from camtheory.grading import Grader, report
+    from camtheory.grading import Grader, intake
     from camtheory.grading.testing import variant_notebook
 
     path = variant_notebook("ch6_rotations", tmp_path / "ch6_rotations.ipynb", exercises_dir=ROOT / "exercises")
@@ -921,10 +921,10 @@ def test_the_cases_are_prepared_while_the_child_reads_and_kept_only_for_the_byte
 
     monkeypatch.setattr(grader, "prepare", recording)
     honest = grader.grade(path, student="ada")
-    real = report.file_digest(path)
+    real = intake.file_digest(path)
     assert digests == [real]  # once, while the child read the notebook
     # The file's bytes as hashed here are not those the child read (it changed in between): prepared again.
-    monkeypatch.setattr(report, "file_digest", lambda p: "0" * 64)
+    monkeypatch.setattr(intake, "file_digest", lambda p: "0" * 64)
     digests.clear()
     again = grader.grade(path, student="ada")
     assert digests == ["0" * 64, real]

@@ -109,6 +109,22 @@ def open_regular(path, max_bytes=MAX_NOTEBOOK_BYTES):
         raise
 
 
+def file_digest(path):
+    """SHA-256 of a regular file's bytes (opened as :func:`open_regular` opens it), as hex text.
+
+    The bytes are hashed, never parsed: what the intake's reader gives as a
+    submission's ``digest`` for the same bytes.
+    """
+    import hashlib
+
+    fd, _ = open_regular(path)
+    h = hashlib.sha256()
+    with os.fdopen(fd, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
 def _kind(mode):
     for test, name in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
                        (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):

@@ -174,10 +174,10 @@ def _prepared_early(checks, trip, ex):
     """
     from types import SimpleNamespace
 
-    from camtheory.grading.report import file_digest
+    from camtheory.grading import intake
 
     try:
-        digest = file_digest(trip.path)
+        digest = intake.file_digest(trip.path)
         return digest, tuple(checks.prepare(ex, SimpleNamespace(sub=SimpleNamespace(digest=digest), row=trip.row)))
     except Exception:  # the prepare stage meets it again, and its row says so
         return None

@@ -125,15 +125,10 @@ def stable_view(doc):
 
 
 def file_digest(path):
-    """SHA-256 of a regular file's bytes (the identity of a submission for --resume)."""
-    from camtheory.grading.intake import open_regular
+    """SHA-256 of a regular file's bytes (the identity of a submission for --resume): intake's :func:`file_digest`."""
+    from camtheory.grading import intake
 
-    fd, _ = open_regular(path)
-    h = hashlib.sha256()
-    with os.fdopen(fd, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
+    return intake.file_digest(path)
 
 
 # ---------------------------------------------------------------------------------------------
