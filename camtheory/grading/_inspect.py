@@ -28,6 +28,7 @@ The module is also imported by the grading process, for :func:`fingerprint_sourc
 import ast
 import hashlib
 import json
+import os
 import re
 import symtable
 import sys
@@ -275,7 +276,7 @@ def _dynamic(node):
     return None
 
 
-def scope_of(stmt):
+def scope_of(stmt, text=None):
     """(names `stmt` binds at the top level, names it reads from there), as Python's own scoping has them.
 
     From :mod:`symtable`, so a lambda's or a method's parameters, a
@@ -283,9 +284,17 @@ def scope_of(stmt):
     mistaken for the notebook's top-level names, and every way of binding
     one is seen: assignments, imports, definitions, ``for`` targets, match
     captures, walrus targets (in a comprehension too), ``except ... as``
-    names, and ``global`` declarations in functions.
+    names, and ``global`` declarations in functions. `text`: the statement's
+    own source (:func:`statement_text`), read instead of its
+    :func:`ast.unparse` (a fifth of a notebook's analysis), which stays the
+    fallback.
     """
-    table = symtable.symtable(ast.unparse(stmt), "<statement>", "exec")
+    try:
+        table = symtable.symtable(text, "<statement>", "exec") if text is not None else None
+    except (SyntaxError, ValueError):
+        table = None
+    if table is None:
+        table = symtable.symtable(ast.unparse(stmt), "<statement>", "exec")
     binds, uses = set(), set()
     for sym in table.get_symbols():
         if sym.is_assigned() or sym.is_imported() or sym.is_namespace():
@@ -304,18 +313,53 @@ def scope_of(stmt):
     return binds, uses
 
 
-def _statements(trees):
+#: Where Python's tokenizer ends a line (a form feed or another of str.splitlines' separators does not).
+_LINE_END = re.compile(r"\r\n|\r|\n")
+
+
+def source_lines(source):
+    """The lines of `source` as :mod:`ast` numbers them (from 1: index 0 is line 1), each with its line end."""
+    out, start = [], 0
+    for m in _LINE_END.finditer(source):
+        out.append(source[start:m.end()])
+        start = m.end()
+    out.append(source[start:])
+    return out
+
+
+def statement_text(lines, stmt):
+    """The source of the top-level statement `stmt` (its decorators too) from `lines`, or None.
+
+    As :func:`ast.get_source_segment` cuts it (columns are UTF-8 byte
+    offsets), without splitting the whole source again for each statement.
+    """
+    decorators = getattr(stmt, "decorator_list", None)
+    first = decorators[0].lineno if decorators else stmt.lineno
+    if stmt.end_lineno is None or stmt.end_col_offset is None or not 1 <= first <= stmt.end_lineno <= len(lines):
+        return None
+    col = 0 if decorators else stmt.col_offset  # a decorator's "@" starts its line at the top level
+    chunk = [line.encode("utf-8") for line in lines[first - 1:stmt.end_lineno]]
+    chunk[-1] = chunk[-1][:stmt.end_col_offset]
+    chunk[0] = chunk[0][col:]
+    return b"".join(chunk).decode("utf-8")
+
+
+def _statements(trees, sources=None):
     """(where, statement, binds, uses) of every top-level statement, the code of exec'd constant strings too.
 
     `where` is the cell index, or for code run by exec ``(cell index, line of the exec call)``.
+    `sources` maps a cell index to the source its tree was parsed from (read instead of unparsing its statements).
     """
     out = []
     for index, tree in trees:
+        source = (sources or {}).get(index)
+        lines = source_lines(source) if source is not None else None
         todo = [(stmt, index, 0) for stmt in tree.body]
         while todo:
             stmt, where, depth = todo.pop(0)
             try:
-                binds, uses = scope_of(stmt)
+                text = statement_text(lines, stmt) if lines is not None and depth == 0 else None
+                binds, uses = scope_of(stmt, text)
             except (SyntaxError, ValueError, RecursionError, MemoryError):
                 continue
             out.append((where, stmt, binds, uses))
@@ -586,7 +630,7 @@ def fingerprint_source(source):
     except (SyntaxError, ValueError, RecursionError, MemoryError):
         return {}
     try:
-        statements = _statements([(0, tree)])
+        statements = _statements([(0, tree)], {0: source})
         return {fn.name: sorted(function_prints(fn)) for _, stmt, _, _ in statements for fn in definitions(
             ast.Module(body=[stmt], type_ignores=[]))}
     finally:
@@ -641,7 +685,7 @@ def _inspect_bytes(data, tasks):
         except (SyntaxError, ValueError, RecursionError, MemoryError):
             continue  # the runner reports the cell's SyntaxError
     functions = [t["function"] for t in tasks]
-    statements = _statements(trees)
+    statements = _statements(trees, {cell["index"]: cell["source"] for cell in cells})
     try:
         flags = analyse(trees, tasks, statements)
     except Exception as exc:  # a rule that cannot be checked is not passed: its tasks are flagged (fail closed)
@@ -666,27 +710,61 @@ def _inspect_bytes(data, tasks):
     }
 
 
+def read_notebook(fd, max_bytes, tasks):
+    """The answer, ``{"ok": ...}`` or ``{"error": ...}``, for the notebook open on the descriptor `fd`.
+
+    Reads at most `max_bytes` (one more says it is too large) and parses it
+    with a deep recursion limit (put back afterwards): the caller has set the
+    limits the reading runs under.
+    """
+    depth = sys.getrecursionlimit()
+    sys.setrecursionlimit(20000)
+    try:
+        with open(fd, "rb", closefd=False) as fh:
+            data = fh.read(max_bytes + 1)
+        if len(data) > max_bytes:
+            return {"error": f"the notebook is larger than the limit of {max_bytes} bytes"}
+        try:
+            return {"ok": inspect_bytes(data, tasks)}
+        except NotNotebook as exc:
+            return {"error": str(exc)}
+        except (RecursionError, MemoryError) as exc:
+            return {"error": f"the notebook is too complex to analyse ({type(exc).__name__})"}
+    finally:
+        sys.setrecursionlimit(depth)
+
+
+#: The answer when the limits of reading could not be set: without them, nothing is read.
+UNLIMITED = "the grader could not limit its reading of the notebook"
+
+
+def read_in_child(settings, address_space):
+    """In the grading child (the fork path): the answer for its notebook, read under the intake's own limits.
+
+    `settings` is ``{"fd", "max_bytes", "tasks", "memory", "cpu"}``: the
+    notebook's descriptor (closed here), and the address space (beyond the
+    `address_space` bytes the child had before it read anything) and CPU
+    seconds the reading may take, as an intake child of its own would have.
+    Nothing of the submission has run yet: the answer is this program's own.
+    """
+    try:
+        with sandbox.reading_limits(settings["memory"], settings["cpu"], address_space) as held:
+            if not held:
+                return {"error": UNLIMITED}
+            return read_notebook(settings["fd"], int(settings["max_bytes"]), settings["tasks"])
+    finally:
+        os.close(settings["fd"])
+
+
 def main():
     config = json.loads(sys.argv[1])
     # Set before the first byte of the submission is read; without them, nothing is read.
     limits = config.get("limits", {})
     held = sandbox.set_limits(limits)
     if sorted(held) != sorted(limits):
-        sys.stdout.write(json.dumps({"error": f"the grader could not limit its reading of the notebook "
-                                              f"(limits held: {held})"}))
+        sys.stdout.write(json.dumps({"error": f"{UNLIMITED} (limits held: {held})"}))
         return
-    sys.setrecursionlimit(20000)
-    limit = int(config["max_bytes"])
-    data = sys.stdin.buffer.read(limit + 1)
-    if len(data) > limit:
-        out = {"error": f"the notebook is larger than the limit of {limit} bytes"}
-    else:
-        try:
-            out = {"ok": inspect_bytes(data, config["tasks"])}
-        except NotNotebook as exc:
-            out = {"error": str(exc)}
-        except (RecursionError, MemoryError) as exc:
-            out = {"error": f"the notebook is too complex to analyse ({type(exc).__name__})"}
+    out = read_notebook(0, int(config["max_bytes"]), config["tasks"])
     sys.stdout.write(json.dumps(out))
     sys.stdout.flush()
 
