@@ -21,9 +21,9 @@ LARGE = 2.0**500
 BLOCK = 32768
 
 
-def blocks(n):
-    """Slices cutting ``range(n)`` into blocks of :data:`BLOCK`."""
-    return [slice(a, min(a + BLOCK, n)) for a in range(0, n, BLOCK)]
+def blocks(n, size=BLOCK):
+    """Slices cutting ``range(n)`` into blocks of `size` (default :data:`BLOCK` points)."""
+    return [slice(a, min(a + size, n)) for a in range(0, n, size)]
 
 
 def exponent(m):

@@ -37,7 +37,7 @@ import warnings
 
 import numpy as np
 
-from camtheory._numeric import norm, scalar_or_array, unit_size
+from camtheory._numeric import blocks, norm, scalar_or_array, unit_size
 from camtheory._validate import (
     as_array,
     as_float_array,
@@ -78,7 +78,7 @@ GIMBAL_TOL = 1e-12
 
 #: Rotations per block of a batch formula (see :func:`_in_blocks`): its temporaries
 #: (8 bytes a rotation each) stay in the processor's cache.
-BLOCK = 2048
+ROTATION_BLOCK = 2048
 
 #: Below this angle between two quaternions slerp falls back to normalised lerp
 #: (the two differ by O(angle**3), far below rounding).
@@ -134,7 +134,7 @@ def _matrix(rows, shape, out=None):
 
 
 def _in_blocks(formula, shape, trailing, vectors, angles):
-    """``formula(parts, angles, out)`` over the batch `shape`, :data:`BLOCK` rotations at a time.
+    """``formula(parts, angles, out)`` over the batch `shape`, :data:`ROTATION_BLOCK` rotations at a time.
 
     `vectors` has shape (..., k) and `angles` shape (...), leading shapes that
     broadcast to `shape`. `formula` gets a block's vectors as their k
@@ -148,14 +148,14 @@ def _in_blocks(formula, shape, trailing, vectors, angles):
     """
     out = np.empty(shape + trailing)
     n = math.prod(shape)
-    if n <= BLOCK:
+    if n <= ROTATION_BLOCK:
         formula(_parts(vectors), angles, out)
         return out
     vectors = np.broadcast_to(vectors, shape + vectors.shape[-1:]).reshape(n, -1)
     angles = np.broadcast_to(angles, shape).reshape(n)
     rows = out.reshape((n,) + trailing)  # a view: out is new and contiguous
-    for a in range(0, n, BLOCK):
-        formula(_parts(vectors[a:a + BLOCK]), angles[a:a + BLOCK], rows[a:a + BLOCK])
+    for b in blocks(n, ROTATION_BLOCK):
+        formula(_parts(vectors[b]), angles[b], rows[b])
     return out
 
 

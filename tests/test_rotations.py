@@ -746,12 +746,12 @@ def test_axis_angle_to_matrix_blocks_broadcasts_and_tiny_axes_match_scipy():
         rot.axis_angle_to_matrix([[1, 0, 0], [0, 0, 0], [0, 1, 0]], 0.5)
 
 
-@pytest.mark.parametrize("n", [rot.BLOCK - 1, rot.BLOCK, rot.BLOCK + 1, 3 * rot.BLOCK + 7])
+@pytest.mark.parametrize("n", [rot.ROTATION_BLOCK - 1, rot.ROTATION_BLOCK, rot.ROTATION_BLOCK + 1, 3 * rot.ROTATION_BLOCK + 7])
 def test_axis_angle_to_matrix_in_blocks_is_the_formula_rotation_by_rotation(n):
     # Blocks cut the flattened batch: every rotation, broadcast or not, equals the formula on it alone.
     rng = np.random.default_rng(n)
     axis, theta = rng.normal(size=(n, 3)), rng.uniform(-7, 7, size=n)
-    picks = [0, n // 2, rot.BLOCK - 1, n - 1] + ([rot.BLOCK] if n > rot.BLOCK else [])
+    picks = [0, n // 2, rot.ROTATION_BLOCK - 1, n - 1] + ([rot.ROTATION_BLOCK] if n > rot.ROTATION_BLOCK else [])
     one_axis_many_angles = rot.axis_angle_to_matrix(axis[0], theta)
     many_axes_one_angle = rot.axis_angle_to_matrix(axis, theta[0])
     grid = rot.axis_angle_to_matrix(axis[:, None], np.stack([theta, -theta], axis=1))  # (n, 1, 3) x (n, 2)
