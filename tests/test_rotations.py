@@ -1116,3 +1116,49 @@ def test_axis_of_a_subnormal_turn_is_a_unit_vector(tiny):
     for axis in (rot.matrix_to_axis_angle(R)[0], rot.matrix_to_axis_angle(np.stack([R, np.eye(3)]))[0][0]):
         assert np.linalg.norm(axis) == pytest.approx(1.0, abs=1e-15)
         np.testing.assert_allclose(axis, [1 / np.sqrt(2), 1 / np.sqrt(2), 0.0], atol=1e-15)
+
+
+# ---------------------------------------------------------------------------
+# the half angle from one tangent (axis_angle_to_matrix's sine and cosine)
+
+#: Angles where sine or cosine of the half angle is 0 or 1, each side of them, tiny and huge ones.
+TANGENT_THETAS = np.concatenate([
+    np.pi * np.arange(-8, 9) / 2,
+    np.pi * np.arange(-8, 9) / 2 + 1e-9,
+    np.pi * np.arange(-8, 9) / 2 - 1e-9,
+    [1e-300, 1e-8, -1e-8, np.nextafter(np.pi, 0), np.nextafter(2 * np.pi, 0), 1e3, 1e6, 1e10],
+    np.random.default_rng(7).uniform(-20, 20, 2000),
+])
+
+
+def test_half_angle_from_tangent_is_exact_to_two_units_in_the_last_place():
+    mpmath = pytest.importorskip("mpmath")
+    mpmath.mp.dps = 40
+    s2, c2 = rot.half_angle_from_tangent(np.tan(TANGENT_THETAS / 4))
+    exact = np.array([(float(mpmath.sin(mpmath.mpf(x) / 2)), float(mpmath.cos(mpmath.mpf(x) / 2)))
+                      for x in TANGENT_THETAS])
+    np.testing.assert_allclose(s2, exact[:, 0], rtol=0, atol=2.3e-16)
+    np.testing.assert_allclose(c2, exact[:, 1], rtol=0, atol=2.3e-16)
+    tiny = np.abs(TANGENT_THETAS) < 1e-7  # relative accuracy where the sine is tiny (k = 2 s2^2 is of order theta^2)
+    np.testing.assert_allclose(s2[tiny], exact[tiny, 0], rtol=4.5e-16, atol=0)
+
+
+def test_axis_angle_to_matrix_through_the_tangent_matches_sin_and_cos_at_every_edge_angle():
+    axis = np.random.default_rng(3).normal(size=(len(TANGENT_THETAS), 3))
+    R = rot.axis_angle_to_matrix(axis, TANGENT_THETAS)
+    x, y, z = units(axis).T
+    c, s = np.cos(TANGENT_THETAS), np.sin(TANGENT_THETAS)
+    v = 2 * np.sin(TANGENT_THETAS / 2) ** 2  # 1 - cos, to full relative accuracy for tiny angles
+    notes = np.array([
+        [c + x * x * v, x * y * v - z * s, y * s + x * z * v],
+        [z * s + x * y * v, c + y * y * v, -x * s + y * z * v],
+        [-y * s + x * z * v, x * s + y * z * v, c + z * z * v],
+    ]).transpose(2, 0, 1)
+    np.testing.assert_allclose(R, notes, rtol=0, atol=2e-15)
+    # scipy takes theta * w, whose length is theta only to rounding: a fair peer up to a whole turn.
+    turns = np.abs(TANGENT_THETAS) <= 2 * np.pi
+    peer = Rotation.from_rotvec(units(axis[turns]) * TANGENT_THETAS[turns, None]).as_matrix()
+    np.testing.assert_allclose(R[turns], peer, rtol=0, atol=2e-15)
+    one = [rot.axis_angle_to_matrix(a, float(t)) for a, t in zip(axis[::97], TANGENT_THETAS[::97])]
+    # One rotation takes np.tan of a number, a batch its vector loop: they may differ in the last bit.
+    np.testing.assert_allclose(np.array(one), R[::97], rtol=0, atol=4.5e-16)

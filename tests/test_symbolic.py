@@ -675,3 +675,14 @@ def test_the_shown_jacobians_carry_the_named_null_directions():
 def test_the_shown_jacobian_refuses_a_model_not_written_in_the_entries_of_R():
     with pytest.raises(ValueError, match="paraperspective"):
         homogeneous.hierarchy_jacobian_shown("paraperspective")
+
+
+def test_half_angle_tangent_is_proved_on_the_numeric_function():
+    assert rotations.half_angle_from_tangent is num_rot.half_angle_from_tangent
+    assert rotations.check_half_angle_tangent() is True
+
+
+def test_half_angle_tangent_check_catches_a_wrong_cosine(monkeypatch):
+    monkeypatch.setattr(rotations, "half_angle_from_tangent", lambda t: (2 * t / (1 + t * t), (1 - t) / (1 + t * t)))
+    with pytest.raises(AssertionError, match=r"cos\(theta / 2\) = \(1 - t\)\(1 \+ t\)"):
+        rotations.check_half_angle_tangent()

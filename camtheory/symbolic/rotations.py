@@ -12,12 +12,14 @@ reduction modulo the constraint, not by simplify().
 
 import sympy as sp
 
+from camtheory.rotations import half_angle_from_tangent  # the numeric code's own function, proved here
+
 from ._core import assert_equal, assert_true, assert_zero, assert_zero_on_circle, eq, exact_rank, reduce_modulo
 
 __all__ = [
     "omega", "phi", "kappa", "theta", "wx", "wy", "wz", "q0", "q1", "q2", "q3",
     "frame_rotation_x", "frame_rotation_y", "frame_rotation_z", "euler_matrix",
-    "rodrigues_notes", "rodrigues_standard", "quaternion_matrix", "axis_angle_quaternion",
+    "rodrigues_notes", "rodrigues_standard", "check_half_angle_tangent", "quaternion_matrix", "axis_angle_quaternion",
     "rotations", "check_rotations", "check_euler_orthonormal", "check_rodrigues", "check_quaternion",
     "check_quaternion_equals_rodrigues", "check_euler_factors_are_frame_rotations",
     "successive_frame_rotations", "check_euler_order", "euler_jacobian_rank", "PYTHAGOREAN_ANGLES",
@@ -198,6 +200,37 @@ def check_rodrigues():
     return True
 
 
+def check_half_angle_tangent():
+    """Prove the half-angle formulas by which ``axis_angle_to_matrix`` gets its sines and cosines from one tangent.
+
+    The formulas are the numeric package's own :func:`camtheory.rotations.half_angle_from_tangent`, called here
+    on sympy symbols: what is proved is the code that runs.
+
+    With ``t = tan(theta / 4)``: ``sin(theta / 2) = 2 t / (1 + t^2)``, ``cos(theta / 2) = (1 - t)(1 + t) / (1 + t^2)``,
+    and from these two ``2 sin^2(theta / 2) = 1 - cos(theta)`` and ``2 sin(theta / 2) cos(theta / 2) = sin(theta)``,
+    the ``k`` and ``s`` of Rodrigues' formula. Proved with ``a = theta / 4``, ``sin a`` and ``cos a`` as symbols and
+    ``cos^2 a + sin^2 a = 1``, wherever ``cos a != 0`` (where the tangent exists).
+    """
+    a = sp.Symbol("a", real=True)  # theta / 4
+    sa, ca = sp.symbols("s_a c_a", real=True)
+
+    def in_sa_ca(e):  # sines and cosines of multiples of a, written with sin a and cos a
+        return sp.expand_trig(e).subs({sp.sin(a): sa, sp.cos(a): ca})
+
+    s2, c2 = half_angle_from_tangent(sa / ca)
+    identities = {
+        "sin(theta / 2) = 2 t / (1 + t^2)": s2 - in_sa_ca(sp.sin(2 * a)),
+        "cos(theta / 2) = (1 - t)(1 + t) / (1 + t^2)": c2 - in_sa_ca(sp.cos(2 * a)),
+        "2 sin^2(theta / 2) = 1 - cos(theta)": 2 * s2 * s2 - (1 - in_sa_ca(sp.cos(4 * a))),
+        "2 sin(theta / 2) cos(theta / 2) = sin(theta)": 2 * s2 * c2 - in_sa_ca(sp.sin(4 * a)),
+    }
+    for what, residual in identities.items():
+        numerator = sp.numer(sp.together(residual))
+        remainder = reduce_modulo(sp.expand(numerator), [ca**2 + sa**2 - 1], [ca, sa])
+        assert_zero(remainder, f"with t = tan(theta / 4), {what}")
+    return True
+
+
 def check_quaternion():
     """Prove R(q)^T R(q) = ``|q|^4`` I and det R(q) = ``|q|^6`` identically, hence a rotation exactly when ``|q| = 1``."""
     Rq = sp.Matrix(quaternion_matrix())
@@ -300,6 +333,7 @@ def check_rotations():
     """
     check_euler_orthonormal()
     check_rodrigues()
+    check_half_angle_tangent()
     check_quaternion()
     check_quaternion_equals_rodrigues()
     check_euler_factors_are_frame_rotations()

@@ -150,6 +150,8 @@ BOOK_CLAIMS = (
               "quantifier", "checked", T + "test_gimbal_lock_depends_on_the_difference_at_plus_90_and_the_sum_at_minus_90"),
     BookClaim("quaternion-exactly-unit", "book/06_rotations_axis_angle.md", "is a rotation exactly when $\\|q\\| = 1$", "quantifier", "checked",
               S + "rotations.check_quaternion"),
+    BookClaim("half-angle-tangent", "book/06_rotations_axis_angle.md", "proves the four identities the code relies on",
+              "identity", "checked", S + "rotations.check_half_angle_tangent"),
     # --- chapter 7 -------------------------------------------------------------------------------------------
     BookClaim("cross-ratio-value", P7, "For points at $0, 1, 2, 3$, $\\tau = (2 \\cdot 2)/(1 \\cdot 3) = 4/3$", "count",
               "checked", "erratum:cross-ratio-signed"),
