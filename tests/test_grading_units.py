@@ -6,6 +6,8 @@ import io
 import json
 import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -768,3 +770,55 @@ def test_references_prepared_in_parallel_threads_keep_their_own_warnings(capfd):
         t.join()
     assert results["warns"] == [True] * 200 and results["quiet"] == [False] * 200
     assert "behind the camera" not in capfd.readouterr().err  # none escaped to the instructor's terminal
+
+
+# ---------------------------------------------------------------------------------------------
+# The grading process never imports sympy: the proof cases' sympy inputs are texts written once
+# ---------------------------------------------------------------------------------------------
+
+
+def _generator():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("generate_proof_texts", ROOT / "scripts" / "generate_proof_texts.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_proof_texts_are_the_srepr_of_every_point_the_cases_pass():
+    pytest.importorskip("sympy")
+    import sys
+
+    from camtheory.grading import Grader
+
+    Grader(Course.find(ROOT))  # loads the hidden tests
+    tasks = sys.modules[next(m for m in sys.modules if m.endswith(".tasks_ch7_invariants"))]
+    gen = _generator()
+    keys = gen.used_keys(tasks)
+    assert len(keys) > 20 and set(keys) == set(tasks.TEXTS), "run scripts/generate_proof_texts.py"
+    assert gen.texts(tasks, keys) == tasks.TEXTS, "run scripts/generate_proof_texts.py"
+    # A descriptor whose text is another point's would be caught: the texts are all different.
+    assert len(set(tasks.TEXTS.values())) == len(tasks.TEXTS)
+
+
+def test_the_grading_process_grades_a_sympy_exercise_without_importing_sympy(tmp_path):
+    from camtheory.grading.testing import variant_notebook
+
+    path = variant_notebook("ch7_invariants", tmp_path / "ch7_invariants.ipynb", variant="solution",
+                            exercises_dir=ROOT / "exercises")
+    code = (
+        "import sys, json\n"
+        "from camtheory.grading import Grader\n"
+        "from camtheory.grading.course import Course\n"
+        f"grader = Grader(Course.find({str(ROOT)!r}))\n"
+        "assert not [m for m in sys.modules if m.split('.')[0] in ('sympy', 'mpmath')], 'loading imported sympy'\n"
+        f"row = grader.grade({str(path)!r})\n"
+        "print(json.dumps([row.score, row.max_score, sorted(m for m in sys.modules if m.split('.')[0] in "
+        "('sympy', 'mpmath'))]))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    score, max_score, imported = json.loads(out.stdout.strip().splitlines()[-1])
+    assert score == max_score > 0  # the proof task was graded, and passed
+    assert imported == []

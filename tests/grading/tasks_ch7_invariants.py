@@ -1,10 +1,10 @@
 """Hidden tests of exercise 7: cross ratios, pencils, homographies, Chasles' theorem."""
 
 import numpy as np
-import sympy as sp
 
 from camtheory import invariants
 from .cases import circle_point, collinear_points, random_homography
+from .proof_texts import TEXTS
 from camtheory.grading.spec import Case, Group, Misconception, Section, SympyInput, Task, close, symbolic
 
 EXERCISE = "ch7_invariants"
@@ -497,55 +497,70 @@ def chasles_same_point(f):
 # group (tags).
 
 
-def _circle(s):
-    return sp.Matrix([(1 - s**2) / (1 + s**2), 2 * s / (1 + s**2)])
+# A point of a proof case is a descriptor: ("circle", s), ("ellipse", s) or ("parabola", s), the point of that
+# conic at the parameter s (a symbol's name or an integer); ("point", (x, y)), a fixed point; ("times", (name, k, l)),
+# the point (k name, l name). Its sympy text (what the child builds the student's argument from) is read from
+# proof_texts.TEXTS, generated once with sympy (scripts/generate_proof_texts.py; tests/test_grading_exercises.py
+# fails when a text is not the srepr of its point): the grading process never imports sympy. Its value at the
+# case's numbers is computed here in floats (`_value`).
 
 
-def _ellipse_sym(s):
-    # centre (1, -2), semi-axes 3 and 2, turned by the rotation (3/5, 4/5): a rational parameterisation.
-    x, y = _circle(s)
+def _conic_xy(kind, s):
+    """(x, y) of the conic `kind` at the parameter value s, in floats."""
+    if kind == "parabola":
+        return s, s * s
+    x, y = (1 - s * s) / (1 + s * s), 2 * s / (1 + s * s)  # the unit circle, rationally
+    if kind == "circle":
+        return x, y
+    # The ellipse: centre (1, -2), semi-axes 3 and 2, turned by the rotation (3/5, 4/5).
+    return 1 + 9 / 5 * x - 8 / 5 * y, -2 + 12 / 5 * x + 6 / 5 * y
+
+
+def _value(point, values):
+    """The point (2,) at the parameter values `values` (a symbol's name to a float)."""
+    kind, arg = point
+    if kind == "point":
+        return np.array(arg, dtype=float)
+    if kind == "times":
+        name, k, m = arg
+        return np.array([k * values[name], m * values[name]])
+    return np.array(_conic_xy(kind, values[arg] if isinstance(arg, str) else float(arg)))
+
+
+def sympy_point(point):
+    """The sympy matrix of a point descriptor (for the generator of its text and for the test; never while grading)."""
+    import sympy as sp
+
+    kind, arg = point
+    if kind == "point":
+        return sp.Matrix(list(arg))
+    if kind == "times":
+        name, k, m = arg
+        return sp.Matrix([k * sp.Symbol(name, real=True), m * sp.Symbol(name, real=True)])
+    s = sp.Symbol(arg, real=True) if isinstance(arg, str) else sp.Integer(arg)
+    if kind == "parabola":
+        return sp.Matrix([s, s**2])
+    x, y = (1 - s**2) / (1 + s**2), 2 * s / (1 + s**2)
+    if kind == "circle":
+        return sp.Matrix([x, y])
     return sp.Matrix([1 + sp.Rational(3, 5) * 3 * x - sp.Rational(4, 5) * 2 * y,
                       -2 + sp.Rational(4, 5) * 3 * x + sp.Rational(3, 5) * 2 * y])
 
 
-def _parabola(s):
-    return sp.Matrix([s, s**2])
-
-
-def _symbols(names):
-    return sp.symbols(names, real=True)
-
-
-#: The srepr text of each point (keyed by its immutable copy and its type) and symbol written so far.
-_SREPR = {}
-
-
-def _srepr(X):
-    """``srepr`` of a point (a sympy matrix) or a symbol: the same few for every submission, each written once."""
-    key = (sp.ImmutableMatrix(X) if isinstance(X, sp.MatrixBase) else X, type(X))
-    if key not in _SREPR:
-        _SREPR[key] = sp.srepr(X)
-    return _SREPR[key]
-
-
-def _numeric(M, values):
-    return np.array([float(e) for e in M.xreplace({k: sp.Float(v, 30) for k, v in values.items()}).evalf(30)])
-
-
-def _proof_case(P, pts, t, values, t_value, keeps_t, note, decoys, t_ref=None):
-    """A case of chasles_proof: points (sympy), the parameter values, and everything the reference needs."""
-    values = dict(values)
-    names = {s.name for s in values}
+def _proof_case(conic, pts, t, values, t_value, keeps_t, note, decoys, t_ref=None):
+    """A case of chasles_proof: P moves on `conic` with the parameter named `t`; `pts` are A..D (descriptors)."""
+    names = set(values)
     evaluate = {k: float(v) for k, v in decoys.items() if k not in names}
-    evaluate.update({s.name: float(v) for s, v in values.items()})
-    evaluate[t.name] = float(t_value)
-    nums = [_numeric(X, values) for X in pts]
-    P_eval = _numeric(P, {**values, t: t_value})
-    P_ref = P_eval if t_ref is None else _numeric(P, {**values, t: t_ref})
-    extra = {"P_ref": P_ref, "P0": _numeric(P, {**values, t: 0.0}), "abcd": tuple(evaluate[k] for k in "abcd")}
-    args = tuple(SympyInput(_srepr(X)) for X in (P, *pts)) + (SympyInput(_srepr(t)),)
+    evaluate.update({k: float(v) for k, v in values.items()})
+    evaluate[t] = float(t_value)
+    P = (conic, t)
+    nums = [_value(X, values) for X in pts]
+    P_eval = _value(P, {**values, t: t_value})
+    P_ref = P_eval if t_ref is None else _value(P, {**values, t: t_ref})
+    extra = {"P_ref": P_ref, "P0": _value(P, {**values, t: 0.0}), "abcd": tuple(evaluate[k] for k in "abcd")}
+    args = tuple(SympyInput(TEXTS[X]) for X in (P, *pts)) + (SympyInput(TEXTS["symbol", t]),)
     return Case(args=args, evaluate=evaluate, ref_args=(P_eval, *nums, extra),
-                tags=("t stays" if keeps_t else "t cancels", t.name), note=note)
+                tags=("t stays" if keeps_t else "t cancels", t), note=note)
 
 
 def _spread(rng, n, low=-2.5, high=2.5):
@@ -561,71 +576,69 @@ def _decoys(rng):
 DECOYS = {"a": 0.5, "b": 2.0, "c": -1.5, "d": 3.0}
 
 
+def _on(kind, *params):
+    return [(kind, s) for s in params]
+
+
+def _fixed(*xy):
+    return [("point", p) for p in xy]
+
+
 def proof_cases(rng):
-    t, a, b, c, d = _symbols("t a b c d")
     va, vb, vc, vd, vt = _spread(rng, 5)
-    yield _proof_case(_circle(t), [_circle(s) for s in (a, b, c, d)], t, {a: va, b: vb, c: vc, d: vd}, vt,
+    yield _proof_case("circle", _on("circle", "a", "b", "c", "d"), "t", {"a": va, "b": vb, "c": vc, "d": vd}, vt,
                       False, "the unit circle, A..D = P(a), P(b), P(c), P(d)", _decoys(rng))
-    al, be, ga = _symbols("alpha beta gamma")
     v1, v2, v3, vt = _spread(rng, 4)
-    yield _proof_case(_ellipse_sym(t), [_ellipse_sym(al), _ellipse_sym(sp.Integer(4)), _ellipse_sym(be),
-                                        _ellipse_sym(ga)], t, {al: v1, be: v2, ga: v3}, vt, False,
-                      "an ellipse; B a fixed point of it", _decoys(rng))
-    u, m, n = _symbols("u m n")
+    yield _proof_case("ellipse", _on("ellipse", "alpha", 4, "beta", "gamma"), "t",
+                      {"alpha": v1, "beta": v2, "gamma": v3}, vt, False, "an ellipse; B a fixed point of it",
+                      _decoys(rng))
     v1, v2, vt = _spread(rng, 3, 2.5, 6.0)
-    yield _proof_case(_parabola(u), [_parabola(m), sp.Matrix([2, 4]), _parabola(n), sp.Matrix([-1, 1])], u,
-                      {m: v1, n: v2}, vt, False, "the parabola (s, s^2), with the parameter u; C, D fixed", _decoys(rng))
+    yield _proof_case("parabola", [("parabola", "m"), ("point", (2, 4)), ("parabola", "n"), ("point", (-1, 1))], "u",
+                      {"m": v1, "n": v2}, vt, False, "the parabola (s, s^2), with the parameter u; C, D fixed",
+                      _decoys(rng))
     vc, vd = _spread(rng, 2, 1.5, 4.0)
-    yield _proof_case(_circle(t), [sp.Matrix([1, 0]), sp.Matrix([0, 1]), _circle(d), _circle(c)], t,
-                      {c: vc, d: vd}, 0.0, False, "the unit circle, A = P(0) = (1, 0): evaluated at t = 0",
+    yield _proof_case("circle", _fixed((1, 0), (0, 1)) + _on("circle", "d", "c"), "t",
+                      {"c": vc, "d": vd}, 0.0, False, "the unit circle, A = P(0) = (1, 0): evaluated at t = 0",
                       _decoys(rng), t_ref=-0.7)
 
 
 def proof_simple():
-    t = _symbols("t")
-    unit = [sp.Matrix(p) for p in ([1, 0], [0, 1], [-1, 0], [0, -1])]
-    yield _proof_case(_circle(t), unit, t, {}, 2.0, False, "the unit circle, A..D = (1, 0), (0, 1), (-1, 0), (0, -1)",
-                      DECOYS)
-    par = [sp.Matrix(p) for p in ([0, 0], [1, 1], [2, 4], [-1, 1])]
-    yield _proof_case(_parabola(t), par, t, {}, 3.0, False, "the parabola, A..D = (0, 0), (1, 1), (2, 4), (-1, 1)",
-                      DECOYS)
+    yield _proof_case("circle", _fixed((1, 0), (0, 1), (-1, 0), (0, -1)), "t", {}, 2.0, False,
+                      "the unit circle, A..D = (1, 0), (0, 1), (-1, 0), (0, -1)", DECOYS)
+    yield _proof_case("parabola", _fixed((0, 0), (1, 1), (2, 4), (-1, 1)), "t", {}, 3.0, False,
+                      "the parabola, A..D = (0, 0), (1, 1), (2, 4), (-1, 1)", DECOYS)
 
 
 def proof_off_cases(rng):
-    t, a, b, c, d = _symbols("t a b c d")
     va, vb, vc, vt = _spread(rng, 4)
-    yield _proof_case(_circle(t), [_circle(a), _circle(b), _circle(c), sp.Matrix([2, 1])], t,
-                      {a: va, b: vb, c: vc}, vt, True, "the unit circle, D = (2, 1) off it", _decoys(rng))
-    x1, x2, x3, u = _symbols("x1 x2 x3 u")
+    yield _proof_case("circle", _on("circle", "a", "b", "c") + _fixed((2, 1)), "t",
+                      {"a": va, "b": vb, "c": vc}, vt, True, "the unit circle, D = (2, 1) off it", _decoys(rng))
     v1, v2, v3, vd = _spread(rng, 4, 0.5, 4.0)
     vt = float(rng.uniform(-3.0, -0.5))
-    yield _proof_case(_parabola(u), [_parabola(x1), _parabola(x2), _parabola(x3), sp.Matrix([d, 2 * d])], u,
-                      {x1: v1, x2: v2, x3: v3, d: vd}, vt, True, "the parabola, D = (d, 2 d) off it", _decoys(rng))
-    g1, g2 = _symbols("g1 g2")
+    yield _proof_case("parabola", _on("parabola", "x1", "x2", "x3") + [("times", ("d", 1, 2))], "u",
+                      {"x1": v1, "x2": v2, "x3": v3, "d": vd}, vt, True, "the parabola, D = (d, 2 d) off it",
+                      _decoys(rng))
     v1, v2, vt = _spread(rng, 3)
-    yield _proof_case(_ellipse_sym(t), [_ellipse_sym(g1), _ellipse_sym(sp.Integer(-3)), _ellipse_sym(g2),
-                                        sp.Matrix([3, 3])], t, {g1: v1, g2: v2}, vt, True,
-                      "an ellipse, D = (3, 3) off it", _decoys(rng))
+    yield _proof_case("ellipse", _on("ellipse", "g1", -3, "g2") + _fixed((3, 3)), "t", {"g1": v1, "g2": v2}, vt,
+                      True, "an ellipse, D = (3, 3) off it", _decoys(rng))
 
 
 def proof_off_simple():
-    t = _symbols("t")
-    unit = [sp.Matrix(p) for p in ([1, 0], [0, 1], [-1, 0], [1, 1])]
-    yield _proof_case(_circle(t), unit, t, {}, 2.0, True, "the unit circle, D = (1, 1) off it", DECOYS)
-    par = [sp.Matrix(p) for p in ([0, 0], [1, 1], [2, 4], [1, 2])]
-    yield _proof_case(_parabola(t), par, t, {}, 3.0, True, "the parabola, D = (1, 2) off it", DECOYS)
+    yield _proof_case("circle", _fixed((1, 0), (0, 1), (-1, 0), (1, 1)), "t", {}, 2.0, True,
+                      "the unit circle, D = (1, 1) off it", DECOYS)
+    yield _proof_case("parabola", _fixed((0, 0), (1, 1), (2, 4), (1, 2)), "t", {}, 3.0, True,
+                      "the parabola, D = (1, 2) off it", DECOYS)
 
 
 def proof_examples():
-    t, a, b, c, d = _symbols("t a b c d")
-    values = {a: 0.5, b: 2.0, c: -1.5, d: 3.0}
-    yield _proof_case(_circle(t), [_circle(s) for s in (a, b, c, d)], t, values, 0.25, False,
+    values = {"a": 0.5, "b": 2.0, "c": -1.5, "d": 3.0}
+    yield _proof_case("circle", _on("circle", "a", "b", "c", "d"), "t", values, 0.25, False,
                       "the unit circle, A..D = P(a), P(b), P(c), P(d)", DECOYS)
-    yield _proof_case(_circle(t), [sp.Matrix([1, 0]), sp.Matrix([0, 1]), _circle(c), _circle(d)], t,
-                      {c: -1.5, d: 3.0}, 0.0, False, "A = (1, 0) = P(0), evaluated at t = 0: t must be gone",
+    yield _proof_case("circle", _fixed((1, 0), (0, 1)) + _on("circle", "c", "d"), "t",
+                      {"c": -1.5, "d": 3.0}, 0.0, False, "A = (1, 0) = P(0), evaluated at t = 0: t must be gone",
                       DECOYS, t_ref=0.25)
-    yield _proof_case(_circle(t), [_circle(a), _circle(b), _circle(c), sp.Matrix([2, 1])], t,
-                      {a: 0.5, b: 2.0, c: -1.5}, 0.25, True, "D = (2, 1) is off the circle: t stays", DECOYS)
+    yield _proof_case("circle", _on("circle", "a", "b", "c") + _fixed((2, 1)), "t",
+                      {"a": 0.5, "b": 2.0, "c": -1.5}, 0.25, True, "D = (2, 1) is off the circle: t stays", DECOYS)
 
 
 def _proof_reference(P, A, B, C, D, extra):
