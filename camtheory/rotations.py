@@ -360,7 +360,7 @@ def axis_angle_to_matrix(axis, theta):
 
     def rodrigues(w, theta, R):  # eq. rodrigues, for one rotation or a block of them, written into R
         wx, wy, wz = w
-        s2, c2 = half_angle_from_tangent(np.tan(theta / 4))  # sin(theta / 2), cos(theta / 2): see Notes
+        s2, c2 = half_angle_from_tangent(np.tan(theta / 4), check=False)  # sin, cos of theta / 2: see Notes
         k = 2 * s2 * s2  # 1 - cos(theta)
         c, s = 1 - k, 2 * s2 * c2  # cos(theta), sin(theta)
         kx, ky, kz = k * wx, k * wy, k * wz  # (1 - cos(theta)) w
@@ -373,13 +373,17 @@ def axis_angle_to_matrix(axis, theta):
     return _in_blocks(rodrigues, shape, (3, 3), w, theta)
 
 
-def half_angle_from_tangent(t):
+def half_angle_from_tangent(t, *, check=True):
     """Sine and cosine of half an angle from the tangent of a quarter of it (the half-angle formulas).
 
     Parameters
     ----------
-    t : float, ndarray or sympy expression
+    t : float or array_like, shape (...)
         ``tan(theta / 4)``.
+    check : bool
+        Validate `t` as finite real numbers (the default). False is for a
+        caller that has (:func:`axis_angle_to_matrix`) and for sympy
+        expressions, which :mod:`camtheory.symbolic` passes.
 
     Returns
     -------
@@ -388,6 +392,8 @@ def half_angle_from_tangent(t):
         with ``1 - t^2`` written ``(1 - t) (1 + t)``, exact near t = 1. Plain arithmetic, so that
         :func:`camtheory.symbolic.rotations.check_half_angle_tangent` proves this very function.
     """
+    if check:
+        t = _angle(t, "t")
     u = 1 + t * t
     return 2 * t / u, (1 - t) * (1 + t) / u
 

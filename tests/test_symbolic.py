@@ -683,6 +683,6 @@ def test_half_angle_tangent_is_proved_on_the_numeric_function():
 
 
 def test_half_angle_tangent_check_catches_a_wrong_cosine(monkeypatch):
-    monkeypatch.setattr(rotations, "half_angle_from_tangent", lambda t: (2 * t / (1 + t * t), (1 - t) / (1 + t * t)))
+    monkeypatch.setattr(rotations, "half_angle_from_tangent", lambda t, check: (2 * t / (1 + t * t), (1 - t) / (1 + t * t)))
     with pytest.raises(AssertionError, match=r"cos\(theta / 2\) = \(1 - t\)\(1 \+ t\)"):
         rotations.check_half_angle_tangent()

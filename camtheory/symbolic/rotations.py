@@ -217,7 +217,7 @@ def check_half_angle_tangent():
     def in_sa_ca(e):  # sines and cosines of multiples of a, written with sin a and cos a
         return sp.expand_trig(e).subs({sp.sin(a): sa, sp.cos(a): ca})
 
-    s2, c2 = half_angle_from_tangent(sa / ca)
+    s2, c2 = half_angle_from_tangent(sa / ca, check=False)
     identities = {
         "sin(theta / 2) = 2 t / (1 + t^2)": s2 - in_sa_ca(sp.sin(2 * a)),
         "cos(theta / 2) = (1 - t)(1 + t) / (1 + t^2)": c2 - in_sa_ca(sp.cos(2 * a)),
