@@ -374,7 +374,7 @@ def axis_angle_to_matrix(axis, theta):
 
 
 def half_angle_from_tangent(t, *, check=True):
-    """Sine and cosine of half an angle from the tangent of a quarter of it (the half-angle formulas).
+    """Sine and cosine of half an angle from the tangent of a quarter of it.
 
     Parameters
     ----------
@@ -388,9 +388,11 @@ def half_angle_from_tangent(t, *, check=True):
     Returns
     -------
     (s2, c2)
-        ``sin(theta / 2) = 2 t / (1 + t^2)`` and ``cos(theta / 2) = (1 - t^2) / (1 + t^2)``, the latter
-        with ``1 - t^2`` written ``(1 - t) (1 + t)``, exact near t = 1. Plain arithmetic, so that
-        :func:`camtheory.symbolic.rotations.check_half_angle_tangent` proves this very function.
+        The half-angle formulas ``sin(theta / 2) = 2 t / (1 + t^2)`` and
+        ``cos(theta / 2) = (1 - t^2) / (1 + t^2)``, the latter with
+        ``1 - t^2`` written ``(1 - t) (1 + t)``, exact near t = 1. Plain
+        arithmetic, so that sympy proves this very function on symbols:
+        :func:`camtheory.symbolic.rotations.check_half_angle_tangent`.
     """
     if check:
         t = _angle(t, "t")
