@@ -22,7 +22,7 @@ from markdown_it import MarkdownIt
 from camtheory.cli import main
 from camtheory.grading import Grader, check, feedback
 from camtheory.grading.course import Course
-from camtheory.grading.report import file_digest
+from camtheory.grading.intake import file_digest
 from camtheory.grading.testing import plant_notebook, release_course, variant_notebook
 from camtheory.grading.verify import fmt
 

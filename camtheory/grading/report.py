@@ -124,13 +124,6 @@ def stable_view(doc):
     return doc
 
 
-def file_digest(path):
-    """SHA-256 of a regular file's bytes (the identity of a submission for --resume): intake's :func:`file_digest`."""
-    from camtheory.grading import intake
-
-    return intake.file_digest(path)
-
-
 # ---------------------------------------------------------------------------------------------
 # CSV of submissions
 # ---------------------------------------------------------------------------------------------

@@ -80,8 +80,10 @@ def journal_path(report_path):
 
 
 def _digest(path):
+    from camtheory.grading.intake import file_digest  # the identity of a submission for --resume
+
     try:
-        return report.file_digest(path)
+        return file_digest(path)
     except ValueError:
         return None
 
