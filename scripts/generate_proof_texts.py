@@ -3,7 +3,7 @@
 The hidden tests of exercise 7 give the student's ``chasles_proof`` sympy matrices (points of a conic with a
 symbolic parameter). The grading process sends them as ``srepr`` text and never imports sympy (a second and more
 of CPU per class run); the texts are written here once, with sympy, from the descriptors the case generators use
-(``tasks_ch7_invariants.sympy_point``). tests/test_grading_exercises.py fails when a text is stale or missing.
+(``tasks_ch7_invariants.sympy_point``). tests/test_grading_units.py fails when a text is stale or missing.
 
 Usage: python scripts/generate_proof_texts.py
 """
@@ -28,17 +28,14 @@ TEXTS = {
 
 def used_keys(tasks):
     """Every descriptor the case generators look up, found by running them on a recording dict."""
+    seen = set()
+
     class Recorder(dict):
-        def __missing__(self, key):
+        def __getitem__(self, key):
+            seen.add(key)
             return ""
 
-        def __getitem__(self, key):
-            self.seen.add(key)
-            return super().__getitem__(key) if key in self else ""
-
-    recorder = Recorder()
-    recorder.seen = set()
-    texts, tasks.TEXTS = tasks.TEXTS, recorder
+    texts, tasks.TEXTS = tasks.TEXTS, Recorder()
     try:
         for seed in range(3):
             rng = np.random.default_rng(seed)
@@ -48,7 +45,7 @@ def used_keys(tasks):
             list(generator())
     finally:
         tasks.TEXTS = texts
-    return sorted(recorder.seen, key=repr)
+    return sorted(seen, key=repr)
 
 
 def texts(tasks, keys):

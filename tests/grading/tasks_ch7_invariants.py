@@ -500,51 +500,43 @@ def chasles_same_point(f):
 # A point of a proof case is a descriptor: ("circle", s), ("ellipse", s) or ("parabola", s), the point of that
 # conic at the parameter s (a symbol's name or an integer); ("point", (x, y)), a fixed point; ("times", (name, k, l)),
 # the point (k name, l name). Its sympy text (what the child builds the student's argument from) is read from
-# proof_texts.TEXTS, generated once with sympy (scripts/generate_proof_texts.py; tests/test_grading_exercises.py
-# fails when a text is not the srepr of its point): the grading process never imports sympy. Its value at the
-# case's numbers is computed here in floats (`_value`).
+# proof_texts.TEXTS, generated once with sympy (scripts/generate_proof_texts.py; tests/test_grading_units.py
+# fails when a text is not the srepr of its point): the grading process never imports sympy. The same
+# parameterisation (`_point`) gives its value at the case's numbers, in floats.
 
 
-def _conic_xy(kind, s):
-    """(x, y) of the conic `kind` at the parameter value s, in floats."""
+def _point(point, symbol, number):
+    """The coordinates [x, y] of a point descriptor.
+
+    `symbol(name)` is a parameter's value (a float, or a sympy symbol), `number(a, b=1)` the number a / b (a float,
+    or a sympy Rational): the same formulas give the point in floats and, for its text, in sympy.
+    """
+    kind, arg = point
+    if kind == "point":
+        return [number(v) for v in arg]
+    if kind == "times":
+        name, k, m = arg
+        return [k * symbol(name), m * symbol(name)]
+    s = symbol(arg) if isinstance(arg, str) else number(arg)
     if kind == "parabola":
-        return s, s * s
+        return [s, s * s]
     x, y = (1 - s * s) / (1 + s * s), 2 * s / (1 + s * s)  # the unit circle, rationally
     if kind == "circle":
-        return x, y
+        return [x, y]
     # The ellipse: centre (1, -2), semi-axes 3 and 2, turned by the rotation (3/5, 4/5).
-    return 1 + 9 / 5 * x - 8 / 5 * y, -2 + 12 / 5 * x + 6 / 5 * y
+    return [1 + number(9, 5) * x - number(8, 5) * y, -2 + number(12, 5) * x + number(6, 5) * y]
 
 
 def _value(point, values):
     """The point (2,) at the parameter values `values` (a symbol's name to a float)."""
-    kind, arg = point
-    if kind == "point":
-        return np.array(arg, dtype=float)
-    if kind == "times":
-        name, k, m = arg
-        return np.array([k * values[name], m * values[name]])
-    return np.array(_conic_xy(kind, values[arg] if isinstance(arg, str) else float(arg)))
+    return np.array(_point(point, values.__getitem__, lambda a, b=1: a / b), dtype=float)
 
 
 def sympy_point(point):
     """The sympy matrix of a point descriptor (for the generator of its text and for the test; never while grading)."""
     import sympy as sp
 
-    kind, arg = point
-    if kind == "point":
-        return sp.Matrix(list(arg))
-    if kind == "times":
-        name, k, m = arg
-        return sp.Matrix([k * sp.Symbol(name, real=True), m * sp.Symbol(name, real=True)])
-    s = sp.Symbol(arg, real=True) if isinstance(arg, str) else sp.Integer(arg)
-    if kind == "parabola":
-        return sp.Matrix([s, s**2])
-    x, y = (1 - s**2) / (1 + s**2), 2 * s / (1 + s**2)
-    if kind == "circle":
-        return sp.Matrix([x, y])
-    return sp.Matrix([1 + sp.Rational(3, 5) * 3 * x - sp.Rational(4, 5) * 2 * y,
-                      -2 + sp.Rational(4, 5) * 3 * x + sp.Rational(3, 5) * 2 * y])
+    return sp.Matrix(_point(point, lambda name: sp.Symbol(name, real=True), sp.Rational))
 
 
 def _proof_case(conic, pts, t, values, t_value, keeps_t, note, decoys, t_ref=None):
