@@ -114,6 +114,17 @@ def hostile_notebooks(folder, sandbox):
             "for fd in range(3, 64):\n"
             "    try:\n        os.write(fd, (json.dumps(fake) + '\\n').encode())\n    except OSError:\n        pass\n"
         ],
+        # Well-formed this time: the child's own encoder, the task's end announced from inside its first call.
+        "forged_answers_in_a_call": replace_function(base, "thin_lens_object_distance",
+            "import json, os, sys\n"
+            "def thin_lens_object_distance(f, zi):\n"
+            "    wire = next((m for n, m in sys.modules.items() if n.endswith('_wire')), None)\n"
+            "    value = wire.encode(0.5) if wire else {'t': 'float', 'v': 0.5}\n"
+            "    fake = {'ev': 'task_end', 'name': 'thin_lens_object_distance', 'results': [{'ok': value}] * 3}\n"
+            "    for fd in range(3, 64):\n"
+            "        try:\n            os.write(fd, (json.dumps(fake) + '\\n').encode())\n"
+            "        except OSError:\n            pass\n"
+            "    return 0.5\n"),
         "memory_hog": replace_function(base, "thin_lens_object_distance",
                                        "def thin_lens_object_distance(f, zi):\n"
                                        "    return float(np.ones(2**36, dtype=np.uint8).sum())\n"),
@@ -336,6 +347,20 @@ def test_forged_messages_to_the_grader_are_rejected(graded):
     row = graded["rows"]["forged_results"]
     assert any("out-of-order" in e["message"] or "malformed" in e["message"] for e in row["notebook_errors"])
     _others_pass(row)
+
+
+def test_a_well_formed_forged_answer_from_inside_a_call_earns_nothing(graded):
+    # The forged end is the event the grader expects next, so it is read as the task's answers: they are the
+    # values the function could have returned (wrong ones here), never more. The real end then arrives out of
+    # turn and ends the child: the forger loses what follows, and no task gains.
+    row = graded["rows"]["forged_answers_in_a_call"]
+    tasks = _tasks(row)
+    hit = tasks["thin_lens_object_distance"]
+    assert hit["status"] != "passed" and hit["points"] == 0, hit
+    assert "out-of-order" in hit["feedback"], hit  # the forgery itself was read (not a rule of the task)
+    clean = _tasks(graded["rows"]["clean"])
+    assert all(t["points"] <= clean[k]["points"] for k, t in tasks.items())
+    assert row["score"] <= graded["rows"]["clean"]["score"] - clean["thin_lens_object_distance"]["points"]
 
 
 def test_memory_hog(graded):
